@@ -1,0 +1,14 @@
+# libhemirad: the engine. C++17, Embree 3, GLM, TBB; no VTK.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+
+add_library(hemirad_core STATIC
+  src/sampling.cpp
+  src/scene.cpp
+  src/solver.cpp
+  src/uniform_sampler.cpp)
+add_library(HemiRad::core ALIAS hemirad_core)
+target_include_directories(hemirad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hemirad_core PUBLIC glm::glm TBB::tbb PRIVATE embree)
+target_compile_options(hemirad_core PRIVATE -Wall -Wextra)

@@ -1,0 +1,101 @@
+// The sampler interface: how a patch's rays are spread over its hemisphere.
+//
+// A strategy implements Sampler and nothing else; the solver decides how many
+// rays a patch shoots and carries power, the sampler only chooses directions
+// and their weights.
+//
+// The weighting contract (the one place unbiasedness is defined). Shooting
+// transports the patch's unshot power Phi with the cosine-weighted measure:
+// the power reaching patch j is Phi * F_ij = Phi * Int_{dirs to j} cos/pi.
+// A ray drawn with density p(w) (solid angle) that carries
+//     Phi / n * weight,   weight = (cos(theta) / pi) / p(w)
+// is an unbiased estimate of that, whatever p is, provided p > 0 wherever
+// cos > 0. For stratified sampling (n_r rays in a region of projected-solid-
+// angle fraction f_r, cosine-distributed inside it) weight = f_r * n / n_r.
+// Samplers must also make the weights of one patch's n rays sum to n (true of
+// the stratified form above), so that a patch shoots exactly its unshot power
+// and energy balance holds exactly, not only in expectation.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hemirad/rng.h"
+
+namespace hemirad {
+
+class Scene;
+
+/// One direction in the patch frame (z = patch normal), its weight (see the
+/// contract above) and the region of the hemisphere it was drawn in (0 for
+/// samplers without regions).
+struct DirectionSample {
+  glm::dvec3 local{0.0, 0.0, 1.0};
+  double weight = 1.0;
+  uint32_t region = 0;
+};
+
+/// What happened to the rays of one iteration, for strategies that adapt
+/// (section 2.4 of the paper). Arrays are indexed by the iteration's ray
+/// index; rays of a patch are contiguous, from rayOffset[p] to rayOffset[p+1].
+struct IterationRays {
+  const uint64_t* rayOffset = nullptr;  ///< patchCount + 1 entries
+  const uint32_t* region = nullptr;
+  const uint32_t* hitPatch = nullptr;  ///< kNoPatch for a miss
+  size_t patchCount = 0;
+};
+
+class Sampler {
+ public:
+  virtual ~Sampler() = default;
+  virtual std::string name() const = 0;
+
+  /// Preprocessing once per solve (e.g. hemisphere subdivision); returns the
+  /// number of rays it traced. Random numbers must come from `gen` with
+  /// stream kSubdivisionStream so that results stay deterministic.
+  virtual uint64_t prepare(const Scene& scene, const Philox4x32& gen) {
+    (void)scene;
+    (void)gen;
+    return 0;
+  }
+  /// Called before each independent batch of iterations: adaptive state restarts.
+  virtual void beginBatch() {}
+
+  /// Directions for rays [begin, end) of the `count` rays patch `patch`
+  /// shoots in this iteration; out has end - begin entries. Must be a pure
+  /// function of its arguments (called concurrently, from any thread). Ray r
+  /// takes its numbers from RayRandom(gen, {stream, patch, r}) blocks
+  /// kFirstSamplerDraw and above.
+  virtual void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
+                      const Philox4x32& gen, uint32_t stream, DirectionSample* out) const = 0;
+
+  /// Whether observe() wants the rays of each iteration (costs 8 bytes a ray).
+  virtual bool observes() const { return false; }
+  /// After each complete iteration (serially): what the rays hit.
+  virtual void observe(const IterationRays& rays) { (void)rays; }
+
+  /// The visual complexity the strategy estimated for a patch (0 if none).
+  virtual double complexity(uint32_t patch) const {
+    (void)patch;
+    return 0.0;
+  }
+};
+
+/// Block 0 of a ray's stream belongs to the solver (origin, side); samplers use
+/// blocks from this one on.
+constexpr uint32_t kFirstSamplerDraw = 1;
+/// Stream of the preprocessing rays (never a (batch, iteration) stream).
+constexpr uint32_t kSubdivisionStream = 0xFFFFFFFFu;
+
+/// Plain cosine-weighted sampling: p = cos/pi, every weight 1.
+class UniformSampler final : public Sampler {
+ public:
+  std::string name() const override { return "Uniform"; }
+  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
+              uint32_t stream, DirectionSample* out) const override;
+};
+
+}  // namespace hemirad

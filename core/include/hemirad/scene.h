@@ -1,0 +1,129 @@
+// The scene of a radiosity solve: triangles grouped into patches, per-patch
+// materials and surfaces, and an Embree 3 BVH built once.
+//
+// Coordinates are recentred on the bounding-box centre before they are
+// converted to float for Embree, so that a scene far from the origin (1e6 m)
+// keeps the precision of one near it. Every position the Scene hands out or
+// takes is in these recentred coordinates; `center()` maps back.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hemirad {
+
+/// Invalid input (a material out of range, a non-finite point, ...). The
+/// message names the patch (and the caller's cell id), the quantity and the
+/// value, and what would be accepted.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr uint32_t kNoPatch = std::numeric_limits<uint32_t>::max();
+
+/// What the caller (e.g. the VTK adapter) hands to the Scene.
+struct SceneDescription {
+  std::vector<glm::dvec3> points;
+  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<uint32_t> trianglePatch;  ///< patch index of every triangle
+  std::vector<glm::dvec3> reflectance;  ///< per patch, each channel in [0, 1)
+  std::vector<glm::dvec3> emission;     ///< per patch, emitted exitance W/m^2, >= 0
+  std::vector<int64_t> surfaceId;       ///< per patch; empty: each patch its own surface
+  std::vector<int64_t> patchLabel;  ///< per patch id used in messages (input cell id); empty: index
+};
+
+struct SceneOptions {
+  /// One-sided (default): a patch emits, receives and reflects on the side its
+  /// normal points to; a ray reaching a back face is absorbed (and counted).
+  /// Two-sided: a thin sheet whose two faces each emit E and receive; of the
+  /// power received on either face, rho is reflected, half from each face.
+  /// Both faces share one radiosity B = E + rho H, with H the received power
+  /// per unit area of the two faces (received / 2A).
+  bool twoSided = false;
+};
+
+struct Patch {
+  double area = 0.0;           ///< m^2 (units of the input squared)
+  glm::dvec3 normal{0.0};      ///< unit, area-weighted over the patch's triangles
+  glm::dvec3 centroid{0.0};    ///< area-weighted, recentred coordinates
+  uint32_t firstTriangle = 0;  ///< into the Scene's patch-sorted triangle order
+  uint32_t triangleCount = 0;  ///< non-degenerate triangles only
+  glm::dvec3 reflectance{0.0};
+  glm::dvec3 emission{0.0};
+  int64_t surfaceId = 0;
+};
+
+/// The first thing a ray meets.
+struct Hit {
+  uint32_t patch = kNoPatch;  ///< kNoPatch: the ray escaped
+  bool frontFace = false;     ///< met on the side of the triangle's normal
+  double distance = 0.0;
+};
+
+class Scene {
+ public:
+  /// Validates and builds the BVH. Throws InputError on bad input. Triangles
+  /// of zero area are dropped; patches left without area take no part in
+  /// transport (`degeneratePatchCount()`).
+  Scene(SceneDescription description, SceneOptions options = {});
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  size_t patchCount() const { return patches_.size(); }
+  const Patch& patch(uint32_t i) const { return patches_[i]; }
+  const std::vector<Patch>& patches() const { return patches_; }
+  size_t triangleCount() const { return triPatch_.size(); }
+  size_t degeneratePatchCount() const { return degeneratePatches_; }
+  size_t degenerateTriangleCount() const { return degenerateTriangles_; }
+  const SceneOptions& options() const { return options_; }
+  /// Label of a patch in messages: "patch 3 (cell 17)".
+  std::string describePatch(uint32_t i) const;
+
+  glm::dvec3 center() const { return center_; }
+  /// Half the largest bounding-box extent, in input units.
+  double scale() const { return scale_; }
+  /// Distance a ray origin is pushed along the patch normal: a fixed number of
+  /// float ulps of the recentred coordinates' magnitude.
+  double rayOffset() const { return rayOffset_; }
+
+  double totalEmittedPowerSum() const;  ///< sum over channels of E*A (x2 two-sided), W
+
+  /// Uniform point on patch `p` (density 1/area) from three uniforms.
+  glm::dvec3 samplePoint(uint32_t p, double u0, double u1, double u2) const;
+
+  /// First hit along origin + t*dir, t > 0, ignoring every triangle of
+  /// `excludePatch` (the ray's source).
+  Hit trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch) const;
+
+ private:
+  void validate(const SceneDescription& d) const;
+  void buildPatches(const SceneDescription& d);
+  void buildBvh();
+
+  SceneOptions options_;
+  std::vector<Patch> patches_;
+  std::vector<int64_t> labels_;
+  // Non-degenerate triangles, sorted by patch.
+  std::vector<std::array<glm::dvec3, 3>> triVerts_;
+  std::vector<glm::dvec3> triNormal_;
+  std::vector<uint32_t> triPatch_;
+  std::vector<double> triCdf_;  ///< cumulative area fraction within the patch
+  size_t degeneratePatches_ = 0;
+  size_t degenerateTriangles_ = 0;
+  glm::dvec3 center_{0.0};
+  double scale_ = 1.0;
+  double rayOffset_ = 0.0;
+
+  struct Bvh;
+  std::unique_ptr<Bvh> bvh_;
+};
+
+}  // namespace hemirad

@@ -1,0 +1,294 @@
+#include "hemirad/scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <numeric>
+#include <sstream>
+
+namespace hemirad {
+namespace {
+
+std::string formatValue(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+std::string formatVec(const glm::dvec3& v) {
+  return "(" + formatValue(v.x) + ", " + formatValue(v.y) + ", " + formatValue(v.z) + ")";
+}
+
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Embree reports errors through a callback; keep the last one for the throw.
+void embreeError(void* user, RTCError code, const char* message) {
+  auto* last = static_cast<std::string*>(user);
+  *last =
+      "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+}
+
+// The ray context carries the source patch; the filter rejects its triangles,
+// so a ray never re-hits the surface it leaves (no absolute epsilon needed).
+struct ExcludeContext {
+  RTCIntersectContext base;
+  const uint32_t* triPatch;
+  uint32_t exclude;
+};
+
+void excludeSourcePatch(const RTCFilterFunctionNArguments* args) {
+  const auto* ctx = reinterpret_cast<const ExcludeContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (ctx->triPatch[prim] == ctx->exclude) args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
+struct Scene::Bvh {
+  std::string lastError;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Bvh() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+Scene::Scene(SceneDescription d, SceneOptions options) : options_(options) {
+  validate(d);
+  buildPatches(d);
+  buildBvh();
+}
+
+Scene::~Scene() = default;
+
+std::string Scene::describePatch(uint32_t i) const {
+  std::string s = "patch " + std::to_string(i);
+  if (!labels_.empty() && i < labels_.size()) s += " (cell " + std::to_string(labels_[i]) + ")";
+  return s;
+}
+
+void Scene::validate(const SceneDescription& d) const {
+  const size_t nPatches = d.reflectance.size();
+  if (d.emission.size() != nPatches)
+    throw InputError("emission has " + std::to_string(d.emission.size()) +
+                     " entries but reflectance has " + std::to_string(nPatches));
+  if (d.trianglePatch.size() != d.triangles.size())
+    throw InputError("trianglePatch has " + std::to_string(d.trianglePatch.size()) +
+                     " entries for " + std::to_string(d.triangles.size()) + " triangles");
+  if (!d.surfaceId.empty() && d.surfaceId.size() != nPatches)
+    throw InputError("surfaceId has " + std::to_string(d.surfaceId.size()) + " entries for " +
+                     std::to_string(nPatches) + " patches");
+  if (!d.patchLabel.empty() && d.patchLabel.size() != nPatches)
+    throw InputError("patchLabel has " + std::to_string(d.patchLabel.size()) + " entries for " +
+                     std::to_string(nPatches) + " patches");
+  if (nPatches >= kNoPatch) throw InputError("too many patches");
+  auto label = [&](size_t p) {
+    std::string s = "patch " + std::to_string(p);
+    if (!d.patchLabel.empty()) s += " (cell " + std::to_string(d.patchLabel[p]) + ")";
+    return s;
+  };
+  std::vector<char> used(d.points.size(), 0);
+  for (size_t t = 0; t < d.triangles.size(); ++t) {
+    if (d.trianglePatch[t] >= nPatches)
+      throw InputError("triangle " + std::to_string(t) + " belongs to patch " +
+                       std::to_string(d.trianglePatch[t]) + " but there are " +
+                       std::to_string(nPatches) + " patches");
+    for (uint32_t v : d.triangles[t]) {
+      if (v >= d.points.size())
+        throw InputError("triangle " + std::to_string(t) + " of " + label(d.trianglePatch[t]) +
+                         " refers to point " + std::to_string(v) + " but there are " +
+                         std::to_string(d.points.size()) + " points");
+      used[v] = 1;
+    }
+  }
+  for (size_t v = 0; v < d.points.size(); ++v)
+    if (used[v] && !finite(d.points[v]))
+      throw InputError("point " + std::to_string(v) + " has a non-finite coordinate " +
+                       formatVec(d.points[v]) + "; every coordinate must be finite");
+  for (size_t p = 0; p < nPatches; ++p) {
+    for (int c = 0; c < 3; ++c) {
+      const double r = d.reflectance[p][c];
+      if (!(r >= 0.0 && r < 1.0))
+        throw InputError(label(p) + ": Reflectance channel " + std::to_string(c) + " is " +
+                         formatValue(r) + "; it must be in [0, 1) (1 or more would create energy)");
+      const double e = d.emission[p][c];
+      if (!(e >= 0.0) || !std::isfinite(e))
+        throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
+                         formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
+    }
+  }
+}
+
+void Scene::buildPatches(const SceneDescription& d) {
+  const size_t nPatches = d.reflectance.size();
+  labels_ = d.patchLabel;
+
+  // Recentre on the bounding box of the points the triangles use.
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& tri : d.triangles)
+    for (uint32_t v : tri) {
+      lo = glm::min(lo, d.points[v]);
+      hi = glm::max(hi, d.points[v]);
+    }
+  if (d.triangles.empty()) lo = hi = glm::dvec3(0.0);
+  center_ = 0.5 * (lo + hi);
+  const glm::dvec3 half = 0.5 * (hi - lo);
+  scale_ = std::max({half.x, half.y, half.z});
+  if (!(scale_ > 0.0)) scale_ = 1.0;
+  // Float coordinates of magnitude `scale_` carry a rounding error of a few
+  // ulps; Embree's hit points are accurate to about that. 32 ulps clears it.
+  rayOffset_ = 32.0 * FLT_EPSILON * scale_;
+  // A triangle whose area is below this (relative to the scene) is degenerate.
+  const double minArea = 1e-14 * scale_ * scale_;
+
+  patches_.assign(nPatches, Patch{});
+  std::vector<glm::dvec3> areaNormal(nPatches, glm::dvec3(0.0));
+  std::vector<std::vector<uint32_t>> trisOf(nPatches);
+  for (size_t t = 0; t < d.triangles.size(); ++t) {
+    const auto& tri = d.triangles[t];
+    const glm::dvec3 a = d.points[tri[0]] - center_, b = d.points[tri[1]] - center_,
+                     c = d.points[tri[2]] - center_;
+    const glm::dvec3 cr = glm::cross(b - a, c - a);
+    const double area = 0.5 * glm::length(cr);
+    if (!(area > minArea)) {
+      ++degenerateTriangles_;
+      continue;
+    }
+    const uint32_t p = d.trianglePatch[t];
+    trisOf[p].push_back(static_cast<uint32_t>(t));
+    areaNormal[p] += 0.5 * cr;
+    patches_[p].area += area;
+    patches_[p].centroid += area * (a + b + c) / 3.0;
+  }
+
+  for (uint32_t p = 0; p < nPatches; ++p) {
+    Patch& P = patches_[p];
+    P.reflectance = d.reflectance[p];
+    P.emission = d.emission[p];
+    P.surfaceId = d.surfaceId.empty() ? static_cast<int64_t>(p) : d.surfaceId[p];
+    P.firstTriangle = static_cast<uint32_t>(triPatch_.size());
+    P.triangleCount = static_cast<uint32_t>(trisOf[p].size());
+    if (P.triangleCount == 0) {
+      ++degeneratePatches_;
+      P.area = 0.0;
+      P.centroid = glm::dvec3(0.0);
+      continue;
+    }
+    P.centroid /= P.area;
+    const double len = glm::length(areaNormal[p]);
+    // A folded polygon can cancel its own normal: fall back to its largest triangle.
+    double cumulative = 0.0;
+    double largest = -1.0;
+    glm::dvec3 largestNormal(0.0, 0.0, 1.0);
+    for (uint32_t t : trisOf[p]) {
+      const auto& tri = d.triangles[t];
+      const glm::dvec3 a = d.points[tri[0]] - center_, b = d.points[tri[1]] - center_,
+                       c = d.points[tri[2]] - center_;
+      const glm::dvec3 cr = glm::cross(b - a, c - a);
+      const double area = 0.5 * glm::length(cr);
+      triVerts_.push_back({a, b, c});
+      triNormal_.push_back(cr / (2.0 * area));
+      triPatch_.push_back(p);
+      cumulative += area;
+      triCdf_.push_back(cumulative / P.area);
+      if (area > largest) {
+        largest = area;
+        largestNormal = cr / (2.0 * area);
+      }
+    }
+    triCdf_.back() = 1.0;
+    P.normal = len > 1e-3 * P.area ? areaNormal[p] / len : largestNormal;
+  }
+}
+
+void Scene::buildBvh() {
+  bvh_ = std::make_unique<Bvh>();
+  bvh_->device = rtcNewDevice(nullptr);
+  if (!bvh_->device) throw std::runtime_error("Embree: cannot create a device");
+  rtcSetDeviceErrorFunction(bvh_->device, embreeError, &bvh_->lastError);
+  bvh_->scene = rtcNewScene(bvh_->device);
+  rtcSetSceneFlags(bvh_->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION | RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(bvh_->scene, RTC_BUILD_QUALITY_HIGH);
+  const size_t n = triVerts_.size();
+  if (n > 0) {
+    RTCGeometry geom = rtcNewGeometry(bvh_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * n));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
+    if (!v || !idx) throw std::runtime_error("Embree: cannot allocate buffers: " + bvh_->lastError);
+    for (size_t t = 0; t < n; ++t)
+      for (int k = 0; k < 3; ++k) {
+        for (int c = 0; c < 3; ++c) v[9 * t + 3 * k + c] = static_cast<float>(triVerts_[t][k][c]);
+        idx[3 * t + k] = static_cast<unsigned>(3 * t + k);
+      }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(bvh_->scene, geom);
+    rtcReleaseGeometry(geom);
+  }
+  rtcCommitScene(bvh_->scene);
+  if (!bvh_->lastError.empty()) throw std::runtime_error(bvh_->lastError);
+}
+
+double Scene::totalEmittedPowerSum() const {
+  double s = 0.0;
+  for (const auto& p : patches_) s += p.area * (p.emission.x + p.emission.y + p.emission.z);
+  return options_.twoSided ? 2.0 * s : s;
+}
+
+glm::dvec3 Scene::samplePoint(uint32_t p, double u0, double u1, double u2) const {
+  const Patch& P = patches_[p];
+  const auto first = triCdf_.begin() + P.firstTriangle;
+  const auto last = first + P.triangleCount;
+  auto it = std::upper_bound(first, last, u0);
+  if (it == last) --it;
+  const auto& tri = triVerts_[static_cast<size_t>(it - triCdf_.begin())];
+  const double s = std::sqrt(u1);
+  return (1.0 - s) * tri[0] + s * (1.0 - u2) * tri[1] + s * u2 * tri[2];
+}
+
+Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch) const {
+  Hit hit;
+  if (triVerts_.empty()) return hit;
+  ExcludeContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = excludeSourcePatch;
+  ctx.triPatch = triPatch_.data();
+  ctx.exclude = excludePatch;
+
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(origin.x);
+  rh.ray.org_y = static_cast<float>(origin.y);
+  rh.ray.org_z = static_cast<float>(origin.z);
+  rh.ray.dir_x = static_cast<float>(dir.x);
+  rh.ray.dir_y = static_cast<float>(dir.y);
+  rh.ray.dir_z = static_cast<float>(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(bvh_->scene, &ctx.base, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  const uint32_t prim = rh.hit.primID;
+  hit.patch = triPatch_[prim];
+  hit.distance = rh.ray.tfar;
+  hit.frontFace = options_.twoSided || glm::dot(dir, triNormal_[prim]) < 0.0;
+  return hit;
+}
+
+}  // namespace hemirad

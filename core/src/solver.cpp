@@ -1,0 +1,434 @@
+#include "hemirad/solver.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "hemirad/rng.h"
+#include "hemirad/sampler.h"
+#include "hemirad/sampling.h"
+#include "hemirad/scene.h"
+
+namespace hemirad {
+
+double EnergyTotals::balanceError() const {
+  double worst = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    if (!(emitted[c] > 0.0)) continue;
+    const double rest = absorbed[c] + escaped[c] + unshot[c];
+    worst = std::max(worst, std::abs(emitted[c] - rest) / emitted[c]);
+  }
+  return worst;
+}
+
+namespace {
+
+// Rays traced between two progress polls; also the unit of the serial,
+// ray-ordered accumulation that makes results independent of thread count.
+constexpr uint64_t kBlockRays = uint64_t{1} << 16;
+constexpr uint32_t kMaxBatches = 64;
+constexpr uint32_t kMaxIterations = (1u << 24) - 1;
+
+enum class Outcome : uint8_t { Miss, Front, Back };
+
+struct RayRecord {
+  double weight;
+  uint32_t hit;
+  uint32_t region;
+  Outcome outcome;
+};
+
+uint32_t streamOf(uint32_t batch, uint32_t iteration) { return (batch << 24) | iteration; }
+
+double sum3(const glm::dvec3& v) { return v.x + v.y + v.z; }
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+// Rays for this iteration. The unshot power is expected to shrink by `ratio`
+// per iteration, so about K more iterations reach half the threshold. The
+// remaining budget is planned over them as max(c * ratio^j, holders) rays for
+// iteration j: constant rays per unit of power (the allocation that minimises
+// variance) with a floor of one ray per patch that holds power. Without the
+// floor the tail would shrink to a handful of rays, and since a patch that
+// gets no ray keeps its power, the unshot power would hardly fall.
+uint64_t raysThisIteration(uint64_t remaining, double ratio, double unshotFraction,
+                           double threshold, uint32_t iterationsLeft, uint64_t holders) {
+  double needed = 1.0;
+  if (ratio > 1e-9) {
+    needed = threshold > 0.0
+                 ? std::ceil(std::log(0.5 * threshold / unshotFraction) / std::log(ratio))
+                 : static_cast<double>(iterationsLeft);
+    needed = std::clamp(needed, 1.0, static_cast<double>(iterationsLeft));
+  }
+  const double budget = static_cast<double>(remaining);
+  const double floor = static_cast<double>(std::max<uint64_t>(holders, 1));
+  if (needed * floor >= budget)
+    return std::max<uint64_t>(1, static_cast<uint64_t>(budget / needed));
+  // Planned total for scale c (increasing in c): the first J terms exceed the floor.
+  auto planned = [&](double c) {
+    if (needed == 1.0 || ratio <= 1e-9) return std::max(c, floor);
+    double J = 0.0;
+    if (c >= floor) J = std::min(needed, std::floor(std::log(floor / c) / std::log(ratio)) + 1.0);
+    return c * (1.0 - std::pow(ratio, J)) / (1.0 - ratio) + (needed - J) * floor;
+  };
+  double lo = 0.0, hi = budget;
+  for (int k = 0; k < 100 && hi - lo > 0.5; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (planned(mid) > budget ? hi : lo) = mid;
+  }
+  const double n = std::round(std::max(lo, floor));
+  return std::clamp<uint64_t>(static_cast<uint64_t>(n), 1, remaining);
+}
+
+class BatchRunner {
+ public:
+  BatchRunner(const Scene& scene, Sampler& sampler, const SolverOptions& opt, const Philox4x32& gen,
+              const std::vector<Frame>& frames)
+      : scene_(scene), sampler_(sampler), opt_(opt), gen_(gen), frames_(frames) {}
+
+  struct Output {
+    std::vector<glm::dvec3> received;  // W, per patch
+    std::vector<uint64_t> rays;
+    EnergyTotals energy;
+    uint32_t iterations = 0;
+    bool converged = false;
+    bool budgetSpent = false;
+    bool aborted = false;
+  };
+
+  /// `progress(raysDoneInBatch)` returns false to abort.
+  Output run(uint32_t batch, uint64_t budget, const std::function<bool(uint64_t)>& progress);
+
+ private:
+  void traceBlock(uint32_t stream, const std::vector<uint64_t>& counts,
+                  const std::vector<uint64_t>& offsets, uint64_t begin, uint64_t end,
+                  std::vector<RayRecord>& records) const;
+
+  const Scene& scene_;
+  Sampler& sampler_;
+  const SolverOptions& opt_;
+  const Philox4x32& gen_;
+  const std::vector<Frame>& frames_;
+};
+
+void BatchRunner::traceBlock(uint32_t stream, const std::vector<uint64_t>& counts,
+                             const std::vector<uint64_t>& offsets, uint64_t begin, uint64_t end,
+                             std::vector<RayRecord>& records) const {
+  const bool twoSided = scene_.options().twoSided;
+  const double offset = scene_.rayOffset();
+  tbb::parallel_for(
+      tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
+        std::vector<DirectionSample> dirs;
+        auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), r.begin()) -
+                                       offsets.begin() - 1);
+        for (uint64_t a = r.begin(); a < r.end();) {
+          while (offsets[p + 1] <= a) ++p;
+          const uint64_t segEnd = std::min<uint64_t>(r.end(), offsets[p + 1]);
+          const uint64_t first = a - offsets[p];
+          dirs.resize(segEnd - a);
+          sampler_.sample(p, counts[p], first, first + (segEnd - a), gen_, stream, dirs.data());
+          const Frame& frame = frames_[p];
+          for (uint64_t q = a; q < segEnd; ++q) {
+            const uint64_t local = q - offsets[p];
+            const auto u = RayRandom(gen_, {stream, p, local}).uniforms(0);
+            const DirectionSample& d = dirs[q - a];
+            // Two-sided patches shoot from either face with probability 1/2.
+            const double side = (twoSided && u[3] < 0.5) ? -1.0 : 1.0;
+            const glm::dvec3 dir = glm::normalize(d.local.x * frame.t + d.local.y * frame.b +
+                                                  side * d.local.z * frame.n);
+            const glm::dvec3 origin =
+                scene_.samplePoint(p, u[0], u[1], u[2]) + (side * offset) * frame.n;
+            const Hit hit = scene_.trace(origin, dir, p);
+            RayRecord& rec = records[q - begin];
+            rec.weight = d.weight;
+            rec.region = d.region;
+            rec.hit = hit.patch;
+            rec.outcome = hit.patch == kNoPatch ? Outcome::Miss
+                                                : (hit.frontFace ? Outcome::Front : Outcome::Back);
+          }
+          a = segEnd;
+        }
+      });
+}
+
+BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
+                                     const std::function<bool(uint64_t)>& progress) {
+  const size_t n = scene_.patchCount();
+  const auto& patches = scene_.patches();
+  Output out;
+  out.received.assign(n, glm::dvec3(0.0));
+  out.rays.assign(n, 0);
+
+  std::vector<glm::dvec3> unshot(n);
+  double areaSum = 0.0, rhoArea = 0.0;
+  const double faces = scene_.options().twoSided ? 2.0 : 1.0;
+  for (size_t i = 0; i < n; ++i) {
+    unshot[i] = patches[i].emission * (faces * patches[i].area);
+    out.energy.emitted += unshot[i];
+    areaSum += patches[i].area;
+    rhoArea += patches[i].area * sum3(patches[i].reflectance) / 3.0;
+  }
+  const double emittedSum = sum3(out.energy.emitted);
+  if (!(emittedSum > 0.0)) {
+    out.converged = true;
+    return out;
+  }
+  // First guess of the per-iteration decay of unshot power; measured after.
+  double ratio = areaSum > 0.0 ? rhoArea / areaSum : 0.0;
+
+  sampler_.beginBatch();
+  std::vector<double> weights(n);
+  std::vector<uint64_t> offsets(n + 1);
+  std::vector<glm::dvec3> share(n, glm::dvec3(0.0)), fresh(n, glm::dvec3(0.0));
+  std::vector<double> weightSum(n);
+  std::vector<RayRecord> records;
+  std::vector<uint32_t> regionLog, hitLog;
+  uint64_t remaining = budget;
+  uint64_t done = 0;
+
+  for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
+    double unshotSum = 0.0;
+    uint64_t holders = 0;
+    for (size_t i = 0; i < n; ++i) {
+      unshotSum += (weights[i] = sum3(unshot[i]));
+      holders += weights[i] > 0.0;
+    }
+    if (unshotSum <= opt_.convergenceThreshold * emittedSum) {
+      out.converged = true;
+      break;
+    }
+    if (remaining == 0) {
+      out.budgetSpent = true;
+      break;
+    }
+    const uint32_t stream = streamOf(batch, it);
+    const uint64_t rays =
+        raysThisIteration(remaining, ratio, unshotSum / emittedSum, opt_.convergenceThreshold,
+                          opt_.maxIterations - it, holders);
+    const double offset = toUnit(gen_({0, kNoPatch, stream, 0})[0]);
+    const std::vector<uint64_t> counts = systematicCounts(weights, rays, offset);
+    offsets[0] = 0;
+    for (size_t i = 0; i < n; ++i) {
+      offsets[i + 1] = offsets[i] + counts[i];
+      share[i] = counts[i] > 0 ? unshot[i] / static_cast<double>(counts[i]) : glm::dvec3(0.0);
+      weightSum[i] = 0.0;
+      out.rays[i] += counts[i];
+    }
+    const bool logRays = sampler_.observes();
+    if (logRays) {
+      regionLog.resize(rays);
+      hitLog.resize(rays);
+    }
+
+    for (uint64_t begin = 0; begin < rays && !out.aborted; begin += kBlockRays) {
+      const uint64_t end = std::min(rays, begin + kBlockRays);
+      records.resize(end - begin);
+      traceBlock(stream, counts, offsets, begin, end, records);
+      // Serial, in ray order: the sums do not depend on the thread count.
+      auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), begin) -
+                                     offsets.begin() - 1);
+      for (uint64_t q = begin; q < end; ++q) {
+        while (offsets[p + 1] <= q) ++p;
+        const RayRecord& rec = records[q - begin];
+        const glm::dvec3 power = share[p] * rec.weight;
+        weightSum[p] += rec.weight;
+        switch (rec.outcome) {
+          case Outcome::Miss:
+            out.energy.escaped += power;
+            break;
+          case Outcome::Back:
+            out.energy.absorbed += power;
+            out.energy.backFace += power;
+            break;
+          case Outcome::Front:
+            fresh[rec.hit] += power;
+            break;
+        }
+        if (logRays) {
+          regionLog[q] = rec.region;
+          hitLog[q] = rec.outcome == Outcome::Front ? rec.hit : kNoPatch;
+        }
+      }
+      done += end - begin;
+      if (progress && !progress(done)) out.aborted = true;
+    }
+
+    // What each shooter sent is share * (sum of its weights). A complete
+    // iteration sends exactly the unshot power (weights sum to the count); an
+    // aborted one keeps what was not sent.
+    double nextSum = 0.0;
+    for (uint32_t i = 0; i < n; ++i) {
+      if (counts[i] > 0) {
+        if (!out.aborted && std::abs(weightSum[i] - counts[i]) > 1e-6 * counts[i]) {
+          throw std::logic_error("sampler " + sampler_.name() + " broke the weight contract on " +
+                                 scene_.describePatch(i) + ": weights sum to " +
+                                 std::to_string(weightSum[i]) + " for " +
+                                 std::to_string(counts[i]) + " rays");
+        }
+        unshot[i] = out.aborted ? unshot[i] - share[i] * weightSum[i] : glm::dvec3(0.0);
+      }
+      const glm::dvec3 rho = patches[i].reflectance;
+      unshot[i] += rho * fresh[i];
+      out.energy.absorbed += (1.0 - rho) * fresh[i];
+      out.received[i] += fresh[i];
+      fresh[i] = glm::dvec3(0.0);
+      nextSum += sum3(unshot[i]);
+    }
+    if (logRays && !out.aborted) {
+      IterationRays view;
+      view.rayOffset = offsets.data();
+      view.region = regionLog.data();
+      view.hitPatch = hitLog.data();
+      view.patchCount = n;
+      sampler_.observe(view);
+    }
+    remaining -= rays;
+    out.iterations = it + 1;
+    ratio = std::clamp(nextSum / unshotSum, 0.0, 0.9999);
+    if (out.aborted) break;
+  }
+  if (!out.converged && !out.aborted) {
+    double unshotSum = 0.0;
+    for (const auto& u : unshot) unshotSum += sum3(u);
+    out.converged = unshotSum <= opt_.convergenceThreshold * emittedSum;
+    if (!out.converged && remaining == 0) out.budgetSpent = true;
+  }
+  for (const auto& u : unshot) out.energy.unshot += u;
+  return out;
+}
+
+void checkOptions(const SolverOptions& o) {
+  if (o.rays == 0) throw std::invalid_argument("Rays must be at least 1");
+  if (!(o.convergenceThreshold >= 0.0 && o.convergenceThreshold < 1.0))
+    throw std::invalid_argument("ConvergenceThreshold is " + formatNumber(o.convergenceThreshold) +
+                                "; it must be in [0, 1)");
+  if (o.maxIterations < 1 || o.maxIterations > kMaxIterations)
+    throw std::invalid_argument("MaxIterations is " + std::to_string(o.maxIterations) +
+                                "; it must be in [1, " + std::to_string(kMaxIterations) + "]");
+  if (o.batches < 1 || o.batches > kMaxBatches)
+    throw std::invalid_argument("Batches is " + std::to_string(o.batches) + "; it must be in [1, " +
+                                std::to_string(kMaxBatches) + "]");
+  if (o.threads < 0)
+    throw std::invalid_argument("NumberOfThreads is " + std::to_string(o.threads) +
+                                "; it must be >= 0 (0: all cores)");
+}
+
+}  // namespace
+
+SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& opt) {
+  checkOptions(opt);
+  const auto start = std::chrono::steady_clock::now();
+  const size_t n = scene.patchCount();
+  const auto& patches = scene.patches();
+  SolverResult res;
+  res.radiosity.assign(n, glm::dvec3(0.0));
+  res.irradiance.assign(n, glm::dvec3(0.0));
+  res.radiosityStdError.assign(n, glm::dvec3(0.0));
+  res.transportRays.assign(n, 0);
+  res.complexity.assign(n, 0.0);
+
+  std::vector<Frame> frames;
+  frames.reserve(n);
+  for (const auto& p : patches)
+    frames.emplace_back(p.triangleCount > 0 ? p.normal : glm::dvec3(0.0, 0.0, 1.0));
+
+  const Philox4x32 gen(opt.seed);
+  const double faces = scene.options().twoSided ? 2.0 : 1.0;
+  const uint32_t batches = static_cast<uint32_t>(std::min<uint64_t>(opt.batches, opt.rays));
+  const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(threads);
+
+  std::vector<glm::dvec3> m2(n, glm::dvec3(0.0));  // Welford over batches
+  uint32_t done = 0;
+  bool budgetSpent = false, notConverged = false;
+  arena.execute([&] {
+    if (opt.progress && !opt.progress(0.0, "Preparing the sampler")) {
+      res.aborted = true;
+      return;
+    }
+    res.subdivisionRayCount = sampler.prepare(scene, gen);
+    for (uint32_t i = 0; i < n; ++i) res.complexity[i] = sampler.complexity(i);
+    BatchRunner runner(scene, sampler, opt, gen, frames);
+    uint64_t before = 0;
+    for (uint32_t b = 0; b < batches && !res.aborted; ++b) {
+      const uint64_t budget = opt.rays / batches + (b < opt.rays % batches ? 1 : 0);
+      const std::string phase =
+          "Shooting, batch " + std::to_string(b + 1) + " of " + std::to_string(batches);
+      auto report = [&](uint64_t raysDone) {
+        return !opt.progress ||
+               opt.progress(static_cast<double>(before + raysDone) / opt.rays, phase);
+      };
+      const BatchRunner::Output o = runner.run(b, budget, report);
+      before += budget;
+      res.aborted = o.aborted;
+      budgetSpent |= o.budgetSpent;
+      notConverged |= !o.converged;
+      res.iterations = std::max(res.iterations, o.iterations);
+      ++done;
+      const double k = done;
+      for (size_t i = 0; i < n; ++i) {
+        res.transportRays[i] += o.rays[i];
+        // Irradiance per unit area of emitting, receiving face(s).
+        const glm::dvec3 h =
+            patches[i].area > 0.0 ? o.received[i] / (faces * patches[i].area) : glm::dvec3(0.0);
+        const glm::dvec3 b = patches[i].emission + patches[i].reflectance * h;
+        const glm::dvec3 delta = b - res.radiosity[i];
+        res.radiosity[i] += delta / k;
+        m2[i] += delta * (b - res.radiosity[i]);
+        res.irradiance[i] += (h - res.irradiance[i]) / k;
+      }
+      res.energy.emitted += o.energy.emitted;
+      res.energy.absorbed += o.energy.absorbed;
+      res.energy.backFace += o.energy.backFace;
+      res.energy.escaped += o.energy.escaped;
+      res.energy.unshot += o.energy.unshot;
+    }
+  });
+
+  const double k = std::max<uint32_t>(done, 1);
+  res.energy.emitted /= k;
+  res.energy.absorbed /= k;
+  res.energy.backFace /= k;
+  res.energy.escaped /= k;
+  res.energy.unshot /= k;
+  for (size_t i = 0; i < n; ++i) {
+    // With one batch there is no spread to measure: report the value itself
+    // as the (conservative) error rather than a false zero.
+    res.radiosityStdError[i] = done >= 2 ? glm::sqrt(m2[i] / (k * (k - 1.0)))
+                                         : glm::abs(res.radiosity[i] - patches[i].emission);
+    res.transportRayCount += res.transportRays[i];
+  }
+  res.converged = !notConverged && !res.aborted;
+
+  if (!(scene.totalEmittedPowerSum() > 0.0))
+    res.warnings.push_back("no patch emits light: every radiosity is zero");
+  if (res.aborted) res.warnings.push_back("the solve was aborted: the result is partial");
+  if (!res.converged && !res.aborted) {
+    std::ostringstream s;
+    s << "unshot power is "
+      << formatNumber(res.energy.unshot.x + res.energy.unshot.y + res.energy.unshot.z) << " W ("
+      << formatNumber(sum3(res.energy.unshot) / std::max(1e-300, sum3(res.energy.emitted)))
+      << " of the emitted power), above ConvergenceThreshold " << opt.convergenceThreshold
+      << ": stopped because "
+      << (budgetSpent ? "the ray budget (Rays) was spent" : "MaxIterations was reached")
+      << "; radiosity misses that power";
+    res.warnings.push_back(s.str());
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace hemirad

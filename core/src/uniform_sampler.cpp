@@ -1,0 +1,14 @@
+#include "hemirad/sampler.h"
+#include "hemirad/sampling.h"
+
+namespace hemirad {
+
+void UniformSampler::sample(uint32_t patch, uint64_t /*count*/, uint64_t begin, uint64_t end,
+                            const Philox4x32& gen, uint32_t stream, DirectionSample* out) const {
+  for (uint64_t r = begin; r < end; ++r) {
+    const auto u = RayRandom(gen, {stream, patch, r}).uniforms(kFirstSamplerDraw);
+    out[r - begin] = DirectionSample{sampleCosineHemisphere(u[0], u[1]), 1.0, 0};
+  }
+}
+
+}  // namespace hemirad

@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hemirad/sampler.h"
+#include "hemirad/solver.h"
+#include "scenes.h"
+
+using namespace hemirad;
+
+namespace {
+std::string errorOf(const SceneDescription& d) {
+  try {
+    Scene s(d);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SceneInput, RejectsReflectanceOutsideZeroOne) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  d.patchLabel = {10, 11};
+  d.reflectance[1] = glm::dvec3(0.5, 1.0, 0.5);
+  const std::string m = errorOf(d);
+  EXPECT_NE(m.find("cell 11"), std::string::npos) << m;
+  EXPECT_NE(m.find("Reflectance channel 1 is 1"), std::string::npos) << m;
+  d.reflectance[1] = glm::dvec3(-0.1);
+  EXPECT_NE(errorOf(d).find("is -0.1"), std::string::npos);
+  d.reflectance[1] = glm::dvec3(std::nan(""));
+  EXPECT_NE(errorOf(d).find("is nan"), std::string::npos) << errorOf(d);
+}
+
+TEST(SceneInput, RejectsBadEmission) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  d.emission[0] = glm::dvec3(1, -2, 1);
+  EXPECT_NE(errorOf(d).find("Emission channel 1 is -2"), std::string::npos) << errorOf(d);
+  d.emission[0] = glm::dvec3(1, 1, std::numeric_limits<double>::infinity());
+  EXPECT_NE(errorOf(d).find("Emission channel 2 is inf"), std::string::npos) << errorOf(d);
+}
+
+TEST(SceneInput, RejectsNonFinitePoints) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  d.points[5].y = std::nan("");
+  EXPECT_NE(errorOf(d).find("point 5 has a non-finite coordinate"), std::string::npos)
+      << errorOf(d);
+}
+
+TEST(SceneInput, RejectsBadIndices) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  d.triangles[0][2] = 99;
+  EXPECT_NE(errorOf(d).find("refers to point 99"), std::string::npos) << errorOf(d);
+}
+
+TEST(SceneInput, ZeroAreaPatchesTakeNoPart) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  // A collinear (zero-area) patch that emits.
+  const uint32_t b = static_cast<uint32_t>(d.points.size());
+  d.points.insert(d.points.end(), {{0, 0, 0.5}, {0.5, 0, 0.5}, {1, 0, 0.5}});
+  d.triangles.push_back({b, b + 1, b + 2});
+  d.trianglePatch.push_back(2);
+  d.reflectance.push_back(glm::dvec3(0.5));
+  d.emission.push_back(glm::dvec3(3.0));
+  d.surfaceId.push_back(2);
+  Scene s(d);
+  EXPECT_EQ(s.degeneratePatchCount(), 1u);
+  EXPECT_EQ(s.patch(2).area, 0.0);
+  UniformSampler u;
+  SolverOptions o;
+  o.rays = 10000;
+  const SolverResult r = solve(s, u, o);
+  EXPECT_EQ(r.transportRays[2], 0u);
+  EXPECT_NEAR(r.energy.emitted.x, 1.0, 1e-12);  // only the unit emitter
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
+
+TEST(SceneInput, NoEmitterGivesZeroAndAWarning) {
+  SceneDescription d = hemirad::test::parallelSquares(1);
+  d.emission[0] = glm::dvec3(0.0);
+  Scene s(d);
+  UniformSampler u;
+  SolverOptions o;
+  o.rays = 1000;
+  const SolverResult r = solve(s, u, o);
+  EXPECT_EQ(r.radiosity[0], glm::dvec3(0.0));
+  EXPECT_EQ(r.radiosity[1], glm::dvec3(0.0));
+  EXPECT_EQ(r.transportRayCount, 0u);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings[0].find("no patch emits"), std::string::npos);
+  EXPECT_EQ(r.energy.balanceError(), 0.0);
+}
+
+TEST(SceneInput, EmptySceneIsNotAnError) {
+  SceneDescription d;
+  Scene s(d);
+  UniformSampler u;
+  SolverOptions o;
+  const SolverResult r = solve(s, u, o);
+  EXPECT_TRUE(r.radiosity.empty());
+}
+
+TEST(SceneGeometry, PatchAreaNormalCentroid) {
+  const SceneDescription d = hemirad::test::furnace(2, 0.5, 1.0);
+  Scene s(d);
+  ASSERT_EQ(s.patchCount(), 24u);
+  for (const auto& p : s.patches()) {
+    EXPECT_NEAR(p.area, 0.25, 1e-12);
+    // Inward: the normal points to the cube centre (recentred at 0).
+    EXPECT_LT(glm::dot(p.normal, p.centroid), 0.0);
+  }
+  EXPECT_NEAR(s.scale(), 0.5, 1e-12);
+  EXPECT_NEAR(glm::length(s.center() - glm::dvec3(0.5)), 0.0, 1e-12);
+}
+
+TEST(SceneGeometry, TraceExcludesSourceAndReportsSide) {
+  const SceneDescription d = hemirad::test::parallelSquares(1);
+  Scene s(d);
+  const glm::dvec3 c = s.center();
+  // From the emitter's centre straight up: the receiver's front face.
+  Hit h = s.trace(glm::dvec3(0.5, 0.5, 0.0) - c, glm::dvec3(0, 0, 1), 0);
+  EXPECT_EQ(h.patch, 1u);
+  EXPECT_TRUE(h.frontFace);
+  EXPECT_NEAR(h.distance, 1.0, 1e-6);
+  // From above the receiver downwards: its back face.
+  h = s.trace(glm::dvec3(0.5, 0.5, 2.0) - c, glm::dvec3(0, 0, -1), kNoPatch);
+  EXPECT_EQ(h.patch, 1u);
+  EXPECT_FALSE(h.frontFace);
+  // The same ray excluding the receiver reaches the emitter's back.
+  h = s.trace(glm::dvec3(0.5, 0.5, 2.0) - c, glm::dvec3(0, 0, -1), 1);
+  EXPECT_EQ(h.patch, 0u);
+  h = s.trace(glm::dvec3(0.5, 0.5, 0.0) - c, glm::dvec3(1, 0, 0), 0);
+  EXPECT_EQ(h.patch, kNoPatch);
+}

@@ -1,0 +1,220 @@
+// Analytic cases of shared/docs/verification.md through the whole engine.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "hemirad/sampler.h"
+#include "hemirad/solver.h"
+#include "scenes.h"
+
+using namespace hemirad;
+using hemirad::test::furnace;
+
+namespace {
+
+SolverResult run(const SceneDescription& d, uint64_t rays, uint64_t seed, double threshold = 1e-6,
+                 int threads = 0, SceneOptions so = {}) {
+  Scene scene(d, so);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = rays;
+  o.seed = seed;
+  o.convergenceThreshold = threshold;
+  o.threads = threads;
+  return solve(scene, sampler, o);
+}
+
+// Area-weighted relative RMSE of the luminance-like mean of channels.
+double relativeRmse(const Scene& s, const SolverResult& r, double exact) {
+  double e2 = 0.0, a = 0.0;
+  for (uint32_t i = 0; i < s.patchCount(); ++i) {
+    const double b = (r.radiosity[i].x + r.radiosity[i].y + r.radiosity[i].z) / 3.0;
+    e2 += s.patch(i).area * (b - exact) * (b - exact);
+    a += s.patch(i).area;
+  }
+  return std::sqrt(e2 / a) / exact;
+}
+
+}  // namespace
+
+TEST(Furnace, RadiosityIsEOverOneMinusRho) {
+  // B = E / (1 - rho) = 2 everywhere. verification.md: RMSE ~ rho sqrt(P/N);
+  // with P = 384 patches the measured RMSE is itself accurate to ~4%, so 1.5x
+  // the prediction fails with negligible probability for a correct solver.
+  const SceneDescription d = furnace(8, 0.5, 1.0);
+  Scene scene(d);
+  const uint64_t rays = 400000;
+  const SolverResult r = run(d, rays, 1);
+  const double predicted = 0.5 * std::sqrt(384.0 / rays);
+  const double rmse = relativeRmse(scene, r, 2.0);
+  EXPECT_LT(rmse, 1.5 * predicted);
+  EXPECT_GT(rmse, 0.5 * predicted);  // far less noise than theory would mean a broken test
+  // Mean bias: the area-weighted mean is fixed by energy conservation up to
+  // the unshot power (threshold 1e-6) and the noise of escaped nothing.
+  double mean = 0.0;
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) mean += r.radiosity[i].x / scene.patchCount();
+  EXPECT_NEAR(mean, 2.0, 2.0 * 5 * predicted / std::sqrt(384.0));
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+  EXPECT_EQ(r.energy.escaped.x, 0.0);
+}
+
+TEST(Furnace, ErrorShrinksLikeOneOverSqrtRays) {
+  const SceneDescription d = furnace(4, 0.5, 1.0);
+  Scene scene(d);
+  // Threshold 1e-3: the truncation (1e-3 relative) stays far below both errors.
+  const double small = relativeRmse(scene, run(d, 40000, 2, 1e-3), 2.0);
+  const double large = relativeRmse(scene, run(d, 640000, 3, 1e-3), 2.0);
+  // 16x the rays: 4x less error. 96 patches: each RMSE is accurate to ~8%.
+  EXPECT_GT(small / large, 4.0 / 1.5);
+  EXPECT_LT(small / large, 4.0 * 1.5);
+}
+
+TEST(Furnace, StandardErrorIsCalibrated) {
+  // The reported per-patch standard error must match the actual error: the
+  // ratio of their RMS over 384 patches (8 batches) is within 20%.
+  const SceneDescription d = furnace(8, 0.5, 1.0);
+  Scene scene(d);
+  const SolverResult r = run(d, 200000, 4);
+  double err2 = 0.0, se2 = 0.0;
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+    err2 += std::pow(r.radiosity[i].y - 2.0, 2);
+    se2 += std::pow(r.radiosityStdError[i].y, 2);
+  }
+  EXPECT_GT(std::sqrt(err2 / se2), 0.8);
+  EXPECT_LT(std::sqrt(err2 / se2), 1.25);
+}
+
+namespace {
+// Irradiance of patch 1 (the receiver) over `seeds` runs of `rays` rays each:
+// it is a binomial proportion of F, so its variance is F(1-F)/rays.
+void checkFormFactor(const SceneDescription& d, double F) {
+  for (uint64_t rays : {2000ull, 200000ull}) {
+    const double sigma = std::sqrt(F * (1 - F) / rays);
+    const int seeds = 100;
+    double sum = 0.0, sum2 = 0.0;
+    for (int s = 0; s < seeds; ++s) {
+      const SolverResult r = run(d, rays, 100 + s);
+      const double err = r.irradiance[1].x - F;
+      ASSERT_LT(std::abs(err), 6.5 * sigma) << "rays " << rays << " seed " << s;
+      sum += err;
+      sum2 += err * err;
+      ASSERT_LT(r.energy.balanceError(), 1e-9);
+    }
+    // Unbiased: the mean error is within 5 standard errors of zero; and the
+    // spread is the binomial one (RMS within 40%: 5.7 sigma for 100 seeds),
+    // so error falls as 1/sqrt(rays).
+    EXPECT_LT(std::abs(sum / seeds), 5 * sigma / std::sqrt(seeds)) << rays;
+    const double rms = std::sqrt(sum2 / seeds);
+    EXPECT_GT(rms / sigma, 0.6) << rays;
+    EXPECT_LT(rms / sigma, 1.4) << rays;
+  }
+}
+}  // namespace
+
+TEST(FormFactor, ParallelUnitSquares) {
+  const double F = hemirad::test::parallelRectanglesF(1, 1, 1);
+  EXPECT_NEAR(F, 0.199825, 1e-6);
+  checkFormFactor(hemirad::test::parallelSquares(1.0), F);
+}
+
+TEST(FormFactor, PerpendicularSquaresSharingAnEdge) {
+  checkFormFactor(hemirad::test::perpendicularSquares(), 0.200044);
+}
+
+TEST(SphereInterior, MatchesAnalyticUpToFacets) {
+  // B_i = E_i + rho Ebar / (1 - rho). The area-weighted mean is exact in any
+  // closed enclosure. Per patch the error is the noise (the reported standard
+  // error, whose calibration Furnace.StandardErrorIsCalibrated checks) plus
+  // the facets' form-factor error, measured below 0.002 with 2e7 rays on this
+  // 24 x 48 mesh; 0.005 is allowed for it.
+  const double rho = 0.6, E = 5.0;
+  const SceneDescription d = hemirad::test::sphereInterior(24, 48, rho, 0.7, E);
+  Scene scene(d);
+  const SolverResult r = run(d, 2000000, 5);
+  double area = 0.0, emitted = 0.0;
+  for (const auto& p : scene.patches()) {
+    area += p.area;
+    emitted += p.area * p.emission.x;
+  }
+  const double ebar = emitted / area;
+  double err2 = 0.0, se2 = 0.0, meanB = 0.0;
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+    const double exact = scene.patch(i).emission.x + rho * ebar / (1 - rho);
+    err2 += scene.patch(i).area * std::pow((r.radiosity[i].x - exact) / exact, 2);
+    se2 += scene.patch(i).area * std::pow(r.radiosityStdError[i].x / exact, 2);
+    meanB += scene.patch(i).area * r.radiosity[i].x / area;
+  }
+  const double rmse = std::sqrt(err2 / area), se = std::sqrt(se2 / area);
+  EXPECT_LT(se, 0.03);  // ~ rho sqrt(P / N) = 0.014, times the cap's share
+  EXPECT_LT(rmse, 1.5 * se + 0.005);
+  // The mean misses only the unshot power (threshold 1e-6) and the noise of
+  // the total, which a closed enclosure does not have: 1e-5 relative.
+  EXPECT_NEAR(meanB, ebar / (1 - rho), 1e-5 * ebar / (1 - rho));
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
+
+TEST(Energy, BalanceWithEscapeAndBackFaces) {
+  // An open box seen from outside too: rays escape and hit back faces.
+  SceneDescription d = hemirad::test::parallelSquares(0.5);
+  for (auto& rho : d.reflectance) rho = glm::dvec3(0.7, 0.5, 0.3);
+  // A third patch facing away (+z at z=0.25, between the squares, small).
+  using V = glm::dvec3;
+  hemirad::test::addQuad(d, V(0.4, 0.4, 0.25), V(0.6, 0.4, 0.25), V(0.6, 0.6, 0.25),
+                         V(0.4, 0.6, 0.25), 1, V(0.5), V(0), 2);
+  const SolverResult r = run(d, 300000, 6);
+  EXPECT_GT(r.energy.escaped.x, 0.0);
+  EXPECT_GT(r.energy.backFace.x, 0.0);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+  const SolverResult loose = run(d, 300000, 6, 0.05);
+  EXPECT_LT(loose.energy.balanceError(), 1e-9);
+  EXPECT_GT(loose.energy.unshot.x, 0.0);
+}
+
+TEST(Determinism, ThreadCountDoesNotChangeABit) {
+  const SceneDescription d = furnace(6, 0.7, 1.0);
+  const SolverResult one = run(d, 300000, 42, 1e-4, 1);
+  const SolverResult two = run(d, 300000, 42, 1e-4, 2);
+  ASSERT_EQ(one.radiosity.size(), two.radiosity.size());
+  EXPECT_EQ(0, std::memcmp(one.radiosity.data(), two.radiosity.data(),
+                           one.radiosity.size() * sizeof(glm::dvec3)));
+  EXPECT_EQ(0, std::memcmp(one.radiosityStdError.data(), two.radiosityStdError.data(),
+                           one.radiosity.size() * sizeof(glm::dvec3)));
+  EXPECT_EQ(one.transportRays, two.transportRays);
+  EXPECT_EQ(one.iterations, two.iterations);
+  const SolverResult other = run(d, 300000, 43, 1e-4, 2);
+  EXPECT_NE(0, std::memcmp(one.radiosity.data(), other.radiosity.data(),
+                           one.radiosity.size() * sizeof(glm::dvec3)));
+}
+
+TEST(Budget, RaysAreSpentExactly) {
+  const SceneDescription d = furnace(4, 0.5, 1.0);
+  const SolverResult r = run(d, 123457, 7, 0.0);  // threshold 0: the budget stops it
+  EXPECT_EQ(r.transportRayCount, 123457u);
+  EXPECT_FALSE(r.converged);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("Rays"), std::string::npos);
+}
+
+TEST(TwoSided, ThinSheetSharesPowerBothWays) {
+  // A two-sided emitter square: it emits E from both faces. Two receivers, one
+  // above and one below at distance 1 facing it: each gets F of one face's
+  // power, spread over its own two faces: H = F / 2.
+  using V = glm::dvec3;
+  SceneDescription d;
+  hemirad::test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), 1, V(0), V(1), 0);
+  hemirad::test::addQuad(d, V(0, 0, 1), V(0, 1, 1), V(1, 1, 1), V(1, 0, 1), 1, V(0), V(0), 1);
+  hemirad::test::addQuad(d, V(0, 0, -1), V(1, 0, -1), V(1, 1, -1), V(0, 1, -1), 1, V(0), V(0), 2);
+  SceneOptions so;
+  so.twoSided = true;
+  const uint64_t rays = 400000;
+  const SolverResult r = run(d, rays, 8, 1e-6, 0, so);
+  const double F = hemirad::test::parallelRectanglesF(1, 1, 1);
+  // Emitted power 2 (two faces); each receiver gets 1 * F. Per ray: hit with
+  // probability F/2, carrying 2/rays: sigma = 2 sqrt(p(1-p)/rays).
+  const double sigma = 2 * std::sqrt(F / 2 * (1 - F / 2) / rays);
+  EXPECT_NEAR(r.energy.emitted.x, 2.0, 1e-12);
+  EXPECT_NEAR(r.irradiance[1].x, F / 2, 6 * sigma / 2);
+  EXPECT_NEAR(r.irradiance[2].x, F / 2, 6 * sigma / 2);
+}
