@@ -12,21 +12,66 @@ endif()
 option(HEMIRAD_BUILD_PARAVIEW "Build the VTK filters, the Python module and the ParaView plugin" ON)
 option(HEMIRAD_BUILD_TESTING "Build the tests" ON)
 
+include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# The engine: no VTK.
 add_subdirectory(core)
+
+if(HEMIRAD_BUILD_PARAVIEW)
+  find_package(ParaView 5.11 REQUIRED)
+  if(NOT PARAVIEW_USE_PYTHON)
+    message(FATAL_ERROR "HemiRad needs a ParaView built with Python (python3-paraview)")
+  endif()
+  # ParaView's config does not set it; without it the plugin would be a .a.
+  set(BUILD_SHARED_LIBS ON)
+
+  # The VTK module HemiRad::Filters, built once, wrapped for Python and
+  # exposed by the plugin.
+  vtk_module_scan(
+    MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/filters/vtk.module"
+    REQUEST_MODULES HemiRad::Filters
+    PROVIDES_MODULES hemirad_modules
+    ENABLE_TESTS OFF)
+  vtk_module_build(
+    MODULES ${hemirad_modules}
+    INSTALL_EXPORT HemiRad
+    INSTALL_HEADERS OFF
+    LIBRARY_DESTINATION "lib"
+    CMAKE_DESTINATION "lib/cmake/hemirad")
+  vtk_module_wrap_python(
+    MODULES ${hemirad_modules}
+    TARGET HemiRad::PythonModules
+    PYTHON_PACKAGE "hemirad"
+    MODULE_DESTINATION "python"
+    LIBRARY_DESTINATION "lib"
+    INSTALL_HEADERS OFF
+    BUILD_STATIC OFF)
+  # The pure-Python part of the package sits beside the wrapped module.
+  file(GLOB hemirad_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/hemirad/*.py")
+  foreach(py IN LISTS hemirad_py)
+    get_filename_component(name "${py}" NAME)
+    configure_file("${py}" "${CMAKE_BINARY_DIR}/python/hemirad/${name}" COPYONLY)
+  endforeach()
+
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/plugin/paraview.plugin"
+    PROVIDES_PLUGINS hemirad_plugins
+    ENABLE_BY_DEFAULT ON
+    HIDE_PLUGINS_FROM_CACHE ON)
+  paraview_plugin_build(
+    RUNTIME_DESTINATION "bin"
+    LIBRARY_DESTINATION "lib"
+    LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+    PLUGINS ${hemirad_plugins})
+  # Scripts and tests find the artefacts here instead of guessing paths.
+  file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/hemirad_paths.txt"
+    CONTENT "plugin=$<TARGET_FILE:HemiRad>\npython=${CMAKE_BINARY_DIR}/python\n")
+endif()
 
 if(HEMIRAD_BUILD_TESTING)
   enable_testing()
-endif()
-
-if(HEMIRAD_BUILD_PARAVIEW)
-  add_subdirectory(filters)
-  add_subdirectory(plugin)
-endif()
-
-if(HEMIRAD_BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -1,0 +1,183 @@
+#include "HemiRadSceneBuilder.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkPolygon.h"
+
+namespace hemirad {
+namespace adapter {
+namespace {
+
+// A cell array with 1 or 3 components, or nullptr when absent.
+vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const char* role) {
+  if (name.empty()) return nullptr;
+  vtkCellData* cd = input->GetCellData();
+  vtkAbstractArray* abstract = cd->GetAbstractArray(name.c_str());
+  if (!abstract) return nullptr;
+  vtkDataArray* a = vtkDataArray::SafeDownCast(abstract);
+  if (!a)
+    throw InputError(std::string(role) + " cell array '" + name +
+                     "' is not numeric; it must hold 1 (grey) or 3 (RGB) numbers per cell");
+  if (a->GetNumberOfComponents() != 1 && a->GetNumberOfComponents() != 3)
+    throw InputError(std::string(role) + " cell array '" + name + "' has " +
+                     std::to_string(a->GetNumberOfComponents()) +
+                     " components; 1 (grey) or 3 (RGB) are accepted");
+  return a;
+}
+
+glm::dvec3 rgb(vtkDataArray* a, vtkIdType cell, double fallback) {
+  if (!a) return glm::dvec3(fallback);
+  if (a->GetNumberOfComponents() == 1) return glm::dvec3(a->GetComponent(cell, 0));
+  return {a->GetComponent(cell, 0), a->GetComponent(cell, 1), a->GetComponent(cell, 2)};
+}
+
+glm::dvec3 point(vtkPoints* pts, vtkIdType id) {
+  double p[3];
+  pts->GetPoint(id, p);
+  return {p[0], p[1], p[2]};
+}
+
+class Triangulator {
+ public:
+  Triangulator(vtkPoints* pts, SceneDescription& d) : pts_(pts), d_(d) {}
+
+  // Adds the triangles of polygon `ids` to patch `patch`, all oriented like
+  // the polygon's Newell normal (ear cutting does not promise an orientation).
+  void polygon(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
+    if (n < 3) return;
+    if (n == 3) return add(ids[0], ids[1], ids[2], patch);
+    double normal[3];
+    vtkPolygon::ComputeNormal(pts_, static_cast<int>(n), ids, normal);
+    const glm::dvec3 nrm(normal[0], normal[1], normal[2]);
+    if (n == 4) {
+      // Split along the diagonal whose two triangles agree with the normal
+      // (the only valid one for a concave quad), the shorter one otherwise.
+      const glm::dvec3 p0 = point(pts_, ids[0]), p1 = point(pts_, ids[1]), p2 = point(pts_, ids[2]),
+                       p3 = point(pts_, ids[3]);
+      auto agrees = [&](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+        return glm::dot(glm::cross(b - a, c - a), nrm) > 0.0;
+      };
+      const bool d02 = agrees(p0, p1, p2) && agrees(p0, p2, p3);
+      const bool d13 = agrees(p1, p2, p3) && agrees(p1, p3, p0);
+      const bool use02 =
+          d02 && (!d13 || glm::length(p2 - p0) <= glm::length(p3 - p1));
+      if (use02 || !d13) {
+        add(ids[0], ids[1], ids[2], patch);
+        add(ids[0], ids[2], ids[3], patch);
+      } else {
+        add(ids[1], ids[2], ids[3], patch);
+        add(ids[1], ids[3], ids[0], patch);
+      }
+      return;
+    }
+    poly_->Initialize(static_cast<int>(n), ids, pts_);
+    tris_->Reset();
+    if (!poly_->Triangulate(tris_)) {
+      // Ear cutting failed (self-intersecting or degenerate): fall back to a fan.
+      for (vtkIdType k = 1; k + 1 < n; ++k) addOriented(ids[0], ids[k], ids[k + 1], nrm, patch);
+      return;
+    }
+    for (vtkIdType t = 0; t + 2 < tris_->GetNumberOfIds(); t += 3)
+      addOriented(ids[tris_->GetId(t)], ids[tris_->GetId(t + 1)], ids[tris_->GetId(t + 2)], nrm,
+                  patch);
+  }
+
+  void strip(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
+    for (vtkIdType k = 0; k + 2 < n; ++k) {
+      if (k % 2 == 0)
+        add(ids[k], ids[k + 1], ids[k + 2], patch);
+      else
+        add(ids[k + 1], ids[k], ids[k + 2], patch);
+    }
+  }
+
+ private:
+  void add(vtkIdType a, vtkIdType b, vtkIdType c, uint32_t patch) {
+    d_.triangles.push_back(
+        {static_cast<uint32_t>(a), static_cast<uint32_t>(b), static_cast<uint32_t>(c)});
+    d_.trianglePatch.push_back(patch);
+  }
+  void addOriented(vtkIdType a, vtkIdType b, vtkIdType c, const glm::dvec3& nrm, uint32_t patch) {
+    const glm::dvec3 pa = point(pts_, a), pb = point(pts_, b), pc = point(pts_, c);
+    if (glm::dot(glm::cross(pb - pa, pc - pa), nrm) < 0.0) std::swap(b, c);
+    add(a, b, c, patch);
+  }
+
+  vtkPoints* pts_;
+  SceneDescription& d_;
+  vtkNew<vtkPolygon> poly_;
+  vtkNew<vtkIdList> tris_;
+};
+
+}  // namespace
+
+BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
+  BuiltScene out;
+  SceneDescription& d = out.description;
+  vtkPoints* pts = input->GetPoints();
+  const vtkIdType nPoints = pts ? pts->GetNumberOfPoints() : 0;
+  if (nPoints >= static_cast<vtkIdType>(kNoPatch))
+    throw InputError("the input has " + std::to_string(nPoints) + " points; at most 2^32-1 fit");
+  d.points.resize(nPoints);
+  for (vtkIdType i = 0; i < nPoints; ++i) d.points[i] = point(pts, i);
+
+  vtkDataArray* reflectance = materialArray(input, names.reflectance, "Reflectance");
+  vtkDataArray* emission = materialArray(input, names.emission, "Emission");
+  vtkDataArray* surface = nullptr;
+  if (!names.surfaceId.empty()) {
+    vtkAbstractArray* s = input->GetCellData()->GetAbstractArray(names.surfaceId.c_str());
+    if (s) {
+      surface = vtkDataArray::SafeDownCast(s);
+      if (!surface || surface->GetNumberOfComponents() != 1)
+        throw InputError("SurfaceId cell array '" + names.surfaceId +
+                         "' must be numeric with 1 component (an integer per cell)");
+    }
+  }
+  out.hasSurfaceIds = surface != nullptr;
+
+  const vtkIdType nVerts = input->GetNumberOfVerts(), nLines = input->GetNumberOfLines();
+  out.droppedCells = nVerts + nLines;
+  Triangulator tri(pts, d);
+  auto addPatch = [&](vtkIdType cell) {
+    const uint32_t patch = static_cast<uint32_t>(out.patchCell.size());
+    out.patchCell.push_back(cell);
+    d.reflectance.push_back(rgb(reflectance, cell, names.defaultReflectance));
+    d.emission.push_back(rgb(emission, cell, 0.0));
+    d.patchLabel.push_back(cell);
+    if (surface) {
+      const double s = surface->GetComponent(cell, 0);
+      if (!std::isfinite(s) || s != std::floor(s))
+        throw InputError("cell " + std::to_string(cell) + ": SurfaceId is " + std::to_string(s) +
+                         "; it must be an integer");
+      d.surfaceId.push_back(static_cast<int64_t>(s));
+    }
+    return patch;
+  };
+  vtkIdType cell = nVerts + nLines;
+  vtkIdType n;
+  const vtkIdType* ids;
+  auto polys = ::vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
+  for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell(), ++cell) {
+    polys->GetCurrentCell(n, ids);
+    tri.polygon(n, ids, addPatch(cell));
+  }
+  auto strips = ::vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
+  for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell(), ++cell) {
+    strips->GetCurrentCell(n, ids);
+    tri.strip(n, ids, addPatch(cell));
+  }
+  if (!surface) d.surfaceId.clear();
+  return out;
+}
+
+}  // namespace adapter
+}  // namespace hemirad

@@ -1,0 +1,225 @@
+#include "vtkHemisphereRadiosity.h"
+
+#include <sstream>
+
+#include "HemiRadSceneBuilder.h"
+#include "hemirad/sampler.h"
+#include "hemirad/scene.h"
+#include "hemirad/solver.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+#include "vtkTypeInt64Array.h"
+
+vtkStandardNewMacro(vtkHemisphereRadiosity);
+
+namespace {
+
+const char* strategyName(int s) {
+  switch (s) {
+    case vtkHemisphereRadiosity::UNIFORM:
+      return "Uniform";
+  }
+  return "Unknown";
+}
+
+template <class Get>
+void addRgb(vtkCellData* cd, const char* name, vtkIdType n, Get get) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const glm::dvec3 v = get(i);
+    a->SetTypedTuple(i, &v.x);
+  }
+  cd->AddArray(a);
+}
+
+void addField(vtkFieldData* fd, const char* name, const glm::dvec3& v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->InsertNextTypedTuple(&v.x);
+  fd->AddArray(a);
+}
+
+void addField(vtkFieldData* fd, const char* name, double v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->InsertNextValue(v);
+  fd->AddArray(a);
+}
+
+void addField(vtkFieldData* fd, const char* name, vtkTypeInt64 v) {
+  vtkNew<vtkTypeInt64Array> a;
+  a->SetName(name);
+  a->InsertNextValue(v);
+  fd->AddArray(a);
+}
+
+}  // namespace
+
+vtkHemisphereRadiosity::vtkHemisphereRadiosity() { this->SetNumberOfOutputPorts(2); }
+
+vtkHemisphereRadiosity::~vtkHemisphereRadiosity() = default;
+
+int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** inputVector,
+                                        vtkInformationVector* outputVector) {
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  vtkPolyData* glyphs = vtkPolyData::GetData(outputVector, 1);
+  if (!input || !output || !glyphs) {
+    vtkErrorMacro("Input and output must be vtkPolyData.");
+    return 0;
+  }
+  glyphs->Initialize();
+  if (input->GetNumberOfCells() == 0) {
+    output->Initialize();
+    return 1;
+  }
+
+  // 1. Geometry and materials.
+  hemirad::adapter::MaterialArrays names;
+  names.reflectance = this->ReflectanceArrayName;
+  names.emission = this->EmissionArrayName;
+  names.surfaceId = this->SurfaceIdArrayName;
+  names.defaultReflectance = this->DefaultReflectance;
+  hemirad::adapter::BuiltScene built;
+  std::unique_ptr<hemirad::Scene> scene;
+  try {
+    built = hemirad::adapter::buildScene(input, names);
+    hemirad::SceneOptions so;
+    so.twoSided = this->TwoSided;
+    scene = std::make_unique<hemirad::Scene>(built.description, so);
+  } catch (const std::exception& e) {
+    vtkErrorMacro("Invalid input: " << e.what());
+    return 0;
+  }
+  if (built.droppedCells > 0)
+    vtkWarningMacro("Ignored " << built.droppedCells
+                               << " vertex and line cells: only polygons and triangle strips "
+                                  "take part in radiosity; the output has no such cells.");
+  if (scene->degeneratePatchCount() > 0) {
+    vtkIdType first = -1;
+    for (uint32_t i = 0; i < scene->patchCount(); ++i)
+      if (scene->patch(i).triangleCount == 0) {
+        first = built.patchCell[i];
+        break;
+      }
+    vtkWarningMacro(<< scene->degeneratePatchCount()
+                    << " cells have zero area (the first is cell " << first
+                    << "); they take no part in the transport (Radiosity = Emission).");
+  }
+
+  // 2. Solve.
+  hemirad::UniformSampler sampler;
+  hemirad::SolverOptions opt;
+  opt.rays = static_cast<uint64_t>(this->Rays);
+  opt.convergenceThreshold = this->ConvergenceThreshold;
+  opt.maxIterations = static_cast<uint32_t>(this->MaxIterations);
+  opt.seed = static_cast<uint64_t>(this->Seed);
+  opt.batches = static_cast<uint32_t>(this->Batches);
+  opt.threads = this->NumberOfThreads;
+  opt.progress = [this](double fraction, const std::string& phase) {
+    this->SetProgressText(phase.c_str());
+    this->UpdateProgress(fraction);
+    return !this->GetAbortExecute();
+  };
+  hemirad::SolverResult r;
+  try {
+    r = hemirad::solve(*scene, sampler, opt);
+  } catch (const std::exception& e) {
+    vtkErrorMacro("Radiosity solve failed: " << e.what());
+    return 0;
+  }
+  this->SetProgressText(nullptr);
+  for (const auto& w : r.warnings) vtkWarningMacro(<< w << ".");
+
+  // 3. Output: the polygons and strips of the input with the result arrays.
+  const vtkIdType nPatches = static_cast<vtkIdType>(scene->patchCount());
+  if (built.droppedCells == 0) {
+    output->ShallowCopy(input);
+  } else {
+    output->SetPoints(input->GetPoints());
+    output->GetPointData()->PassData(input->GetPointData());
+    output->SetPolys(input->GetPolys());
+    output->SetStrips(input->GetStrips());
+    vtkCellData* out = output->GetCellData();
+    out->CopyAllocate(input->GetCellData(), nPatches);
+    for (vtkIdType i = 0; i < nPatches; ++i) out->CopyData(input->GetCellData(), built.patchCell[i], i);
+  }
+  vtkCellData* cd = output->GetCellData();
+  const auto& P = scene->patches();
+  addRgb(cd, "Radiosity", nPatches, [&](vtkIdType i) { return r.radiosity[i]; });
+  addRgb(cd, "Irradiance", nPatches, [&](vtkIdType i) { return r.irradiance[i]; });
+  addRgb(cd, "Emission", nPatches, [&](vtkIdType i) { return P[i].emission; });
+  addRgb(cd, "Reflectance", nPatches, [&](vtkIdType i) { return P[i].reflectance; });
+  addRgb(cd, "RadiosityStdError", nPatches, [&](vtkIdType i) { return r.radiosityStdError[i]; });
+  vtkNew<vtkTypeInt64Array> surface, transport, subdivision;
+  vtkNew<vtkDoubleArray> complexity;
+  surface->SetName("SurfaceId");
+  transport->SetName("TransportRays");
+  subdivision->SetName("SubdivisionRays");
+  complexity->SetName("VisualComplexity");
+  surface->SetNumberOfValues(nPatches);
+  transport->SetNumberOfValues(nPatches);
+  subdivision->SetNumberOfValues(nPatches);
+  complexity->SetNumberOfValues(nPatches);
+  for (vtkIdType i = 0; i < nPatches; ++i) {
+    surface->SetValue(i, P[i].surfaceId);
+    transport->SetValue(i, static_cast<vtkTypeInt64>(r.transportRays[i]));
+    subdivision->SetValue(i, 0);
+    complexity->SetValue(i, r.complexity[i]);
+  }
+  cd->AddArray(surface);
+  cd->AddArray(transport);
+  cd->AddArray(subdivision);
+  cd->AddArray(complexity);
+  cd->SetActiveScalars("Radiosity");
+
+  vtkFieldData* fd = output->GetFieldData();
+  addField(fd, "TotalEmittedPower", r.energy.emitted);
+  addField(fd, "AbsorbedPower", r.energy.absorbed);
+  addField(fd, "BackFacePower", r.energy.backFace);
+  addField(fd, "EscapedPower", r.energy.escaped);
+  addField(fd, "UnshotPower", r.energy.unshot);
+  addField(fd, "EnergyBalanceError", r.energy.balanceError());
+  addField(fd, "Iterations", static_cast<vtkTypeInt64>(r.iterations));
+  addField(fd, "TransportRays", static_cast<vtkTypeInt64>(r.transportRayCount));
+  addField(fd, "SubdivisionRays", static_cast<vtkTypeInt64>(r.subdivisionRayCount));
+  addField(fd, "SolveSeconds", r.seconds);
+  addField(fd, "Seed", static_cast<vtkTypeInt64>(this->Seed));
+  addField(fd, "Converged", static_cast<vtkTypeInt64>(r.converged ? 1 : 0));
+  addField(fd, "Partial", static_cast<vtkTypeInt64>(r.aborted ? 1 : 0));
+  vtkNew<vtkStringArray> strategy;
+  strategy->SetName("Strategy");
+  strategy->InsertNextValue(strategyName(this->Strategy));
+  fd->AddArray(strategy);
+  return 1;
+}
+
+void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Strategy: " << strategyName(this->Strategy) << "\n"
+     << indent << "Rays: " << this->Rays << "\n"
+     << indent << "ConvergenceThreshold: " << this->ConvergenceThreshold << "\n"
+     << indent << "MaxIterations: " << this->MaxIterations << "\n"
+     << indent << "Seed: " << this->Seed << "\n"
+     << indent << "Batches: " << this->Batches << "\n"
+     << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n"
+     << indent << "TwoSided: " << this->TwoSided << "\n"
+     << indent << "ReflectanceArrayName: " << this->ReflectanceArrayName << "\n"
+     << indent << "EmissionArrayName: " << this->EmissionArrayName << "\n"
+     << indent << "SurfaceIdArrayName: " << this->SurfaceIdArrayName << "\n"
+     << indent << "DefaultReflectance: " << this->DefaultReflectance << "\n";
+}

@@ -1,0 +1,150 @@
+/**
+ * @class vtkHemisphereRadiosity
+ * @brief Diffuse global illumination (radiosity) on a polygonal surface by
+ * Monte Carlo ray shooting.
+ *
+ * Every polygon (or triangle strip) of the input is one patch with a uniform
+ * radiosity, however it is triangulated. Materials come from cell arrays of 1
+ * (grey) or 3 (RGB) components: `Reflectance` (diffuse reflectance, each
+ * channel in [0, 1)) and `Emission` (emitted exitance, W/m^2 when the
+ * coordinates are in metres); absent arrays give DefaultReflectance and no
+ * emission. An optional integer `SurfaceId` array groups patches into
+ * surfaces. Patches are one-sided unless TwoSided is on: a patch emits,
+ * receives and reflects on the side its normal points to (right-hand rule of
+ * its point order); light reaching a back face is absorbed.
+ *
+ * The solver is stochastic Jacobi shooting (see core/include/hemirad/solver.h):
+ * the result converges to the exact radiosity of the mesh as Rays grows, with
+ * an error falling like 1/sqrt(Rays). It is bitwise reproducible for a Seed
+ * whatever NumberOfThreads.
+ *
+ * Output port 0: the input polygons and strips with the input's cell data and
+ * these cell arrays (RGB = 3 components):
+ * - `Radiosity` (RGB, W/m^2): B = E + rho H, the exitance of the patch
+ * - `Irradiance` (RGB, W/m^2): H, the power received per unit area
+ * - `Emission`, `Reflectance` (RGB): the materials used
+ * - `SurfaceId` (int): the surface of each patch
+ * - `RadiosityStdError` (RGB, W/m^2): standard error of Radiosity, from the
+ *   spread of Batches independent solves
+ * - `TransportRays`: rays shot from the patch; `SubdivisionRays`: rays spent
+ *   exploring its hemisphere; `VisualComplexity`: the strategy's estimate
+ * and field data `TotalEmittedPower`, `AbsorbedPower`, `BackFacePower`,
+ * `EscapedPower`, `UnshotPower` (RGB, W), `EnergyBalanceError` (relative),
+ * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
+ * `Seed`, `Converged`, `Partial`.
+ *
+ * Output port 1 (`Hemispheres`): glyphs of subdivided hemispheres; empty for
+ * the Uniform strategy.
+ *
+ * Caveats: vertex and line cells are dropped (with one warning); cells of zero
+ * area take no part in the transport (Radiosity = Emission, Irradiance 0).
+ * Bad materials or non-finite points are errors naming the cell and value.
+ */
+#ifndef vtkHemisphereRadiosity_h
+#define vtkHemisphereRadiosity_h
+
+#include <string>
+
+#include "HemiRadFiltersModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm {
+ public:
+  static vtkHemisphereRadiosity* New();
+  vtkTypeMacro(vtkHemisphereRadiosity, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Ray-distribution strategies (ARCHITECTURE.md names).
+  enum StrategyType { UNIFORM = 0 };
+
+  ///@{
+  /// How rays are spread over each patch's hemisphere. Uniform: plain
+  /// cosine-weighted sampling.
+  vtkSetClampMacro(Strategy, int, UNIFORM, UNIFORM);
+  vtkGetMacro(Strategy, int);
+  ///@}
+
+  ///@{
+  /// Total number of transport rays of the solve (>= 1).
+  vtkSetClampMacro(Rays, vtkIdType, 1, VTK_ID_MAX);
+  vtkGetMacro(Rays, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Stop when the unshot power falls below this fraction of the emitted power.
+  vtkSetClampMacro(ConvergenceThreshold, double, 0.0, 0.999);
+  vtkGetMacro(ConvergenceThreshold, double);
+  ///@}
+
+  ///@{
+  /// Upper bound on shooting iterations (per batch).
+  vtkSetClampMacro(MaxIterations, int, 1, 16777215);
+  vtkGetMacro(MaxIterations, int);
+  ///@}
+
+  ///@{
+  /// Seed of the random streams; a seed gives bitwise-identical results.
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Independent solves the ray budget is split into, for RadiosityStdError.
+  vtkSetClampMacro(Batches, int, 2, 64);
+  vtkGetMacro(Batches, int);
+  ///@}
+
+  ///@{
+  /// Worker threads; 0 uses every core. Does not change the result.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// Treat every patch as a thin two-sided sheet (both faces emit and receive).
+  vtkSetMacro(TwoSided, bool);
+  vtkGetMacro(TwoSided, bool);
+  vtkBooleanMacro(TwoSided, bool);
+  ///@}
+
+  ///@{
+  /// Names of the input cell arrays holding the materials and surfaces.
+  vtkSetStdStringFromCharMacro(ReflectanceArrayName);
+  vtkGetCharFromStdStringMacro(ReflectanceArrayName);
+  vtkSetStdStringFromCharMacro(EmissionArrayName);
+  vtkGetCharFromStdStringMacro(EmissionArrayName);
+  vtkSetStdStringFromCharMacro(SurfaceIdArrayName);
+  vtkGetCharFromStdStringMacro(SurfaceIdArrayName);
+  ///@}
+
+  ///@{
+  /// Reflectance of every patch when the input has no reflectance array.
+  vtkSetClampMacro(DefaultReflectance, double, 0.0, 0.999);
+  vtkGetMacro(DefaultReflectance, double);
+  ///@}
+
+  vtkHemisphereRadiosity(const vtkHemisphereRadiosity&) = delete;
+  void operator=(const vtkHemisphereRadiosity&) = delete;
+
+ protected:
+  vtkHemisphereRadiosity();
+  ~vtkHemisphereRadiosity() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+ private:
+  int Strategy{UNIFORM};
+  vtkIdType Rays{1000000};
+  double ConvergenceThreshold{1e-3};
+  int MaxIterations{1000};
+  vtkIdType Seed{0};
+  int Batches{8};
+  int NumberOfThreads{0};
+  bool TwoSided{false};
+  std::string ReflectanceArrayName{"Reflectance"};
+  std::string EmissionArrayName{"Emission"};
+  std::string SurfaceIdArrayName{"SurfaceId"};
+  double DefaultReflectance{0.5};
+};
+
+#endif

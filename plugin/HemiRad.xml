@@ -1,0 +1,126 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="HemisphereRadiosity" class="vtkHemisphereRadiosity" label="Hemisphere Radiosity">
+      <Documentation
+        long_help="Diffuse global illumination (radiosity) of a polygonal surface by Monte Carlo ray shooting."
+        short_help="Monte Carlo radiosity on polygonal meshes.">
+        Computes the radiosity (W/m^2 when coordinates are in metres) of every polygon of the
+        input by stochastic Jacobi ray shooting. Materials come from cell arrays of 1 (grey) or
+        3 (RGB) components: Reflectance in [0, 1) and Emission (emitted exitance, W/m^2).
+        Patches are one-sided: they emit and receive on the side of their normal. Output port 0
+        carries Radiosity, Irradiance, RadiosityStdError, TransportRays and the materials as cell
+        data, and the energy balance as field data; port 1 (Hemispheres) carries hemisphere glyphs.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkPolyData"/></DataTypeDomain>
+        <Documentation>A polygonal surface (vtkPolyData). Apply Extract Surface first to other data.</Documentation>
+      </InputProperty>
+      <OutputPort name="Radiosity" index="0"/>
+      <OutputPort name="Hemispheres" index="1"/>
+
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Uniform"/>
+        </EnumerationDomain>
+        <Documentation>How each patch's rays are spread over its hemisphere. Uniform: plain
+          cosine-weighted directions (every direction in proportion to its form-factor weight).</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Total number of transport rays of the solve. The error of Radiosity falls
+          like 1/sqrt(Rays); the run time grows linearly with it.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="ConvergenceThreshold" command="SetConvergenceThreshold" number_of_elements="1" default_values="0.001">
+        <DoubleRangeDomain name="range" min="0" max="0.999"/>
+        <Documentation>Stop shooting when the power still to be shot falls below this fraction of
+          the emitted power (dimensionless). The radiosity misses about that fraction of the
+          reflected light.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaxIterations" command="SetMaxIterations" number_of_elements="1" default_values="1000" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="16777215"/>
+        <Documentation>Upper bound on shooting iterations (bounces) of each batch.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Seed of the random streams. The same seed gives bitwise-identical results
+          on any number of threads; different seeds give independent estimates.</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="Batches" command="SetBatches" number_of_elements="1" default_values="8" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2" max="64"/>
+        <Documentation>The ray budget is split into this many independent solves; their mean is
+          the result and their spread gives RadiosityStdError (W/m^2).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Worker threads for ray tracing; 0 uses every core. The result does not
+          depend on it.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TwoSided" command="SetTwoSided" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Off: a patch emits and receives on the side of its normal only, and light
+          reaching a back face is absorbed (counted in BackFacePower). On: every patch is a thin
+          sheet; both faces emit Emission and receive, and reflected light leaves both faces.</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="ReflectanceArrayName" command="SetReflectanceArrayName" number_of_elements="1" default_values="Reflectance">
+        <Documentation>Cell array with the diffuse reflectance (1 or 3 components, each in [0, 1)).
+          When the input has no such array every patch gets DefaultReflectance.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="EmissionArrayName" command="SetEmissionArrayName" number_of_elements="1" default_values="Emission">
+        <Documentation>Cell array with the emitted exitance (W/m^2, 1 or 3 components, finite and
+          >= 0). When absent nothing emits and the result is zero.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="SurfaceIdArrayName" command="SetSurfaceIdArrayName" number_of_elements="1" default_values="SurfaceId" panel_visibility="advanced">
+        <Documentation>Integer cell array grouping patches into surfaces; when absent every patch is
+          its own surface.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="DefaultReflectance" command="SetDefaultReflectance" number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range" min="0" max="0.999"/>
+        <Documentation>Reflectance (grey, dimensionless) of every patch when the input has no
+          reflectance array.</Documentation>
+      </DoubleVectorProperty>
+
+      <PropertyGroup label="Sampling">
+        <Property name="Strategy"/>
+        <Property name="Rays"/>
+        <Property name="Seed"/>
+        <Property name="Batches"/>
+      </PropertyGroup>
+      <PropertyGroup label="Solver">
+        <Property name="ConvergenceThreshold"/>
+        <Property name="MaxIterations"/>
+        <Property name="NumberOfThreads"/>
+        <Property name="TwoSided"/>
+      </PropertyGroup>
+      <PropertyGroup label="Materials">
+        <Property name="ReflectanceArrayName"/>
+        <Property name="EmissionArrayName"/>
+        <Property name="SurfaceIdArrayName"/>
+        <Property name="DefaultReflectance"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="Radiosity"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="sources">
+    <SourceProxy name="CornellBox" class="vtkCornellBoxSource" label="Cornell Box">
+      <Documentation
+        long_help="The Cornell box scene in metres with RGB reflectances and the light as emitter."
+        short_help="The Cornell box.">
+        The Cornell box (Cornell Program of Computer Graphics data), in metres: five walls, the
+        light and two blocks, every face subdivided Resolution x Resolution, with cell arrays
+        Reflectance, Emission (W/m^2) and SurfaceId ready for Hemisphere Radiosity.
+      </Documentation>
+      <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="8">
+        <IntRangeDomain name="range" min="1" max="1024"/>
+        <Documentation>Subdivisions along each edge of every face: 19 x Resolution^2 patches.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LightEmission" command="SetLightEmission" number_of_elements="3" default_values="53.407 37.699 12.566">
+        <DoubleRangeDomain name="range" min="0 0 0"/>
+        <Documentation>Emitted exitance of the light, RGB W/m^2.</Documentation>
+      </DoubleVectorProperty>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

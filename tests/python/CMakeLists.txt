@@ -1,0 +1,21 @@
+# pvpython tests of the VTK layer, the plugin and the batch pipeline.
+find_program(HEMIRAD_PVPYTHON pvpython REQUIRED)
+find_program(HEMIRAD_PVBATCH pvbatch REQUIRED)
+find_program(HEMIRAD_XVFB_RUN xvfb-run)
+
+set(plugin "$<TARGET_FILE:HemiRad>")
+set(pyenv "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "HEMIRAD_PLUGIN=${plugin}"
+  "HEMIRAD_SOURCE=${CMAKE_SOURCE_DIR}" "HEMIRAD_BUILD=${CMAKE_BINARY_DIR}")
+
+function(hemirad_python_test name script)
+  cmake_parse_arguments(arg "" "RUNNER" "" ${ARGN})
+  if(NOT arg_RUNNER)
+    set(arg_RUNNER ${HEMIRAD_PVPYTHON})
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${arg_RUNNER} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${pyenv}" LABELS python TIMEOUT 600)
+endfunction()
+
+hemirad_python_test(python.filter test_filter.py)
