@@ -68,8 +68,7 @@ class Triangulator {
       };
       const bool d02 = agrees(p0, p1, p2) && agrees(p0, p2, p3);
       const bool d13 = agrees(p1, p2, p3) && agrees(p1, p3, p0);
-      const bool use02 =
-          d02 && (!d13 || glm::length(p2 - p0) <= glm::length(p3 - p1));
+      const bool use02 = d02 && (!d13 || glm::length(p2 - p0) <= glm::length(p3 - p1));
       if (use02 || !d13) {
         add(ids[0], ids[1], ids[2], patch);
         add(ids[0], ids[2], ids[3], patch);

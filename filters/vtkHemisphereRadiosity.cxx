@@ -116,9 +116,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
         first = built.patchCell[i];
         break;
       }
-    vtkWarningMacro(<< scene->degeneratePatchCount()
-                    << " cells have zero area (the first is cell " << first
-                    << "); they take no part in the transport (Radiosity = Emission).");
+    vtkWarningMacro(<< scene->degeneratePatchCount() << " cells have zero area (the first is cell "
+                    << first << "); they take no part in the transport (Radiosity = Emission).");
   }
 
   // 2. Solve.
@@ -156,7 +155,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     output->SetStrips(input->GetStrips());
     vtkCellData* out = output->GetCellData();
     out->CopyAllocate(input->GetCellData(), nPatches);
-    for (vtkIdType i = 0; i < nPatches; ++i) out->CopyData(input->GetCellData(), built.patchCell[i], i);
+    for (vtkIdType i = 0; i < nPatches; ++i)
+      out->CopyData(input->GetCellData(), built.patchCell[i], i);
   }
   vtkCellData* cd = output->GetCellData();
   const auto& P = scene->patches();

@@ -72,9 +72,8 @@ Scene::Scene(SceneDescription d, SceneOptions options) : options_(options) {
 Scene::~Scene() = default;
 
 std::string Scene::describePatch(uint32_t i) const {
-  std::string s = "patch " + std::to_string(i);
-  if (!labels_.empty() && i < labels_.size()) s += " (cell " + std::to_string(labels_[i]) + ")";
-  return s;
+  if (!labels_.empty() && i < labels_.size()) return "cell " + std::to_string(labels_[i]);
+  return "patch " + std::to_string(i);
 }
 
 void Scene::validate(const SceneDescription& d) const {
@@ -93,9 +92,8 @@ void Scene::validate(const SceneDescription& d) const {
                      std::to_string(nPatches) + " patches");
   if (nPatches >= kNoPatch) throw InputError("too many patches");
   auto label = [&](size_t p) {
-    std::string s = "patch " + std::to_string(p);
-    if (!d.patchLabel.empty()) s += " (cell " + std::to_string(d.patchLabel[p]) + ")";
-    return s;
+    if (!d.patchLabel.empty()) return "cell " + std::to_string(d.patchLabel[p]);
+    return "patch " + std::to_string(p);
   };
   std::vector<char> used(d.points.size(), 0);
   for (size_t t = 0; t < d.triangles.size(); ++t) {

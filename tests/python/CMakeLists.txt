@@ -19,3 +19,7 @@ function(hemirad_python_test name script)
 endfunction()
 
 hemirad_python_test(python.filter test_filter.py)
+hemirad_python_test(python.bad_input test_bad_input.py)
+hemirad_python_test(python.plugin.pvpython test_plugin.py)
+hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATCH})
+hemirad_python_test(python.pipeline test_pipeline.py)

@@ -1,1 +1,114 @@
-print("placeholder")
+"""vtkHemisphereRadiosity and vtkCornellBoxSource through the Python wrapping."""
+import math
+
+import numpy as np
+
+from hemirad import vtkCornellBoxSource, vtkHemisphereRadiosity
+from testing import Messages, cell_array, check, field, finish, parallel_squares, polydata
+
+
+def run(data, **props):
+    f = vtkHemisphereRadiosity()
+    f.SetInputData(data)
+    for k, v in props.items():
+        getattr(f, "Set" + k)(v)
+    msgs = Messages(f)
+    f.Update()
+    return f.GetOutput(), msgs, f
+
+
+# --- The Cornell box: finite, positive, colour bleeding where expected. -------
+box = vtkCornellBoxSource()
+box.SetResolution(8)
+box.Update()
+cb = box.GetOutput()
+check(cb.GetNumberOfCells() == 19 * 64, "Cornell box has 19 x 8^2 patches")
+out, msgs, _ = run(cb, Rays=1000000, Seed=1)
+check(not msgs.errors and not msgs.warnings, "Cornell box solve: no errors or warnings %s"
+      % (msgs.errors + msgs.warnings))
+B = cell_array(out, "Radiosity")
+se = cell_array(out, "RadiosityStdError")
+sid = cell_array(out, "SurfaceId")
+check(B.shape == (1216, 3) and np.isfinite(B).all(), "Radiosity: 1216 finite RGB tuples")
+for name, comps in (("Irradiance", 3), ("Emission", 3), ("Reflectance", 3),
+                    ("RadiosityStdError", 3), ("SurfaceId", 1), ("TransportRays", 1),
+                    ("SubdivisionRays", 1), ("VisualComplexity", 1)):
+    a = out.GetCellData().GetArray(name)
+    check(a is not None and a.GetNumberOfComponents() == comps,
+          "%s present with %d components" % (name, comps))
+# Everything outside the blocks' footprints is lit: positive radiosity.
+centres = np.array([np.mean([cb.GetPoint(cb.GetCell(i).GetPointId(k)) for k in range(4)], 0)
+                    for i in range(cb.GetNumberOfCells())])
+walls = np.isin(sid, [1, 2, 3, 4, 5, 6, 7, 8])
+check((B[walls] > 0).all(), "every wall, ceiling and light patch has positive radiosity")
+check(np.isfinite(se).all() and (se[walls] > 0).all() and (se[walls] < 0.2 * B[walls] + 1e-3).all(),
+      "standard errors finite, positive and below 20% on walls")
+# Colour bleeding: white surfaces near the red wall (x ~ 0.55) are redder, and
+# near the green wall (x = 0) greener, than white surfaces in the middle (the
+# light itself is yellowish, so absolute R/G says nothing). Measured: 2.3,
+# 1.2 and about 1.6; the thresholds are far from the noise (SE ~1%).
+def rg(mask):
+    return B[mask, 0].sum() / B[mask, 1].sum()
+white = np.isin(sid, [0, 1, 2, 3, 4, 5])
+near_red = white & (centres[:, 0] > 0.45)
+near_green = white & (centres[:, 0] < 0.10)
+middle = white & (centres[:, 0] > 0.22) & (centres[:, 0] < 0.34)
+check(rg(near_red) > 1.2 * rg(middle), "white near the red wall is reddish: R/G %.3f vs %.3f"
+      % (rg(near_red), rg(middle)))
+check(rg(near_green) < 0.9 * rg(middle), "white near the green wall is greenish: R/G %.3f vs %.3f"
+      % (rg(near_green), rg(middle)))
+check(B[sid == 7][:, 0].mean() > 3 * B[sid == 7][:, 1].mean(), "the red wall is red")
+check(B[sid == 6][:, 1].mean() > 1.5 * B[sid == 6][:, 0].mean(), "the green wall is green")
+# Field data: energy balance to 1e-9; totals consistent.
+emitted = field(out, "TotalEmittedPower")
+check(abs(emitted[0] - 53.407 * 0.130 * 0.105) < 1e-9, "emitted power = E x light area")
+check(field(out, "EnergyBalanceError") < 1e-9, "EnergyBalanceError < 1e-9")
+parts = [sum(c) for c in zip(field(out, "AbsorbedPower"), field(out, "EscapedPower"),
+                             field(out, "UnshotPower"))]
+check(all(abs(p - e) < 1e-9 * e for p, e in zip(parts, emitted)),
+      "absorbed + escaped + unshot = emitted per channel")
+check(field(out, "Strategy") == "Uniform" and field(out, "Converged") == 1
+      and field(out, "Partial") == 0, "Strategy, Converged and Partial field data")
+check(field(out, "TransportRays") == cell_array(out, "TransportRays").sum() <= 1000000,
+      "TransportRays: field = sum of cells <= budget")
+
+# --- Determinism: 1 and 2 threads, bitwise. --------------------------------
+one, _, _ = run(cb, Rays=200000, Seed=3, NumberOfThreads=1)
+two, _, _ = run(cb, Rays=200000, Seed=3, NumberOfThreads=2)
+check(np.array_equal(cell_array(one, "Radiosity"), cell_array(two, "Radiosity"))
+      and np.array_equal(cell_array(one, "RadiosityStdError"), cell_array(two, "RadiosityStdError")),
+      "1 and 2 threads give bitwise-identical Radiosity and RadiosityStdError")
+
+# --- Form factor through the filter: parallel unit squares, F = 0.199825. ---
+F = 0.199825
+rays = 400000
+out, msgs, _ = run(parallel_squares(), Rays=rays, Seed=5)
+H = cell_array(out, "Irradiance")[1, 0]
+check(abs(H - F) < 6 * math.sqrt(F * (1 - F) / rays), "receiver irradiance %.5f = F within 6 sigma" % H)
+
+# --- Materials: grey arrays, defaults, renamed arrays. ----------------------
+sq = parallel_squares()
+sq.GetCellData().GetArray("Reflectance").SetName("rho")
+out, msgs, _ = run(sq, Rays=1000, ReflectanceArrayName="rho")
+check(np.allclose(cell_array(out, "Reflectance"), 0.0), "a renamed 1-component reflectance array is used")
+out, msgs, _ = run(sq, Rays=1000, DefaultReflectance=0.25)
+check(np.allclose(cell_array(out, "Reflectance"), 0.25), "without a reflectance array: DefaultReflectance")
+
+# --- Cell types: triangles, quads, concave polygons, strips; verts/lines dropped.
+pts = [(0, 0, 0), (2, 0, 0), (2, 2, 0), (1, 0.5, 0), (0, 2, 0),  # concave pentagon (arrow)
+       (0, 0, 1), (0, 2, 1), (2, 0, 1), (2, 2, 1)]                 # strip above, facing down
+data = polydata(pts, [(0, 1, 2, 3, 4)], strips=[(5, 6, 7, 8)], verts=[(0,)], lines=[(0, 1)],
+                reflectance=[0.5, 0.5, 0.5, 0.5], emission=[0.0, 0.0, 1.0, 0.0])
+out, msgs, _ = run(data, Rays=20000)
+check(out.GetNumberOfCells() == 2 and out.GetNumberOfVerts() == 0 and out.GetNumberOfLines() == 0,
+      "vertex and line cells are dropped from the output")
+check(any("2 vertex and line cells" in w for w in msgs.warnings), "one warning counts the dropped cells")
+B = cell_array(out, "Radiosity")
+check(np.isfinite(B).all() and B[1, 0] > 0, "the strip (receiver) is lit by the concave polygon")
+# The concave pentagon's area is 2.5 m^2 (shoelace); a fan from its first
+# vertex would cover 3.5 m^2, so the emitted power checks the triangulation.
+check(abs(field(out, "TotalEmittedPower")[0] - 2.5) < 1e-9,
+      "concave polygon area (2.5 m^2) from its triangulation: emitted %.6f"
+      % field(out, "TotalEmittedPower")[0])
+
+finish()

@@ -84,7 +84,7 @@ class Scene {
   size_t degeneratePatchCount() const { return degeneratePatches_; }
   size_t degenerateTriangleCount() const { return degenerateTriangles_; }
   const SceneOptions& options() const { return options_; }
-  /// Label of a patch in messages: "patch 3 (cell 17)".
+  /// Label of a patch in messages: "cell 17" (the caller's label), else "patch 3".
   std::string describePatch(uint32_t i) const;
 
   glm::dvec3 center() const { return center_; }

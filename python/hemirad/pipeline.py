@@ -1,0 +1,331 @@
+"""The batch pipeline behind ``./run.sh`` and ``pvpython -m hemirad``.
+
+read a mesh (or make the Cornell box) -> vtkHemisphereRadiosity -> write a
+VTU (polydata as an unstructured grid, cell and field data kept) -> optional
+PNG rendering. Every step is a plain function usable from a script.
+"""
+import math
+import os
+import sys
+import time
+
+from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints, vtkUnsignedCharArray
+from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkUnstructuredGrid
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
+from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
+
+from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity
+
+READERS = {
+    ".vtp": ("vtkmodules.vtkIOXML", "vtkXMLPolyDataReader"),
+    ".vtu": ("vtkmodules.vtkIOXML", "vtkXMLUnstructuredGridReader"),
+    ".vtk": ("vtkmodules.vtkIOLegacy", "vtkDataSetReader"),
+    ".stl": ("vtkmodules.vtkIOGeometry", "vtkSTLReader"),
+    ".ply": ("vtkmodules.vtkIOPLY", "vtkPLYReader"),
+    ".obj": ("vtkmodules.vtkIOGeometry", "vtkOBJReader"),
+}
+
+
+class PipelineError(RuntimeError):
+    """A problem with the user's input or options, reported without a traceback."""
+
+
+def read_surface(path):
+    """Reads a mesh file and returns its surface as vtkPolyData."""
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in READERS:
+        raise PipelineError("cannot read '%s': the extension must be one of %s"
+                            % (path, " ".join(sorted(READERS))))
+    if not os.path.isfile(path):
+        raise PipelineError("no such file: '%s'" % path)
+    module, cls = READERS[ext]
+    reader = getattr(__import__(module, fromlist=[cls]), cls)()
+    reader.SetFileName(path)
+    errors = _collect(reader, vtkCommand.ErrorEvent)
+    reader.Update()
+    data = reader.GetOutputDataObject(0)
+    if errors or data is None:
+        hint = ""
+        if ext in (".vtp", ".vtu") and _has_appended_data(path):
+            hint = (" (a known problem of ParaView 5.11 with Debian 12's expat: XML files with"
+                    " appended data do not parse; save the file with binary or ascii data mode)")
+        raise PipelineError("cannot read '%s': %s%s" % (
+            path, _strip_vtk_prefix(errors[-1]) if errors else "no data", hint))
+    if isinstance(data, vtkPolyData):
+        return data
+    # Any other data set: radiosity lives on its boundary surface.
+    surface = vtkDataSetSurfaceFilter()
+    surface.SetInputData(data)
+    surface.Update()
+    return surface.GetOutput()
+
+
+def _has_appended_data(path):
+    with open(path, "rb") as f:
+        return b"<AppendedData" in f.read(1 << 20)
+
+
+def cornell_box(resolution=8):
+    src = vtkCornellBoxSource()
+    src.SetResolution(resolution)
+    src.Update()
+    return src.GetOutput()
+
+
+def _collect(obj, event):
+    """Observes error or warning events of a VTK object; returns the message list."""
+    messages = []
+
+    def on_event(caller, ev, calldata=None):
+        messages.append(str(calldata).strip() if calldata is not None else ev)
+
+    obj.AddObserver(event, calldata_type(VTK_STRING)(on_event))
+    return messages
+
+
+def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, batches=8,
+          threads=0, two_sided=False, reflectance_array="Reflectance",
+          emission_array="Emission", surface_array="SurfaceId", default_reflectance=0.5,
+          progress=None):
+    """Runs vtkHemisphereRadiosity on a vtkPolyData.
+
+    Returns (output polydata, warnings list). Raises PipelineError with the
+    filter's message when it rejects the input.
+    """
+    f = vtkHemisphereRadiosity()
+    f.SetInputData(surface)
+    f.SetRays(int(rays))
+    f.SetSeed(int(seed))
+    f.SetConvergenceThreshold(threshold)
+    f.SetMaxIterations(int(max_iterations))
+    f.SetBatches(int(batches))
+    f.SetNumberOfThreads(int(threads))
+    f.SetTwoSided(bool(two_sided))
+    f.SetReflectanceArrayName(reflectance_array)
+    f.SetEmissionArrayName(emission_array)
+    f.SetSurfaceIdArrayName(surface_array)
+    f.SetDefaultReflectance(default_reflectance)
+    errors = _collect(f, vtkCommand.ErrorEvent)
+    warnings = _collect(f, vtkCommand.WarningEvent)
+    if progress:
+        f.AddObserver(vtkCommand.ProgressEvent,
+                      lambda caller, ev: progress(caller.GetProgress(), caller.GetProgressText()))
+    f.Update()
+    if errors:
+        raise PipelineError(_strip_vtk_prefix(errors[0]))
+    out = vtkPolyData()
+    out.ShallowCopy(f.GetOutput())
+    return out, [_strip_vtk_prefix(w) for w in warnings]
+
+
+def _strip_vtk_prefix(message):
+    # VTK prefixes "ERROR: In file, line N\nvtkClass (0x...): " to messages.
+    lines = message.strip().splitlines()
+    last = lines[-1] if lines else message
+    return last.split("): ", 1)[1] if "): " in last else last
+
+
+def to_unstructured_grid(polydata):
+    """The same cells, points, cell/point data and field data as a vtkUnstructuredGrid."""
+    if polydata.GetNumberOfCells() == 0:
+        # vtkAppendFilter leaves an empty grid without cell arrays, which the
+        # XML writer's inline mode dereferences: build a valid empty grid.
+        grid = vtkUnstructuredGrid()
+        grid.SetPoints(polydata.GetPoints() or vtkPoints())
+        grid.Allocate(0)
+        grid.SetFieldData(polydata.GetFieldData())
+        return grid
+    append = vtkAppendFilter()
+    append.AddInputData(polydata)
+    append.Update()
+    grid = append.GetOutput()
+    grid.SetFieldData(polydata.GetFieldData())
+    return grid
+
+
+def write_vtu(polydata, path):
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    writer = vtkXMLUnstructuredGridWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(to_unstructured_grid(polydata))
+    # Inline binary, not appended: Debian 12's expat security update (reparse
+    # deferral) breaks ParaView 5.11's reading of appended XML data, so files
+    # in appended mode would not open in ParaView on such machines.
+    writer.SetDataModeToBinary()
+    writer.SetCompressorTypeToZLib()
+    if not writer.Write():
+        raise PipelineError("cannot write '%s'" % path)
+
+
+def field_value(data, name, component=None):
+    a = data.GetFieldData().GetAbstractArray(name)
+    if a is None:
+        return None
+    if a.IsA("vtkStringArray"):
+        return a.GetValue(0)
+    if component is None and a.GetNumberOfComponents() > 1:
+        return tuple(a.GetComponent(0, c) for c in range(a.GetNumberOfComponents()))
+    return a.GetComponent(0, component or 0)
+
+
+def summary(data, seconds=None):
+    """One line: patches, rays, iterations, seconds, energy balance."""
+    emitted = sum(field_value(data, "TotalEmittedPower") or (0, 0, 0))
+    unshot = sum(field_value(data, "UnshotPower") or (0, 0, 0))
+    return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, "
+            "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
+                data.GetNumberOfCells(), field_value(data, "TransportRays"),
+                field_value(data, "Iterations"), field_value(data, "SolveSeconds"),
+                "" if seconds is None else " (%.2f s total)" % seconds,
+                unshot / emitted if emitted > 0 else 0.0,
+                field_value(data, "EnergyBalanceError"), field_value(data, "Strategy"),
+                field_value(data, "Seed"),
+                "" if field_value(data, "Converged") else " (not converged)"))
+
+
+def tone_map(polydata, exposure=None):
+    """sRGB colours (unsigned char, 3 components) of Radiosity.
+
+    exposure None: radiosity is scaled so that the 90th percentile of the
+    non-emitting patches' luminance maps to 0.8, then gamma-encoded.
+    """
+    rad = polydata.GetCellData().GetArray("Radiosity")
+    emi = polydata.GetCellData().GetArray("Emission")
+    n = rad.GetNumberOfTuples()
+    if exposure is None:
+        lum = sorted(sum(rad.GetTuple3(i)) / 3.0 for i in range(n)
+                     if emi is None or max(emi.GetTuple3(i)) == 0.0)
+        ref = lum[int(0.9 * (len(lum) - 1))] if lum else 0.0
+        exposure = 0.8 / ref if ref > 0 else 1.0
+    colors = vtkUnsignedCharArray()
+    colors.SetName("RadiosityColor")
+    colors.SetNumberOfComponents(3)
+    colors.SetNumberOfTuples(n)
+    for i in range(n):
+        rgb = []
+        for c in rad.GetTuple3(i):
+            v = min(1.0, max(0.0, c * exposure))
+            v = 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
+            rgb.append(int(round(255 * v)))
+        colors.SetTuple3(i, *rgb)
+    return colors
+
+
+def render_png(polydata, path, size=(800, 800), camera=None, exposure=None):
+    """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
+
+    camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
+    a camera that frames the whole surface.
+    """
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
+                                             vtkRenderWindow, vtkWindowToImageFilter)
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL backend)
+
+    shown = vtkPolyData()
+    shown.ShallowCopy(polydata)
+    shown.GetCellData().AddArray(tone_map(polydata, exposure))
+    shown.GetCellData().SetActiveScalars("RadiosityColor")
+    mapper = vtkPolyDataMapper()
+    mapper.SetInputData(shown)
+    mapper.SetScalarModeToUseCellData()
+    mapper.SetColorModeToDirectScalars()
+    actor = vtkActor()
+    actor.SetMapper(mapper)
+    # Radiosity is the exitance itself: show it unlit.
+    actor.GetProperty().LightingOff()
+    ren = vtkRenderer()
+    ren.AddActor(actor)
+    ren.SetBackground(0.0, 0.0, 0.0)
+    win = vtkRenderWindow()
+    win.SetOffScreenRendering(1)
+    win.SetSize(*size)
+    win.AddRenderer(ren)
+    cam = ren.GetActiveCamera()
+    if camera:
+        cam.SetPosition(*camera["position"])
+        cam.SetFocalPoint(*camera["focal_point"])
+        cam.SetViewUp(*camera.get("view_up", (0, 1, 0)))
+        cam.SetViewAngle(camera.get("view_angle", 30.0))
+        ren.ResetCameraClippingRange()
+    else:
+        ren.ResetCamera()
+    win.Render()
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(win)
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputConnection(grab.GetOutputPort())
+    writer.Write()
+
+
+# The Cornell data set's camera (metres), field of view about 39.3 degrees.
+CORNELL_CAMERA = dict(position=(0.278, 0.273, -0.800), focal_point=(0.278, 0.273, 0.0),
+                      view_up=(0, 1, 0), view_angle=39.3)
+
+
+class ProgressBar:
+    """A one-line progress bar on stderr (only when it is a terminal)."""
+
+    def __init__(self, stream=sys.stderr):
+        self.stream = stream
+        self.enabled = stream.isatty()
+        self.last = -1
+
+    def __call__(self, fraction, text):
+        if not self.enabled:
+            return
+        pct = int(100 * fraction)
+        if pct == self.last:
+            return
+        self.last = pct
+        bar = "#" * (pct // 4)
+        self.stream.write("\r[%-25s] %3d%% %s" % (bar, pct, text or ""))
+        self.stream.flush()
+
+    def done(self):
+        if self.enabled and self.last >= 0:
+            self.stream.write("\n")
+
+
+def run(args):
+    """Runs the pipeline for parsed command-line arguments; returns the exit status."""
+    start = time.time()
+    if args.scene:
+        surface = read_surface(args.scene)
+        camera = None
+    else:
+        surface = cornell_box(args.resolution)
+        camera = CORNELL_CAMERA
+    bar = ProgressBar()
+    result, warnings = solve(
+        surface, rays=args.rays, seed=args.seed, threshold=args.threshold,
+        max_iterations=args.max_iterations, batches=args.batches, threads=args.threads,
+        two_sided=args.two_sided, reflectance_array=args.reflectance_array,
+        emission_array=args.emission_array, surface_array=args.surface_array,
+        default_reflectance=args.default_reflectance, progress=bar)
+    bar.done()
+    for w in warnings:
+        print("warning: " + w, file=sys.stderr)
+    write_vtu(result, args.output)
+    print("wrote " + args.output)
+    if args.png:
+        render_png(result, args.png, camera=camera, exposure=args.exposure)
+        print("wrote " + args.png)
+    print(summary(result, time.time() - start))
+    bad = []
+    for name in ("Radiosity", "Irradiance", "RadiosityStdError"):
+        arr = result.GetCellData().GetArray(name)
+        if arr is not None and any(not math.isfinite(v) for c in range(3)
+                                   for v in arr.GetRange(c)):
+            bad.append(name)
+    if bad:
+        print("error: non-finite values in " + ", ".join(bad), file=sys.stderr)
+        return 1
+    return 0

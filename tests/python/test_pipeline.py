@@ -1,0 +1,138 @@
+"""The batch pipeline (pvpython -m hemirad): readers, VTU export, PNG, summary."""
+import os
+import shutil
+import subprocess
+import tempfile
+
+import numpy as np
+
+from hemirad import pipeline, vtkCornellBoxSource
+from testing import cell_array, check, field, finish, polydata
+from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
+from vtkmodules.vtkIOImage import vtkPNGReader
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+from vtkmodules.vtkIOPLY import vtkPLYWriter
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridReader, vtkXMLUnstructuredGridWriter
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+PVPYTHON = shutil.which("pvpython")
+XVFB = shutil.which("xvfb-run")
+work = tempfile.mkdtemp(prefix="hemirad-pipeline-")
+
+
+def cli(*args):
+    cmd = [PVPYTHON, "-m", "hemirad"] + [str(a) for a in args]
+    p = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+def read_vtu(path):
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
+box = vtkCornellBoxSource()
+box.SetResolution(4)
+box.Update()
+scene = box.GetOutput()
+vtp = os.path.join(work, "box.vtp")
+w = vtkXMLPolyDataWriter()
+w.SetFileName(vtp)
+w.SetInputData(scene)
+w.SetDataModeToBinary()  # appended XML does not parse with Debian 12's expat (see pipeline.py)
+w.Write()
+
+# --- A .vtp through the CLI equals the filter run in-process, bit for bit. ---
+code, out, err = cli(vtp, "-o", "res.vtu", "--rays", 100000, "--seed", 3)
+check(code == 0 and "wrote res.vtu" in out, "CLI on a .vtp exits 0 (%s)" % err.strip()[-200:])
+check("304 patches" in out and "energy balance error" in out and "iterations" in out,
+      "CLI prints the summary line: %s" % out.strip().splitlines()[-1:])
+grid = read_vtu(os.path.join(work, "res.vtu"))
+direct, warnings = pipeline.solve(scene, rays=100000, seed=3)
+same = grid.GetNumberOfCells() == direct.GetNumberOfCells() == 304
+for name in ("Radiosity", "Irradiance", "RadiosityStdError", "Emission", "Reflectance",
+             "SurfaceId", "TransportRays"):
+    a, b = cell_array(grid, name), cell_array(direct, name)
+    same = same and a is not None and np.array_equal(a, b)
+check(same, "the VTU reads back with the same arrays, bitwise, as the in-process solve")
+for name in ("TotalEmittedPower", "AbsorbedPower", "EscapedPower", "UnshotPower",
+             "EnergyBalanceError", "Iterations", "TransportRays", "SolveSeconds", "Strategy", "Seed"):
+    check(field(grid, name) is not None, "VTU field data has %s" % name)
+check(field(grid, "Seed") == 3 and field(grid, "Strategy") == "Uniform", "VTU field data values")
+
+# --- Every supported format is read (materials only survive in VTK formats). ---
+writers = {".stl": vtkSTLWriter, ".ply": vtkPLYWriter, ".obj": vtkOBJWriter, ".vtk": vtkPolyDataWriter}
+for ext, cls in writers.items():
+    path = os.path.join(work, "box" + ext)
+    wr = cls()
+    wr.SetFileName(path)
+    wr.SetInputData(scene)
+    wr.Write()
+    code, out, err = cli(path, "-o", "box%s.vtu" % ext.replace(".", "_"), "--rays", 2000)
+    check(code == 0 and os.path.isfile(os.path.join(work, "box%s.vtu" % ext.replace(".", "_"))),
+          "reads %s (%s)" % (ext, (err.strip().splitlines() or [""])[-1]))
+    if ext == ".vtk":
+        check("304 patches" in out, ".vtk keeps the 304 quads")
+    else:
+        check("no patch emits" in err, "%s has no Emission array: a warning says so" % ext)
+ug = os.path.join(work, "box_ug.vtu")
+wr = vtkXMLUnstructuredGridWriter()
+wr.SetFileName(ug)
+wr.SetInputData(pipeline.to_unstructured_grid(scene))
+wr.SetDataModeToBinary()
+wr.Write()
+code, out, err = cli(ug, "-o", "ug_out.vtu", "--rays", 20000)
+check(code == 0 and "304 patches" in out, "an unstructured grid is solved on its surface")
+
+# --- Errors: a clear message and a non-zero exit, no traceback. ---
+code, out, err = cli(os.path.join(work, "missing.vtp"), "-o", "x.vtu")
+check(code == 2 and "no such file" in err and "Traceback" not in err, "missing file: clear error")
+code, out, err = cli(os.path.join(work, "box.xyz"), "-o", "x.vtu")
+check(code == 2 and "extension" in err, "unknown extension: clear error")
+appended = os.path.join(work, "appended.vtp")
+w.SetFileName(appended)
+w.SetDataModeToAppended()
+w.Write()
+code, out, err = cli(appended, "-o", "x.vtu")
+if code != 0:  # this machine's expat cannot parse it: the message must say what to do
+    check(code == 2 and "binary or ascii data mode" in err,
+          "appended XML: the error explains the fix (%s)" % err.strip()[-300:])
+empty = os.path.join(work, "empty.vtp")
+w.SetFileName(empty)
+w.SetInputData(polydata([(0, 0, 0), (1, 0, 0)], [], verts=[(0,), (1,)]))  # nothing to solve
+w.SetDataModeToBinary()
+w.Write()
+code, out, err = cli(empty, "-o", "empty_out.vtu")
+check(code == 0 and read_vtu(os.path.join(work, "empty_out.vtu")).GetNumberOfCells() == 0,
+      "only vertex cells: exit 0 and an empty VTU (%s)" % err.strip()[-200:])
+check("2 vertex and line cells" in err, "only vertex cells: the warning says they were ignored")
+code, out, err = cli("--help")
+check(code == 0 and "--rays" in out and "--seed" in out, "--help lists the options")
+
+# --- The Cornell box demo with its PNG (under xvfb-run). ---
+check(XVFB is not None, "xvfb-run is installed")
+p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad",
+                    "--rays", "300000"], cwd=work, capture_output=True, text=True, timeout=300)
+png = os.path.join(work, "out", "cornell_box.png")
+check(p.returncode == 0 and os.path.isfile(png) and os.path.isfile(os.path.join(work, "out", "cornell_box.vtu")),
+      "the demo writes out/cornell_box.vtu and out/cornell_box.png (%s)" % p.stderr.strip()[-200:])
+if os.path.isfile(png):
+    r = vtkPNGReader()
+    r.SetFileName(png)
+    r.Update()
+    img = r.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    px = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[::-1, :, :3].astype(float)
+    check(px.std() > 20, "the image is not blank (std %.1f)" % px.std())
+    mid = slice(int(0.3 * ny), int(0.7 * ny))
+    left = px[mid, int(0.02 * nx):int(0.15 * nx)].reshape(-1, 3).mean(0)
+    right = px[mid, int(0.85 * nx):int(0.98 * nx)].reshape(-1, 3).mean(0)
+    top = px[int(0.02 * ny):int(0.2 * ny), int(0.35 * nx):int(0.65 * nx)].reshape(-1, 3).mean(0)
+    check(left[0] > 1.5 * left[1] and left[0] > 1.5 * left[2], "left wall reddish %s" % left.round())
+    check(right[1] > 1.2 * right[0] and right[1] > 1.5 * right[2], "right wall greenish %s" % right.round())
+    check(top.mean() > 0.8 * px.mean() + 20, "ceiling near the light bright %s vs mean %.0f" % (top.round(), px.mean()))
+
+shutil.rmtree(work, ignore_errors=True)
+finish()

@@ -1,0 +1,34 @@
+"""The ParaView plugin through paraview.simple (run by pvpython and pvbatch)."""
+import os
+
+import numpy as np
+from paraview import servermanager
+from paraview.simple import LoadPlugin
+
+from testing import cell_array, check, field, finish
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+LoadPlugin(os.environ["HEMIRAD_PLUGIN"], remote=False, ns=globals())
+check("HemisphereRadiosity" in globals() and "CornellBox" in globals(),
+      "LoadPlugin defines HemisphereRadiosity and CornellBox")
+
+box = CornellBox(Resolution=6)  # noqa: F821 (defined by LoadPlugin)
+f = HemisphereRadiosity(Input=box)  # noqa: F821
+f.Rays = 300000
+f.Seed = 7
+check(f.Strategy == "Uniform" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
+      "property defaults: Strategy Uniform, ConvergenceThreshold 1e-3, Batches 8")
+f.UpdatePipeline()
+out = servermanager.Fetch(f)
+B = cell_array(out, "Radiosity")
+check(B is not None and B.shape == (19 * 36, 3), "Radiosity has one RGB tuple per patch")
+check(np.isfinite(B).all() and (B >= 0).all(), "Radiosity finite and non-negative")
+sid = cell_array(out, "SurfaceId")
+check(B[sid == 7][:, 0].mean() > 3 * B[sid == 7][:, 1].mean() and
+      B[sid == 6][:, 1].mean() > 1.5 * B[sid == 6][:, 0].mean(), "red and green walls")
+check(field(out, "EnergyBalanceError") < 1e-9, "energy balance through the proxy")
+check(field(out, "Seed") == 7, "Seed reaches the filter")
+hemis = servermanager.Fetch(f, idx=1) if False else None  # port 1 checked below
+info = f.GetDataInformation(1)
+check(info.GetNumberOfCells() == 0, "Hemispheres port exists (empty for Uniform)")
+finish()
