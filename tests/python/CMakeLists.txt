@@ -23,3 +23,17 @@ hemirad_python_test(python.bad_input test_bad_input.py)
 hemirad_python_test(python.plugin.pvpython test_plugin.py)
 hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATCH})
 hemirad_python_test(python.pipeline test_pipeline.py)
+hemirad_python_test(python.data test_data.py)
+
+# The GUI loads the plugin from PV_PLUGIN_PATH and runs the filter.
+find_program(HEMIRAD_PARAVIEW paraview)
+if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
+  add_test(NAME gui.plugin_path
+    COMMAND ${HEMIRAD_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_smoke.py --exit)
+  get_filename_component(plugin_dir "${CMAKE_BINARY_DIR}/lib/paraview-5.11/plugins/HemiRad" ABSOLUTE)
+  set_tests_properties(gui.plugin_path PROPERTIES
+    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir}"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI cells=304 radiosity-max=positive"
+    LABELS python TIMEOUT 300)
+endif()
