@@ -17,8 +17,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-# The engine: no VTK.
+# The engine: no VTK. Found here so every directory sees the targets.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
 add_subdirectory(core)
+add_subdirectory(bench)
 
 if(HEMIRAD_BUILD_PARAVIEW)
   find_package(ParaView 5.11 REQUIRED)

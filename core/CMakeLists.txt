@@ -1,8 +1,4 @@
 # libhemirad: the engine. C++17, Embree 3, GLM, TBB; no VTK.
-find_package(embree 3 REQUIRED)
-find_package(TBB REQUIRED)
-find_package(glm REQUIRED)
-
 add_library(hemirad_core STATIC
   src/sampling.cpp
   src/scene.cpp
