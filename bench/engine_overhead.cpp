@@ -95,9 +95,7 @@ double engine(const SceneDescription& d, uint64_t rays, int threads) {
   UniformSampler sampler;
   SolverOptions o;
   o.rays = rays;
-  o.convergenceThreshold = 0.0;  // spend the whole budget
-  o.maxIterations = 30;
-  o.threads = threads;
+  o.threads = threads;  // default threshold and iterations: a typical solve
   const SolverResult r = solve(scene, sampler, o);
   return r.transportRayCount / r.seconds;
 }
