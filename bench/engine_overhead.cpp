@@ -17,11 +17,11 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
+#include "../tests/core/scenes.h"
 #include "hemirad/rng.h"
 #include "hemirad/sampler.h"
 #include "hemirad/sampling.h"
 #include "hemirad/solver.h"
-#include "../tests/core/scenes.h"
 
 using namespace hemirad;
 
@@ -41,8 +41,8 @@ double rawEmbree(const SceneDescription& d, uint64_t rays, int threads) {
                                                         RTC_FORMAT_FLOAT3, 12, d.points.size()));
   for (size_t i = 0; i < d.points.size(); ++i)
     for (int c = 0; c < 3; ++c) v[3 * i + c] = static_cast<float>(d.points[i][c]);
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 12, d.triangles.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, d.triangles.size()));
   for (size_t t = 0; t < d.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) idx[3 * t + k] = d.triangles[t][k];
   rtcCommitGeometry(g);

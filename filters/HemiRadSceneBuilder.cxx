@@ -18,6 +18,30 @@ namespace adapter {
 namespace {
 
 // A cell array with 1 or 3 components, or nullptr when absent.
+void checkTuples(vtkDataArray* a, vtkPolyData* input, const char* role) {
+  if (a->GetNumberOfTuples() < input->GetNumberOfCells())
+    throw InputError(std::string(role) + " cell array '" + a->GetName() + "' has " +
+                     std::to_string(a->GetNumberOfTuples()) + " tuples for " +
+                     std::to_string(input->GetNumberOfCells()) + " cells; it needs one per cell");
+}
+
+// A true Newell normal (sum over edges of the cross products about the
+// origin): right for concave and star-shaped polygons, where the sum of corner
+// cross products can point the wrong way.
+glm::dvec3 newellNormal(vtkPoints* pts, vtkIdType n, const vtkIdType* ids) {
+  glm::dvec3 sum(0.0);
+  double p0[3];
+  pts->GetPoint(ids[0], p0);
+  const glm::dvec3 origin(p0[0], p0[1], p0[2]);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double a[3], b[3];
+    pts->GetPoint(ids[i], a);
+    pts->GetPoint(ids[(i + 1) % n], b);
+    sum += glm::cross(glm::dvec3(a[0], a[1], a[2]) - origin, glm::dvec3(b[0], b[1], b[2]) - origin);
+  }
+  return sum;
+}
+
 vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const char* role) {
   if (name.empty()) return nullptr;
   vtkCellData* cd = input->GetCellData();
@@ -31,6 +55,7 @@ vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const c
     throw InputError(std::string(role) + " cell array '" + name + "' has " +
                      std::to_string(a->GetNumberOfComponents()) +
                      " components; 1 (grey) or 3 (RGB) are accepted");
+  checkTuples(a, input, role);
   return a;
 }
 
@@ -55,9 +80,7 @@ class Triangulator {
   void polygon(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
     if (n < 3) return;
     if (n == 3) return add(ids[0], ids[1], ids[2], patch);
-    double normal[3];
-    vtkPolygon::ComputeNormal(pts_, static_cast<int>(n), ids, normal);
-    const glm::dvec3 nrm(normal[0], normal[1], normal[2]);
+    const glm::dvec3 nrm = newellNormal(pts_, n, ids);
     if (n == 4) {
       // Split along the diagonal whose two triangles agree with the normal
       // (the only valid one for a concave quad), the shorter one otherwise.
@@ -139,6 +162,7 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
       if (!surface || surface->GetNumberOfComponents() != 1)
         throw InputError("SurfaceId cell array '" + names.surfaceId +
                          "' must be numeric with 1 component (an integer per cell)");
+      checkTuples(surface, input, "SurfaceId");
     }
   }
   out.hasSurfaceIds = surface != nullptr;
@@ -154,9 +178,9 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
     d.patchLabel.push_back(cell);
     if (surface) {
       const double s = surface->GetComponent(cell, 0);
-      if (!std::isfinite(s) || s != std::floor(s))
+      if (!std::isfinite(s) || s != std::floor(s) || std::abs(s) > 9.0e18)
         throw InputError("cell " + std::to_string(cell) + ": SurfaceId is " + std::to_string(s) +
-                         "; it must be an integer");
+                         "; it must be an integer of at most 9e18 in magnitude");
       d.surfaceId.push_back(static_cast<int64_t>(s));
     }
     return patch;

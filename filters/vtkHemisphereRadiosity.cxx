@@ -151,6 +151,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   } else {
     output->SetPoints(input->GetPoints());
     output->GetPointData()->PassData(input->GetPointData());
+    output->GetFieldData()->PassData(input->GetFieldData());
     output->SetPolys(input->GetPolys());
     output->SetStrips(input->GetStrips());
     vtkCellData* out = output->GetCellData();

@@ -18,6 +18,19 @@ glm::dvec3 Frame::toLocal(const glm::dvec3& w) const {
   return {glm::dot(w, t), glm::dot(w, b), glm::dot(w, n)};
 }
 
+Frame turnedFrame(const Frame& f, const glm::dvec3& n) {
+  const double c = glm::dot(f.n, n);
+  if (c <= -1.0 + 1e-12) return Frame(n);
+  const glm::dvec3 k = glm::cross(f.n, n);  // |k| = sin(angle)
+  auto turn = [&](const glm::dvec3& v) {
+    return v * c + glm::cross(k, v) + k * (glm::dot(k, v) / (1.0 + c));
+  };
+  Frame out(n);
+  out.t = glm::normalize(turn(f.t));
+  out.b = glm::cross(n, out.t);
+  return out;
+}
+
 glm::dvec3 sampleCosineHemisphere(double u1, double u2) {
   // Concentric map of [0,1)^2 to the unit disk.
   const double a = 2.0 * u1 - 1.0;

@@ -34,20 +34,22 @@ void embreeError(void* user, RTCError code, const char* message) {
       "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
 }
 
-// The ray context carries the source patch; the filter rejects its triangles,
-// so a ray never re-hits the surface it leaves (no absolute epsilon needed).
+// The ray context carries the source patch and triangle; the filter rejects
+// them, so a ray never re-hits the surface it leaves (no absolute epsilon).
 struct ExcludeContext {
   RTCIntersectContext base;
   const uint32_t* triPatch;
-  uint32_t exclude;
+  uint32_t excludePatch;
+  uint32_t excludeTriangle;
 };
 
-void excludeSourcePatch(const RTCFilterFunctionNArguments* args) {
+void excludeSource(const RTCFilterFunctionNArguments* args) {
   const auto* ctx = reinterpret_cast<const ExcludeContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (ctx->triPatch[prim] == ctx->exclude) args->valid[i] = 0;
+    if (prim == ctx->excludeTriangle || ctx->triPatch[prim] == ctx->excludePatch)
+      args->valid[i] = 0;
   }
 }
 
@@ -123,6 +125,10 @@ void Scene::validate(const SceneDescription& d) const {
       if (!(e >= 0.0) || !std::isfinite(e))
         throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
                          formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
+      // Emission times area, summed over the scene, must stay finite too.
+      if (e > 1e250)
+        throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
+                         formatValue(e) + "; at most 1e250 W/m^2 keeps the powers finite");
     }
   }
 }
@@ -143,9 +149,10 @@ void Scene::buildPatches(const SceneDescription& d) {
   const glm::dvec3 half = 0.5 * (hi - lo);
   scale_ = std::max({half.x, half.y, half.z});
   if (!(scale_ > 0.0)) scale_ = 1.0;
-  // Float coordinates of magnitude `scale_` carry a rounding error of a few
-  // ulps; Embree's hit points are accurate to about that. 32 ulps clears it.
-  rayOffset_ = 32.0 * FLT_EPSILON * scale_;
+  // Embree works in float; beyond this the coordinates (and areas) overflow.
+  if (!(scale_ < 1e30))
+    throw InputError("the points span " + formatValue(2 * scale_) +
+                     " units; at most 1e30 fits in the ray tracer's float coordinates");
   // A triangle whose area is below this (relative to the scene) is degenerate.
   const double minArea = 1e-14 * scale_ * scale_;
 
@@ -196,6 +203,13 @@ void Scene::buildPatches(const SceneDescription& d) {
       const double area = 0.5 * glm::length(cr);
       triVerts_.push_back({a, b, c});
       triNormal_.push_back(cr / (2.0 * area));
+      // Rounding the origin and the vertices to float moves each coordinate
+      // by half an ulp of its magnitude, i.e. off the plane by up to
+      // sum_i ulp(|x_i|) |n_i|; 8 ulps of that clears it with margin. A
+      // millionth of the triangle's size covers Embree's own rounding.
+      const glm::dvec3 n = cr / (2.0 * area);
+      const glm::dvec3 big = glm::max(glm::abs(a), glm::max(glm::abs(b), glm::abs(c)));
+      triOffset_.push_back(8.0 * FLT_EPSILON * glm::dot(big, glm::abs(n)) + 1e-6 * std::sqrt(area));
       triPatch_.push_back(p);
       cumulative += area;
       triCdf_.push_back(cumulative / P.area);
@@ -206,6 +220,14 @@ void Scene::buildPatches(const SceneDescription& d) {
     }
     triCdf_.back() = 1.0;
     P.normal = len > 1e-3 * P.area ? areaNormal[p] / len : largestNormal;
+    const double size = std::sqrt(P.area);
+    const double plane = glm::dot(P.normal, P.centroid);
+    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+      bool inPlane = glm::dot(triNormal_[t], P.normal) >= 1.0 - 1e-9;
+      for (const auto& v : triVerts_[t])
+        inPlane = inPlane && std::abs(glm::dot(P.normal, v) - plane) <= 1e-9 * size;
+      P.planar = P.planar && inPlane;
+    }
   }
 }
 
@@ -244,25 +266,28 @@ double Scene::totalEmittedPowerSum() const {
   return options_.twoSided ? 2.0 * s : s;
 }
 
-glm::dvec3 Scene::samplePoint(uint32_t p, double u0, double u1, double u2) const {
+SurfacePoint Scene::samplePoint(uint32_t p, double u0, double u1, double u2) const {
   const Patch& P = patches_[p];
   const auto first = triCdf_.begin() + P.firstTriangle;
   const auto last = first + P.triangleCount;
   auto it = std::upper_bound(first, last, u0);
   if (it == last) --it;
-  const auto& tri = triVerts_[static_cast<size_t>(it - triCdf_.begin())];
+  const auto t = static_cast<uint32_t>(it - triCdf_.begin());
+  const auto& tri = triVerts_[t];
   const double s = std::sqrt(u1);
-  return (1.0 - s) * tri[0] + s * (1.0 - u2) * tri[1] + s * u2 * tri[2];
+  return {(1.0 - s) * tri[0] + s * (1.0 - u2) * tri[1] + s * u2 * tri[2], t};
 }
 
-Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch) const {
+Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch,
+                 uint32_t excludeTriangle) const {
   Hit hit;
   if (triVerts_.empty()) return hit;
   ExcludeContext ctx;
   rtcInitIntersectContext(&ctx.base);
-  ctx.base.filter = excludeSourcePatch;
+  ctx.base.filter = excludeSource;
   ctx.triPatch = triPatch_.data();
-  ctx.exclude = excludePatch;
+  ctx.excludePatch = excludePatch;
+  ctx.excludeTriangle = excludeTriangle;
 
   RTCRayHit rh;
   rh.ray.org_x = static_cast<float>(origin.x);

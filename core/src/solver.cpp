@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,6 +38,7 @@ namespace {
 constexpr uint64_t kBlockRays = uint64_t{1} << 16;
 constexpr uint32_t kMaxBatches = 64;
 constexpr uint32_t kMaxIterations = (1u << 24) - 1;
+constexpr uint64_t kMaxRays = uint64_t{1} << 62;
 
 enum class Outcome : uint8_t { Miss, Front, Back };
 
@@ -58,39 +61,55 @@ std::string formatNumber(double v) {
 }
 
 // Rays for this iteration. The unshot power is expected to shrink by `ratio`
-// per iteration, so about K more iterations reach half the threshold. The
-// remaining budget is planned over them as max(c * ratio^j, holders) rays for
-// iteration j: constant rays per unit of power (the allocation that minimises
-// variance) with a floor of one ray per patch that holds power. Without the
-// floor the tail would shrink to a handful of rays, and since a patch that
-// gets no ray keeps its power, the unshot power would hardly fall.
+// per iteration (as observed, power kept by patches without rays included),
+// so about K more iterations reach half the threshold (with threshold 0,
+// 1e-12: the budget, not the threshold, then ends the solve).
+// The remaining budget is planned over them as max(c * ratio^j, holders) rays
+// for iteration j: constant rays per unit of power (the allocation that
+// minimises variance) with a floor of one ray per patch that holds power.
+// Without the floor the tail would shrink to a handful of rays, and since a
+// patch that gets no ray keeps its power, the unshot power would hardly fall.
+// When the budget cannot pay a floor for each of the K iterations: while most
+// of the power is still unshot (above 10% of the emission) the rays follow the
+// geometric profile over the iterations the budget can pay, so the first
+// iterations, which carry most of the power, do not starve; in the tail the
+// budget is spread evenly (at least a floor each), which buys the most
+// iterations, hence the least truncation. No iteration dwindles to single
+// rays. Power is conserved whatever the plan; only variance and truncation
+// depend on it.
 uint64_t raysThisIteration(uint64_t remaining, double ratio, double unshotFraction,
                            double threshold, uint32_t iterationsLeft, uint64_t holders) {
+  const double budget = static_cast<double>(remaining);
   double needed = 1.0;
   if (ratio > 1e-9) {
-    needed = threshold > 0.0
-                 ? std::ceil(std::log(0.5 * threshold / unshotFraction) / std::log(ratio))
-                 : static_cast<double>(iterationsLeft);
+    const double target = threshold > 0.0 ? 0.5 * threshold : 1e-12;
+    needed = std::ceil(std::log(target / unshotFraction) / std::log(ratio));
     needed = std::clamp(needed, 1.0, static_cast<double>(iterationsLeft));
   }
-  const double budget = static_cast<double>(remaining);
   const double floor = static_cast<double>(std::max<uint64_t>(holders, 1));
-  if (needed * floor >= budget)
-    return std::max<uint64_t>(1, static_cast<uint64_t>(budget / needed));
-  // Planned total for scale c (increasing in c): the first J terms exceed the floor.
-  auto planned = [&](double c) {
-    if (needed == 1.0 || ratio <= 1e-9) return std::max(c, floor);
-    double J = 0.0;
-    if (c >= floor) J = std::min(needed, std::floor(std::log(floor / c) / std::log(ratio)) + 1.0);
-    return c * (1.0 - std::pow(ratio, J)) / (1.0 - ratio) + (needed - J) * floor;
-  };
-  double lo = 0.0, hi = budget;
-  for (int k = 0; k < 100 && hi - lo > 0.5; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (planned(mid) > budget ? hi : lo) = mid;
+  double n = budget;
+  if (needed * floor > budget) {
+    const double affordable = std::floor(budget / floor);
+    if (unshotFraction > 0.1 && affordable > 1.0)
+      n = budget * (1.0 - ratio) / (1.0 - std::pow(ratio, affordable));
+    else
+      n = std::max(floor, budget / needed);
+  } else if (needed > 1.0) {
+    // Planned total for scale c (increasing in c): the first J terms exceed the floor.
+    auto planned = [&](double c) {
+      double J = 0.0;
+      if (c >= floor) J = std::min(needed, std::floor(std::log(floor / c) / std::log(ratio)) + 1.0);
+      return c * (1.0 - std::pow(ratio, J)) / (1.0 - ratio) + (needed - J) * floor;
+    };
+    double lo = 0.0, hi = budget;
+    for (int k = 0; k < 200 && hi - lo > 0.5; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (planned(mid) > budget ? hi : lo) = mid;
+    }
+    n = std::max(lo, floor);
   }
-  const double n = std::round(std::max(lo, floor));
-  return std::clamp<uint64_t>(static_cast<uint64_t>(n), 1, remaining);
+  n = std::clamp(std::round(n), 1.0, budget);
+  return std::min<uint64_t>(remaining, static_cast<uint64_t>(n));
 }
 
 class BatchRunner {
@@ -128,7 +147,7 @@ void BatchRunner::traceBlock(uint32_t stream, const std::vector<uint64_t>& count
                              const std::vector<uint64_t>& offsets, uint64_t begin, uint64_t end,
                              std::vector<RayRecord>& records) const {
   const bool twoSided = scene_.options().twoSided;
-  const double offset = scene_.rayOffset();
+  const auto& patches = scene_.patches();
   tbb::parallel_for(
       tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
         std::vector<DirectionSample> dirs;
@@ -140,18 +159,24 @@ void BatchRunner::traceBlock(uint32_t stream, const std::vector<uint64_t>& count
           const uint64_t first = a - offsets[p];
           dirs.resize(segEnd - a);
           sampler_.sample(p, counts[p], first, first + (segEnd - a), gen_, stream, dirs.data());
-          const Frame& frame = frames_[p];
+          const bool planar = patches[p].planar;
           for (uint64_t q = a; q < segEnd; ++q) {
             const uint64_t local = q - offsets[p];
             const auto u = RayRandom(gen_, {stream, p, local}).uniforms(0);
             const DirectionSample& d = dirs[q - a];
+            const SurfacePoint from = scene_.samplePoint(p, u[0], u[1], u[2]);
+            // Directions are cosine-distributed about the normal of the point
+            // they leave: the patch frame, turned onto the triangle's normal
+            // where the patch is not flat.
+            const Frame frame =
+                planar ? frames_[p] : turnedFrame(frames_[p], scene_.triangleNormal(from.triangle));
             // Two-sided patches shoot from either face with probability 1/2.
             const double side = (twoSided && u[3] < 0.5) ? -1.0 : 1.0;
             const glm::dvec3 dir = glm::normalize(d.local.x * frame.t + d.local.y * frame.b +
                                                   side * d.local.z * frame.n);
             const glm::dvec3 origin =
-                scene_.samplePoint(p, u[0], u[1], u[2]) + (side * offset) * frame.n;
-            const Hit hit = scene_.trace(origin, dir, p);
+                from.position + (side * scene_.triangleOffset(from.triangle)) * frame.n;
+            const Hit hit = scene_.traceFrom(p, from, origin, dir);
             RayRecord& rec = records[q - begin];
             rec.weight = d.weight;
             rec.region = d.region;
@@ -201,11 +226,10 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
 
   for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
     double unshotSum = 0.0;
+    for (size_t i = 0; i < n; ++i) unshotSum += (weights[i] = sum3(unshot[i]));
+    // Patches holding power now (ignoring rounding residues of shot power).
     uint64_t holders = 0;
-    for (size_t i = 0; i < n; ++i) {
-      unshotSum += (weights[i] = sum3(unshot[i]));
-      holders += weights[i] > 0.0;
-    }
+    for (size_t i = 0; i < n; ++i) holders += weights[i] > 1e-12 * unshotSum;
     if (unshotSum <= opt_.convergenceThreshold * emittedSum) {
       out.converged = true;
       break;
@@ -225,7 +249,6 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
       offsets[i + 1] = offsets[i] + counts[i];
       share[i] = counts[i] > 0 ? unshot[i] / static_cast<double>(counts[i]) : glm::dvec3(0.0);
       weightSum[i] = 0.0;
-      out.rays[i] += counts[i];
     }
     const bool logRays = sampler_.observes();
     if (logRays) {
@@ -245,6 +268,7 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
         const RayRecord& rec = records[q - begin];
         const glm::dvec3 power = share[p] * rec.weight;
         weightSum[p] += rec.weight;
+        ++out.rays[p];
         switch (rec.outcome) {
           case Outcome::Miss:
             out.energy.escaped += power;
@@ -266,9 +290,10 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
       if (progress && !progress(done)) out.aborted = true;
     }
 
-    // What each shooter sent is share * (sum of its weights). A complete
-    // iteration sends exactly the unshot power (weights sum to the count); an
-    // aborted one keeps what was not sent.
+    // What each shooter sent is share * (sum of its weights), which is what
+    // leaves its unshot power: the balance holds by construction. A complete
+    // iteration sends all of it (the weights sum to the count, to rounding);
+    // an aborted one keeps what it did not send.
     double nextSum = 0.0;
     for (uint32_t i = 0; i < n; ++i) {
       if (counts[i] > 0) {
@@ -278,14 +303,14 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
                                  std::to_string(weightSum[i]) + " for " +
                                  std::to_string(counts[i]) + " rays");
         }
-        unshot[i] = out.aborted ? unshot[i] - share[i] * weightSum[i] : glm::dvec3(0.0);
+        unshot[i] -= share[i] * weightSum[i];
       }
       const glm::dvec3 rho = patches[i].reflectance;
       unshot[i] += rho * fresh[i];
+      nextSum += sum3(unshot[i]);
       out.energy.absorbed += (1.0 - rho) * fresh[i];
       out.received[i] += fresh[i];
       fresh[i] = glm::dvec3(0.0);
-      nextSum += sum3(unshot[i]);
     }
     if (logRays && !out.aborted) {
       IterationRays view;
@@ -297,6 +322,8 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     }
     remaining -= rays;
     out.iterations = it + 1;
+    // The observed decay, power kept by patches without rays included: the
+    // plan then sees how fast the unshot power really falls.
     ratio = std::clamp(nextSum / unshotSum, 0.0, 0.9999);
     if (out.aborted) break;
   }
@@ -311,7 +338,8 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
 }
 
 void checkOptions(const SolverOptions& o) {
-  if (o.rays == 0) throw std::invalid_argument("Rays must be at least 1");
+  if (o.rays == 0 || o.rays > kMaxRays)
+    throw std::invalid_argument("Rays is " + std::to_string(o.rays) + "; it must be in [1, 2^62]");
   if (!(o.convergenceThreshold >= 0.0 && o.convergenceThreshold < 1.0))
     throw std::invalid_argument("ConvergenceThreshold is " + formatNumber(o.convergenceThreshold) +
                                 "; it must be in [0, 1)");
@@ -374,6 +402,9 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
       const BatchRunner::Output o = runner.run(b, budget, report);
       before += budget;
       res.aborted = o.aborted;
+      // An aborted batch stopped part-way through an iteration, so it is
+      // biased low; it is used only when no batch finished (marked partial).
+      if (o.aborted && done > 0) break;
       budgetSpent |= o.budgetSpent;
       notConverged |= !o.converged;
       res.iterations = std::max(res.iterations, o.iterations);
@@ -398,6 +429,13 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     }
   });
 
+  if (done == 0) {
+    // Aborted before any transport: only the emission is known.
+    for (size_t i = 0; i < n; ++i) res.radiosity[i] = patches[i].emission;
+    const double faces = scene.options().twoSided ? 2.0 : 1.0;
+    for (const auto& p : patches) res.energy.emitted += p.emission * (faces * p.area);
+    res.energy.unshot = res.energy.emitted;
+  }
   const double k = std::max<uint32_t>(done, 1);
   res.energy.emitted /= k;
   res.energy.absorbed /= k;
@@ -415,8 +453,12 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
 
   if (!(scene.totalEmittedPowerSum() > 0.0))
     res.warnings.push_back("no patch emits light: every radiosity is zero");
-  if (res.aborted) res.warnings.push_back("the solve was aborted: the result is partial");
-  if (!res.converged && !res.aborted) {
+  if (res.aborted)
+    res.warnings.push_back("the solve was aborted: the result is partial (" + std::to_string(done) +
+                           " of " + std::to_string(batches) + " batches" +
+                           (done <= 1 ? ", the error estimate is unreliable" : "") + ")");
+  // With threshold 0 the budget is meant to end the solve: no warning then.
+  if (!res.converged && !res.aborted && opt.convergenceThreshold > 0.0) {
     std::ostringstream s;
     s << "unshot power is "
       << formatNumber(res.energy.unshot.x + res.energy.unshot.y + res.energy.unshot.z) << " W ("

@@ -45,8 +45,27 @@ def parser():
     return p
 
 
+# (option, test, what is accepted): the filter would clamp silently.
+CHECKS = [
+    ("rays", lambda v: 1 <= v <= 2 ** 62, "an integer >= 1"),
+    ("seed", lambda v: v >= 0, "an integer >= 0"),
+    ("threshold", lambda v: 0 <= v < 1, "a number in [0, 1)"),
+    ("max_iterations", lambda v: 1 <= v <= 16777215, "an integer in [1, 16777215]"),
+    ("batches", lambda v: 2 <= v <= 64, "an integer in [2, 64]"),
+    ("threads", lambda v: v >= 0, "an integer >= 0 (0: every core)"),
+    ("default_reflectance", lambda v: 0 <= v < 1, "a number in [0, 1)"),
+    ("resolution", lambda v: 1 <= v <= 1024, "an integer in [1, 1024]"),
+    ("exposure", lambda v: v is None or v > 0, "a number > 0"),
+]
+
+
 def main(argv=None):
-    args = parser().parse_args(argv)
+    p = parser()
+    args = p.parse_args(argv)
+    for name, ok, accepted in CHECKS:
+        value = getattr(args, name)
+        if not ok(value):
+            p.error("--%s is %s; it must be %s" % (name.replace("_", "-"), value, accepted))
     if args.output is None:
         import os
         name = os.path.splitext(os.path.basename(args.scene))[0] if args.scene else "cornell_box"

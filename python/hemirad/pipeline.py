@@ -4,7 +4,6 @@ read a mesh (or make the Cornell box) -> vtkHemisphereRadiosity -> write a
 VTU (polydata as an unstructured grid, cell and field data kept) -> optional
 PNG rendering. Every step is a plain function usable from a script.
 """
-import math
 import os
 import sys
 import time
@@ -319,11 +318,13 @@ def run(args):
         render_png(result, args.png, camera=camera, exposure=args.exposure)
         print("wrote " + args.png)
     print(summary(result, time.time() - start))
+    # GetRange skips NaN: look at every value.
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
     bad = []
     for name in ("Radiosity", "Irradiance", "RadiosityStdError"):
         arr = result.GetCellData().GetArray(name)
-        if arr is not None and any(not math.isfinite(v) for c in range(3)
-                                   for v in arr.GetRange(c)):
+        if arr is not None and not numpy.isfinite(vtk_to_numpy(arr)).all():
             bad.append(name)
     if bad:
         print("error: non-finite values in " + ", ".join(bad), file=sys.stderr)

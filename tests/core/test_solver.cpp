@@ -50,11 +50,11 @@ TEST(Furnace, RadiosityIsEOverOneMinusRho) {
   const double rmse = relativeRmse(scene, r, 2.0);
   EXPECT_LT(rmse, 1.5 * predicted);
   EXPECT_GT(rmse, 0.5 * predicted);  // far less noise than theory would mean a broken test
-  // Mean bias: the area-weighted mean is fixed by energy conservation up to
-  // the unshot power (threshold 1e-6) and the noise of escaped nothing.
+  // Mean bias: in a closed furnace nothing escapes, so the area-weighted mean
+  // is fixed by energy conservation up to the unshot power (threshold 1e-6).
   double mean = 0.0;
   for (uint32_t i = 0; i < scene.patchCount(); ++i) mean += r.radiosity[i].x / scene.patchCount();
-  EXPECT_NEAR(mean, 2.0, 2.0 * 5 * predicted / std::sqrt(384.0));
+  EXPECT_NEAR(mean, 2.0, 2.0 * 1e-5);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(r.energy.balanceError(), 1e-9);
   EXPECT_EQ(r.energy.escaped.x, 0.0);
@@ -66,9 +66,10 @@ TEST(Furnace, ErrorShrinksLikeOneOverSqrtRays) {
   // Threshold 1e-3: the truncation (1e-3 relative) stays far below both errors.
   const double small = relativeRmse(scene, run(d, 40000, 2, 1e-3), 2.0);
   const double large = relativeRmse(scene, run(d, 640000, 3, 1e-3), 2.0);
-  // 16x the rays: 4x less error. 96 patches: each RMSE is accurate to ~8%.
-  EXPECT_GT(small / large, 4.0 / 1.5);
-  EXPECT_LT(small / large, 4.0 * 1.5);
+  // 16x the rays: 4x less error. 96 patches: each RMSE is accurate to ~7%, so
+  // the ratio to ~10%; 1.8x either way is about 6 standard deviations.
+  EXPECT_GT(small / large, 4.0 / 1.8);
+  EXPECT_LT(small / large, 4.0 * 1.8);
 }
 
 TEST(Furnace, StandardErrorIsCalibrated) {
@@ -173,9 +174,21 @@ TEST(Energy, BalanceWithEscapeAndBackFaces) {
 }
 
 TEST(Determinism, ThreadCountDoesNotChangeABit) {
+  // 2 batches of 500k rays: the first iterations span several 65536-ray blocks.
   const SceneDescription d = furnace(6, 0.7, 1.0);
-  const SolverResult one = run(d, 300000, 42, 1e-4, 1);
-  const SolverResult two = run(d, 300000, 42, 1e-4, 2);
+  auto runWith = [&](int threads, uint64_t seed) {
+    Scene scene(d);
+    UniformSampler sampler;
+    SolverOptions o;
+    o.rays = 1000000;
+    o.batches = 2;
+    o.seed = seed;
+    o.convergenceThreshold = 1e-4;
+    o.threads = threads;
+    return solve(scene, sampler, o);
+  };
+  const SolverResult one = runWith(1, 42);
+  const SolverResult two = runWith(2, 42);
   ASSERT_EQ(one.radiosity.size(), two.radiosity.size());
   EXPECT_EQ(0, std::memcmp(one.radiosity.data(), two.radiosity.data(),
                            one.radiosity.size() * sizeof(glm::dvec3)));
@@ -183,18 +196,53 @@ TEST(Determinism, ThreadCountDoesNotChangeABit) {
                            one.radiosity.size() * sizeof(glm::dvec3)));
   EXPECT_EQ(one.transportRays, two.transportRays);
   EXPECT_EQ(one.iterations, two.iterations);
-  const SolverResult other = run(d, 300000, 43, 1e-4, 2);
+  const SolverResult other = runWith(2, 43);
   EXPECT_NE(0, std::memcmp(one.radiosity.data(), other.radiosity.data(),
                            one.radiosity.size() * sizeof(glm::dvec3)));
 }
 
-TEST(Budget, RaysAreSpentExactly) {
+TEST(Budget, ThresholdZeroSpendsEveryRayWell) {
+  // Threshold 0: the budget ends the solve, every ray is spent, and the plan
+  // still gives the first iterations their share: RMSE within 1.5x theory.
   const SceneDescription d = furnace(4, 0.5, 1.0);
-  const SolverResult r = run(d, 123457, 7, 0.0);  // threshold 0: the budget stops it
+  Scene scene(d);
+  const SolverResult r = run(d, 123457, 7, 0.0);
   EXPECT_EQ(r.transportRayCount, 123457u);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_LT(relativeRmse(scene, r, 2.0), 1.5 * 0.5 * std::sqrt(96.0 / 123457));
+}
+
+TEST(Budget, TooFewRaysForTheThresholdSaysSo) {
+  const SceneDescription d = furnace(8, 0.5, 1.0);
+  const SolverResult r = run(d, 20000, 7, 1e-6);
   EXPECT_FALSE(r.converged);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.back().find("Rays"), std::string::npos);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
+
+TEST(TwoSided, TwoReflectingSheets) {
+  // Sheet 1 emits E from both faces, sheet 2 does not; both reflect rho to
+  // both faces; unit squares one apart. Of sheet 1's 2 B1 leaving power,
+  // F/2 reaches sheet 2 (only one face faces it): H2 = B1 F / 2, B2 = rho H2,
+  // and symmetrically B1 = E + rho B2 F / 2, so B1 = E / (1 - rho^2 F^2 / 4).
+  using V = glm::dvec3;
+  SceneDescription d;
+  hemirad::test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), 1, V(0.5), V(1), 0);
+  hemirad::test::addQuad(d, V(0, 0, 1), V(0, 1, 1), V(1, 1, 1), V(1, 0, 1), 1, V(0.5), V(0), 1);
+  SceneOptions so;
+  so.twoSided = true;
+  const uint64_t rays = 400000;
+  const SolverResult r = run(d, rays, 9, 1e-9, 0, so);
+  const double F = hemirad::test::parallelRectanglesF(1, 1, 1), rho = 0.5;
+  const double b1 = 1.0 / (1 - rho * rho * F * F / 4), b2 = rho * b1 * F / 2;
+  // H2 is a proportion p = F/2 of the first iteration's rays (most of the
+  // budget) times 2 B1 / 2: sigma(B2) = rho sqrt(p (1-p) / (rays / 2)).
+  const double sigma = rho * std::sqrt(F / 2 * (1 - F / 2) / (rays / 2.0));
+  EXPECT_NEAR(r.radiosity[1].x, b2, 6 * sigma);
+  EXPECT_NEAR(r.radiosity[0].x, b1, 6 * sigma * F);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
 }
 
 TEST(TwoSided, ThinSheetSharesPowerBothWays) {
@@ -217,4 +265,80 @@ TEST(TwoSided, ThinSheetSharesPowerBothWays) {
   EXPECT_NEAR(r.energy.emitted.x, 2.0, 1e-12);
   EXPECT_NEAR(r.irradiance[1].x, F / 2, 6 * sigma / 2);
   EXPECT_NEAR(r.irradiance[2].x, F / 2, 6 * sigma / 2);
+}
+
+TEST(Geometry, NonPlanarPatchLightsItself) {
+  // An L-shaped emitter as ONE patch: two perpendicular unit squares sharing
+  // an edge, E = 1, rho = 0. Each half sends F = 0.200044 of its power to the
+  // other half, i.e. to the patch itself: H = F and escaped = (1 - F) emitted.
+  using V = glm::dvec3;
+  SceneDescription d;
+  d.points = {V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), V(0, 0, 1), V(1, 0, 1)};
+  d.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 4, 5}, {0, 5, 1}};
+  d.trianglePatch = {0, 0, 0, 0};
+  d.reflectance = {V(0)};
+  d.emission = {V(1)};
+  Scene scene(d);
+  ASSERT_FALSE(scene.patch(0).planar);
+  const double F = 0.200044;
+  const uint64_t rays = 400000;
+  const SolverResult r = run(d, rays, 10);
+  const double sigma = std::sqrt(F * (1 - F) / rays);
+  EXPECT_NEAR(r.irradiance[0].x, F, 6 * sigma);
+  EXPECT_NEAR(r.energy.escaped.x / r.energy.emitted.x, 1 - F, 6 * sigma);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
+
+TEST(Geometry, ThinGapsDoNotLeakInLargeScenes) {
+  // A 1 m emitter and a blocker 1 mm above it, facing each other (rho 0):
+  // the blocker gets F(1 x 1 at 1 mm) = 0.998. A tiny triangle 1 km away makes
+  // the scene 1 km wide; the ray offset must not grow with it.
+  SceneDescription d = hemirad::test::parallelSquares(0.001);
+  const uint32_t b = static_cast<uint32_t>(d.points.size());
+  d.points.insert(d.points.end(), {{1000, 0, 0}, {1000.01, 0, 0}, {1000, 0.01, 0}});
+  d.triangles.push_back({b, b + 1, b + 2});
+  d.trianglePatch.push_back(2);
+  d.reflectance.push_back(glm::dvec3(0));
+  d.emission.push_back(glm::dvec3(0));
+  d.surfaceId.push_back(2);
+  const double F = hemirad::test::parallelRectanglesF(1, 1, 0.001);
+  const uint64_t rays = 200000;
+  const SolverResult r = run(d, rays, 11);
+  EXPECT_NEAR(r.irradiance[1].x, F, 6 * std::sqrt(F * (1 - F) / rays) + 1e-4);
+}
+
+namespace {
+SolverResult abortAt(double fraction) {
+  const SceneDescription d = furnace(8, 0.5, 1.0);
+  Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = 4000000;
+  o.seed = 12;
+  o.convergenceThreshold = 1e-6;
+  o.progress = [fraction](double f, const std::string&) { return f < fraction; };
+  return solve(scene, sampler, o);
+}
+}  // namespace
+
+TEST(Abort, PartialResultUsesFinishedBatchesOnly) {
+  // Aborting in batch 3 of 8: the result is the mean of the 2 finished
+  // batches (unbiased, B = 2 within their noise), marked partial, balanced.
+  const SolverResult r = abortAt(0.3);
+  EXPECT_TRUE(r.aborted);
+  EXPECT_FALSE(r.converged);
+  double mean = 0.0;
+  for (const auto& b : r.radiosity) mean += b.x / r.radiosity.size();
+  EXPECT_NEAR(mean, 2.0, 2e-5);  // closed furnace: the mean is exact per batch
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+  EXPECT_LE(r.transportRayCount, 2u * 500000u);
+  EXPECT_NE(r.warnings.back().find("2 of 8 batches"), std::string::npos) << r.warnings.back();
+}
+
+TEST(Abort, BeforeAnyTransportGivesEmission) {
+  const SolverResult r = abortAt(0.0);
+  EXPECT_TRUE(r.aborted);
+  for (const auto& b : r.radiosity) EXPECT_EQ(b, glm::dvec3(1.0));
+  EXPECT_EQ(r.transportRayCount, 0u);
+  EXPECT_LT(r.energy.balanceError(), 1e-12);
 }

@@ -48,6 +48,9 @@ rejected(set_material(parallel_squares(), "Emission", [float("inf"), 0.0]),
          "cell 0", "Emission", "inf", what="infinite emission")
 rejected(set_material(parallel_squares(), "Reflectance", [[0.1, 0.2], [0.1, 0.2]]),
          "Reflectance", "2 components", "1 (grey) or 3 (RGB)", what="2-component reflectance")
+short = parallel_squares()
+short.GetCellData().GetArray("Reflectance").SetNumberOfTuples(1)
+rejected(short, "Reflectance", "1 tuples for 2 cells", what="reflectance array shorter than the cells")
 bad = parallel_squares()
 bad.GetPoints().SetPoint(6, 1.0, float("nan"), 1.0)
 rejected(bad, "point 6", "non-finite", what="NaN point")

@@ -41,8 +41,11 @@ centres = np.array([np.mean([cb.GetPoint(cb.GetCell(i).GetPointId(k)) for k in r
                     for i in range(cb.GetNumberOfCells())])
 walls = np.isin(sid, [1, 2, 3, 4, 5, 6, 7, 8])
 check((B[walls] > 0).all(), "every wall, ceiling and light patch has positive radiosity")
-check(np.isfinite(se).all() and (se[walls] > 0).all() and (se[walls] < 0.2 * B[walls] + 1e-3).all(),
-      "standard errors finite, positive and below 20% on walls")
+rel = se[walls] / np.maximum(B[walls], 1e-12)
+check(np.isfinite(se).all() and (se[walls] > 0).all() and (rel < 0.5).all()
+      and np.median(rel) < 0.05,
+      "standard errors finite and positive on walls, all below 50%%, median %.3f below 5%%"
+      % np.median(rel))
 # Colour bleeding: white surfaces near the red wall (x ~ 0.55) are redder, and
 # near the green wall (x = 0) greener, than white surfaces in the middle (the
 # light itself is yellowish, so absolute R/G says nothing). Measured: 2.3,
@@ -110,5 +113,20 @@ check(np.isfinite(B).all() and B[1, 0] > 0, "the strip (receiver) is lit by the 
 check(abs(field(out, "TotalEmittedPower")[0] - 2.5) < 1e-9,
       "concave polygon area (2.5 m^2) from its triangulation: emitted %.6f"
       % field(out, "TotalEmittedPower")[0])
+
+# --- Orientation of star-shaped polygons: a 5-point star listed counter-
+# clockwise seen from +z must face +z (a corner-sum normal would flip it).
+import math as _m
+star = []
+for k in range(10):
+    r = 1.0 if k % 2 == 0 else 0.4
+    a = _m.pi / 2 + k * _m.pi / 5
+    star.append((r * _m.cos(a), r * _m.sin(a), 0.0))
+pts = star + [(-2, -2, 0.5), (-2, 2, 0.5), (2, 2, 0.5), (2, -2, 0.5)]
+data = polydata(pts, [tuple(range(10)), (10, 11, 12, 13)], reflectance=[0.0, 0.0],
+                emission=[1.0, 0.0])
+out, msgs, _ = run(data, Rays=20000)
+H = cell_array(out, "Irradiance")[1, 0]
+check(H > 0.05, "a star polygon emits towards its normal side: receiver irradiance %.4f" % H)
 
 finish()

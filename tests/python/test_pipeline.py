@@ -108,6 +108,10 @@ code, out, err = cli(empty, "-o", "empty_out.vtu")
 check(code == 0 and read_vtu(os.path.join(work, "empty_out.vtu")).GetNumberOfCells() == 0,
       "only vertex cells: exit 0 and an empty VTU (%s)" % err.strip()[-200:])
 check("2 vertex and line cells" in err, "only vertex cells: the warning says they were ignored")
+code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
+check(code == 2 and "--seed is -5" in err and ">= 0" in err, "a negative seed is refused, not clamped")
+code, out, err = cli(vtp, "-o", "x.vtu", "--batches", "1")
+check(code == 2 and "--batches is 1" in err, "batches out of range is refused")
 code, out, err = cli("--help")
 check(code == 0 and "--rays" in out and "--seed" in out, "--help lists the options")
 

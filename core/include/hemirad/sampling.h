@@ -23,6 +23,11 @@ struct Frame {
   glm::dvec3 toLocal(const glm::dvec3& w) const;
 };
 
+/// The frame `f` turned by the smallest rotation that takes f.n onto the unit
+/// vector `n` (Rodrigues), so nearby normals get nearby tangents; Frame(n)
+/// when n is opposite to f.n.
+Frame turnedFrame(const Frame& f, const glm::dvec3& n);
+
 /// Malley's method: a uniform point on the unit disk (Shirley-Chiu concentric
 /// map, area preserving) lifted to the hemisphere gives density cos(theta)/pi
 /// with respect to solid angle. Local frame, z = normal.

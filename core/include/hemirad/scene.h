@@ -50,7 +50,13 @@ struct SceneOptions {
 };
 
 struct Patch {
-  double area = 0.0;           ///< m^2 (units of the input squared)
+  double area = 0.0;  ///< m^2 (units of the input squared)
+  /// All triangles in one plane (normals within 1e-9 of each other, vertices
+  /// within 1e-9 of the patch size from the plane). A planar patch cannot see
+  /// itself, so its rays ignore all its triangles; a non-planar one (a folded
+  /// polygon, a curved strip) may light itself, so its rays ignore only the
+  /// triangle they leave.
+  bool planar = true;
   glm::dvec3 normal{0.0};      ///< unit, area-weighted over the patch's triangles
   glm::dvec3 centroid{0.0};    ///< area-weighted, recentred coordinates
   uint32_t firstTriangle = 0;  ///< into the Scene's patch-sorted triangle order
@@ -58,6 +64,12 @@ struct Patch {
   glm::dvec3 reflectance{0.0};
   glm::dvec3 emission{0.0};
   int64_t surfaceId = 0;
+};
+
+/// A point on a patch and the triangle it lies on.
+struct SurfacePoint {
+  glm::dvec3 position{0.0};
+  uint32_t triangle = 0;
 };
 
 /// The first thing a ray meets.
@@ -90,18 +102,31 @@ class Scene {
   glm::dvec3 center() const { return center_; }
   /// Half the largest bounding-box extent, in input units.
   double scale() const { return scale_; }
-  /// Distance a ray origin is pushed along the patch normal: a fixed number of
-  /// float ulps of the recentred coordinates' magnitude.
-  double rayOffset() const { return rayOffset_; }
+
+  /// Unit normal of triangle t (the Scene's patch-sorted order).
+  const glm::dvec3& triangleNormal(uint32_t t) const { return triNormal_[t]; }
+  /// Distance a ray origin on triangle t is pushed along its normal: a few
+  /// float ulps of the triangle's own (recentred) coordinates, projected on
+  /// its normal, which is what rounding the origin and the vertices to float
+  /// can cost. It does not grow with the size of the scene, so thin gaps do
+  /// not leak.
+  double triangleOffset(uint32_t t) const { return triOffset_[t]; }
 
   double totalEmittedPowerSum() const;  ///< sum over channels of E*A (x2 two-sided), W
 
   /// Uniform point on patch `p` (density 1/area) from three uniforms.
-  glm::dvec3 samplePoint(uint32_t p, double u0, double u1, double u2) const;
+  SurfacePoint samplePoint(uint32_t p, double u0, double u1, double u2) const;
 
   /// First hit along origin + t*dir, t > 0, ignoring every triangle of
-  /// `excludePatch` (the ray's source).
-  Hit trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch) const;
+  /// `excludePatch` and the triangle `excludeTriangle` (kNoPatch: none).
+  Hit trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch,
+            uint32_t excludeTriangle = kNoPatch) const;
+  /// trace() for a ray leaving point `from` of patch `p`: ignores what the
+  /// patch cannot light (see Patch::planar).
+  Hit traceFrom(uint32_t p, const SurfacePoint& from, const glm::dvec3& origin,
+                const glm::dvec3& dir) const {
+    return trace(origin, dir, patches_[p].planar ? p : kNoPatch, from.triangle);
+  }
 
  private:
   void validate(const SceneDescription& d) const;
@@ -115,12 +140,12 @@ class Scene {
   std::vector<std::array<glm::dvec3, 3>> triVerts_;
   std::vector<glm::dvec3> triNormal_;
   std::vector<uint32_t> triPatch_;
-  std::vector<double> triCdf_;  ///< cumulative area fraction within the patch
+  std::vector<double> triCdf_;     ///< cumulative area fraction within the patch
+  std::vector<double> triOffset_;  ///< see triangleOffset()
   size_t degeneratePatches_ = 0;
   size_t degenerateTriangles_ = 0;
   glm::dvec3 center_{0.0};
   double scale_ = 1.0;
-  double rayOffset_ = 0.0;
 
   struct Bvh;
   std::unique_ptr<Bvh> bvh_;
