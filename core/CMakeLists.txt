@@ -1,8 +1,11 @@
 # libhemirad: the engine. C++17, Embree 3, GLM, TBB; no VTK.
 add_library(hemirad_core STATIC
+  src/criteria.cpp
+  src/hemisphere_sampler.cpp
   src/sampling.cpp
   src/scene.cpp
   src/solver.cpp
+  src/spherical_triangle.cpp
   src/uniform_sampler.cpp)
 add_library(HemiRad::core ALIAS hemirad_core)
 target_include_directories(hemirad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,8 +6,12 @@
 #include <cfloat>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <map>
 #include <numeric>
 #include <sstream>
+#include <tuple>
+
+#include "hemirad/sampling.h"
 
 namespace hemirad {
 namespace {
@@ -68,7 +72,42 @@ struct Scene::Bvh {
 Scene::Scene(SceneDescription d, SceneOptions options) : options_(options) {
   validate(d);
   buildPatches(d);
+  if (d.surfaceId.empty()) deriveSurfaces(d);
   buildBvh();
+}
+
+void Scene::deriveSurfaces(const SceneDescription& d) {
+  // Union-find over patches: two patches sharing an edge (by endpoint
+  // coordinates, so duplicated points still connect) join when their
+  // materials are equal and their normals within 1 degree. A surface's id is
+  // its smallest patch index.
+  std::vector<uint32_t> root(patches_.size());
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  using Key = std::array<double, 6>;
+  std::map<Key, uint32_t> firstPatchOfEdge;
+  const double cosLimit = std::cos(kPi / 180.0);
+  for (size_t t = 0; t < d.triangles.size(); ++t) {
+    const uint32_t p = d.trianglePatch[t];
+    if (patches_[p].triangleCount == 0) continue;
+    for (int e = 0; e < 3; ++e) {
+      glm::dvec3 u = d.points[d.triangles[t][e]], v = d.points[d.triangles[t][(e + 1) % 3]];
+      if (std::tie(v.x, v.y, v.z) < std::tie(u.x, u.y, u.z)) std::swap(u, v);
+      const Key key{u.x, u.y, u.z, v.x, v.y, v.z};
+      auto [it, inserted] = firstPatchOfEdge.emplace(key, p);
+      if (inserted || it->second == p) continue;
+      const Patch &a = patches_[p], &b = patches_[it->second];
+      if (a.reflectance == b.reflectance && a.emission == b.emission &&
+          glm::dot(a.normal, b.normal) >= cosLimit) {
+        const uint32_t ra = find(p), rb = find(it->second);
+        root[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+  }
+  for (uint32_t p = 0; p < patches_.size(); ++p) patches_[p].surfaceId = find(p);
 }
 
 Scene::~Scene() = default;
@@ -180,7 +219,8 @@ void Scene::buildPatches(const SceneDescription& d) {
     Patch& P = patches_[p];
     P.reflectance = d.reflectance[p];
     P.emission = d.emission[p];
-    P.surfaceId = d.surfaceId.empty() ? static_cast<int64_t>(p) : d.surfaceId[p];
+    P.surfaceId =
+        d.surfaceId.empty() ? static_cast<int64_t>(p) : d.surfaceId[p];  // see deriveSurfaces
     P.firstTriangle = static_cast<uint32_t>(triPatch_.size());
     P.triangleCount = static_cast<uint32_t>(trisOf[p].size());
     if (P.triangleCount == 0) {
@@ -276,6 +316,61 @@ SurfacePoint Scene::samplePoint(uint32_t p, double u0, double u1, double u2) con
   const auto& tri = triVerts_[t];
   const double s = std::sqrt(u1);
   return {(1.0 - s) * tri[0] + s * (1.0 - u2) * tri[1] + s * u2 * tri[2], t};
+}
+
+namespace {
+// Collects the distinct patches along a ray and rejects every hit, so that
+// traversal visits them all.
+struct CountContext {
+  RTCIntersectContext base;
+  const uint32_t* triPatch;
+  uint32_t exclude;
+  std::vector<uint32_t>* seen;
+};
+
+void countEveryPatch(const RTCFilterFunctionNArguments* args) {
+  const auto* ctx = reinterpret_cast<const CountContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t p = ctx->triPatch[RTCHitN_primID(args->hit, args->N, i)];
+    if (p != ctx->exclude && std::find(ctx->seen->begin(), ctx->seen->end(), p) == ctx->seen->end())
+      ctx->seen->push_back(p);
+    args->valid[i] = 0;
+  }
+}
+}  // namespace
+
+glm::dvec3 Scene::probeOrigin(uint32_t p) const {
+  const Patch& P = patches_[p];
+  const double offset = 8.0 * FLT_EPSILON * glm::dot(glm::abs(P.centroid), glm::abs(P.normal)) +
+                        1e-6 * std::sqrt(P.area);
+  return P.centroid + offset * P.normal;
+}
+
+uint32_t Scene::countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& dir,
+                                  uint32_t excludePatch) const {
+  if (triVerts_.empty()) return 0;
+  std::vector<uint32_t> seen;
+  CountContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = countEveryPatch;
+  ctx.triPatch = triPatch_.data();
+  ctx.exclude = excludePatch;
+  ctx.seen = &seen;
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(origin.x);
+  rh.ray.org_y = static_cast<float>(origin.y);
+  rh.ray.org_z = static_cast<float>(origin.z);
+  rh.ray.dir_x = static_cast<float>(dir.x);
+  rh.ray.dir_y = static_cast<float>(dir.y);
+  rh.ray.dir_z = static_cast<float>(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(bvh_->scene, &ctx.base, &rh);
+  return static_cast<uint32_t>(seen.size());
 }
 
 Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch,

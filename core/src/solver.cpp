@@ -244,6 +244,7 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
                           opt_.maxIterations - it, holders);
     const double offset = toUnit(gen_({0, kNoPatch, stream, 0})[0]);
     const std::vector<uint64_t> counts = systematicCounts(weights, rays, offset);
+    sampler_.beginIteration(counts, stream, gen_);
     offsets[0] = 0;
     for (size_t i = 0; i < n; ++i) {
       offsets[i + 1] = offsets[i] + counts[i];
@@ -375,7 +376,7 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
 
   const Philox4x32 gen(opt.seed);
   const double faces = scene.options().twoSided ? 2.0 : 1.0;
-  const uint32_t batches = static_cast<uint32_t>(std::min<uint64_t>(opt.batches, opt.rays));
+  uint32_t batches = static_cast<uint32_t>(std::min<uint64_t>(opt.batches, opt.rays));
   const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
 
@@ -389,15 +390,25 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     }
     res.subdivisionRayCount = sampler.prepare(scene, gen);
     for (uint32_t i = 0; i < n; ++i) res.complexity[i] = sampler.complexity(i);
+    // Subdivision rays come out of the same budget as transport rays.
+    if (res.subdivisionRayCount >= opt.rays) {
+      res.warnings.push_back("the hemisphere subdivision used " +
+                             std::to_string(res.subdivisionRayCount) + " rays, all of Rays (" +
+                             std::to_string(opt.rays) +
+                             "): no transport was done; raise Rays or lower MaxLevel");
+      return;
+    }
+    const uint64_t transport = opt.rays - res.subdivisionRayCount;
+    batches = static_cast<uint32_t>(std::min<uint64_t>(batches, transport));
     BatchRunner runner(scene, sampler, opt, gen, frames);
     uint64_t before = 0;
     for (uint32_t b = 0; b < batches && !res.aborted; ++b) {
-      const uint64_t budget = opt.rays / batches + (b < opt.rays % batches ? 1 : 0);
+      const uint64_t budget = transport / batches + (b < transport % batches ? 1 : 0);
       const std::string phase =
           "Shooting, batch " + std::to_string(b + 1) + " of " + std::to_string(batches);
       auto report = [&](uint64_t raysDone) {
         return !opt.progress ||
-               opt.progress(static_cast<double>(before + raysDone) / opt.rays, phase);
+               opt.progress(static_cast<double>(before + raysDone) / transport, phase);
       };
       const BatchRunner::Output o = runner.run(b, budget, report);
       before += budget;

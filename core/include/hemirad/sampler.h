@@ -63,6 +63,14 @@ class Sampler {
   }
   /// Called before each independent batch of iterations: adaptive state restarts.
   virtual void beginBatch() {}
+  /// Called (serially) before the rays of an iteration are traced, with the
+  /// number of rays each patch shoots and the iteration's stream.
+  virtual void beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
+                              const Philox4x32& gen) {
+    (void)counts;
+    (void)stream;
+    (void)gen;
+  }
 
   /// Directions for rays [begin, end) of the `count` rays patch `patch`
   /// shoots in this iteration; out has end - begin entries. Must be a pure

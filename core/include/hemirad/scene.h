@@ -35,7 +35,9 @@ struct SceneDescription {
   std::vector<uint32_t> trianglePatch;  ///< patch index of every triangle
   std::vector<glm::dvec3> reflectance;  ///< per patch, each channel in [0, 1)
   std::vector<glm::dvec3> emission;     ///< per patch, emitted exitance W/m^2, >= 0
-  std::vector<int64_t> surfaceId;       ///< per patch; empty: each patch its own surface
+  /// per patch; empty: derived (edge-connected patches with equal materials
+  /// and normals within 1 degree form one surface, see deriveSurfaces)
+  std::vector<int64_t> surfaceId;
   std::vector<int64_t> patchLabel;  ///< per patch id used in messages (input cell id); empty: index
 };
 
@@ -121,6 +123,15 @@ class Scene {
   /// `excludePatch` and the triangle `excludeTriangle` (kNoPatch: none).
   Hit trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch,
             uint32_t excludeTriangle = kNoPatch) const;
+  /// The patch's centroid pushed off its plane like a ray origin: where the
+  /// probe rays of the hemisphere criteria start.
+  glm::dvec3 probeOrigin(uint32_t p) const;
+
+  /// Number of distinct patches the whole line origin + t*dir, t > 0, crosses
+  /// (every hit, not only the first), ignoring `excludePatch`.
+  uint32_t countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& dir,
+                             uint32_t excludePatch) const;
+
   /// trace() for a ray leaving point `from` of patch `p`: ignores what the
   /// patch cannot light (see Patch::planar).
   Hit traceFrom(uint32_t p, const SurfacePoint& from, const glm::dvec3& origin,
@@ -132,6 +143,7 @@ class Scene {
   void validate(const SceneDescription& d) const;
   void buildPatches(const SceneDescription& d);
   void buildBvh();
+  void deriveSurfaces(const SceneDescription& d);
 
   SceneOptions options_;
   std::vector<Patch> patches_;

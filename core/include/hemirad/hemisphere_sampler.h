@@ -1,0 +1,83 @@
+// Hemisphere subdivision sampling (Plemenos et al.; shared/seed/): each
+// patch's hemisphere is split into spherical triangles by a Criterion, and
+// the patch's rays are spread over the leaves by their estimated visual
+// complexity, stratified, with weights that keep the estimate unbiased and
+// the power of every patch exactly conserved.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hemirad/sampler.h"
+#include "hemirad/spherical_triangle.h"
+
+namespace hemirad {
+
+constexpr int64_t kSkySurface = INT64_MIN;  ///< what a probe ray that escapes "sees"
+
+/// One leaf of a patch's subdivided hemisphere.
+struct HemisphereRegion {
+  SphericalTriangle triangle;
+  double solidAngle = 0.0;               ///< sr
+  double projected = 0.0;                ///< projected solid angle (sums to pi)
+  double density = 0.0;                  ///< the criterion's score (patches, surfaces, ...)
+  double allocation = 0.0;               ///< share of the complexity-driven rays (sums to 1)
+  int level = 0;                         ///< 0: one of the four initial triangles
+  int64_t visibleSurface = kSkySurface;  ///< first surface seen towards its centre
+};
+
+struct PatchHemisphere {
+  std::vector<HemisphereRegion> leaves;  ///< empty: plain cosine sampling
+  uint64_t probeRays = 0;                ///< subdivision rays spent on it
+};
+
+/// Subdivides one patch's hemisphere and scores its leaves. Must be a pure
+/// function of its arguments (patches are built in parallel).
+class Criterion {
+ public:
+  virtual ~Criterion() = default;
+  virtual std::string name() const = 0;
+  virtual PatchHemisphere build(const Scene& scene, uint32_t patch,
+                                const Philox4x32& gen) const = 0;
+};
+
+struct HemisphereOptions {
+  /// Fraction of each patch's rays spread by projected solid angle, i.e. as
+  /// plain cosine-weighted sampling spreads them (section 4 of the paper):
+  /// no region starves, whatever its complexity.
+  double uniformFraction = 0.2;
+  /// Upper bound on leaves over all patches (memory: about 150 bytes each).
+  uint64_t maxLeaves = 20000000;
+};
+
+class HemisphereSampler : public Sampler {
+ public:
+  HemisphereSampler(std::unique_ptr<Criterion> criterion, HemisphereOptions options);
+  std::string name() const override { return criterion_->name(); }
+  uint64_t prepare(const Scene& scene, const Philox4x32& gen) override;
+  void beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
+                      const Philox4x32& gen) override;
+  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
+              uint32_t stream, DirectionSample* out) const override;
+  /// Number of leaves of the patch's hemisphere (0: not subdivided).
+  double complexity(uint32_t patch) const override;
+
+  const PatchHemisphere& hemisphere(uint32_t patch) const { return hemispheres_[patch]; }
+  /// Rays each leaf of `patch` gets in the current iteration (empty: none).
+  std::vector<uint64_t> leafRays(uint32_t patch) const;
+
+ protected:
+  /// Allocation weights (sum 1) of the complexity-driven rays; dynamic
+  /// strategies override it from what earlier iterations saw.
+  virtual double allocation(uint32_t patch, size_t leaf) const;
+
+  std::unique_ptr<Criterion> criterion_;
+  HemisphereOptions options_;
+  std::vector<PatchHemisphere> hemispheres_;
+  /// Per patch shooting this iteration: prefix sums of rays per leaf.
+  std::vector<std::vector<uint64_t>> prefix_;
+};
+
+}  // namespace hemirad

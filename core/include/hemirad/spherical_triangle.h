@@ -1,0 +1,54 @@
+// Spherical triangles of the unit hemisphere in a patch frame (z = normal):
+// solid angle, projected solid angle, containment, and sampling of
+// directions inside one with density exactly cos(theta) / (projected solid
+// angle), the density under which a stratified ray's weight is a constant of
+// its region (see sampler.h).
+#pragma once
+
+#include <array>
+#include <glm/vec3.hpp>
+
+namespace hemirad {
+
+class RayRandom;
+
+struct SphericalTriangle {
+  /// Unit vertices, counter-clockwise seen from outside the sphere
+  /// (det[a, b, c] > 0).
+  glm::dvec3 a, b, c;
+
+  /// Area on the unit sphere (sr), Van Oosterom-Strackee:
+  /// tan(Omega / 2) = |a . (b x c)| / (1 + a.b + b.c + c.a).
+  double solidAngle() const;
+  /// Int cos(theta) dOmega over the triangle, by Lambert's edge formula
+  /// (1/2) sum_edges theta_e (z . g_e), g_e the unit normal of the edge's
+  /// great circle. The four initial triangles sum to pi.
+  double projectedSolidAngle() const;
+  /// Whether the unit direction lies inside (edges included).
+  bool contains(const glm::dvec3& d) const;
+  /// max of cos(theta) = z over the triangle: a vertex, the top of an edge's
+  /// great-circle arc, or 1 when the pole is inside.
+  double maxCosine() const;
+  /// Uniform direction in the triangle (density 1 / solidAngle): Arvo,
+  /// "Stratified sampling of spherical triangles", SIGGRAPH 1995.
+  glm::dvec3 sampleUniform(double u1, double u2) const;
+  /// Direction with density cos(theta) / projectedSolidAngle(): uniform
+  /// samples accepted with probability cos / maxCosine(), one try per block
+  /// `firstDraw`, `firstDraw + 1`, ... of `rnd`, at most `maxDraws` tries.
+  /// The acceptance rate is mean(cos) / max(cos), about 1/2 or more for the
+  /// triangles of a subdivided hemisphere, so running out (then the last try
+  /// is returned) has probability below 2^-maxDraws.
+  glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
+
+  /// The four children of the 4-way subdivision at normalised edge
+  /// midpoints, in the order (a, ab, ca), (ab, b, bc), (ca, bc, c),
+  /// (ab, bc, ca); all keep the orientation.
+  std::array<SphericalTriangle, 4> children() const;
+  glm::dvec3 centroidDirection() const;
+};
+
+/// The four initial triangles: the pole and consecutive equator points
+/// (1,0,0), (0,1,0), (-1,0,0), (0,-1,0) of the patch frame.
+std::array<SphericalTriangle, 4> initialHemisphere();
+
+}  // namespace hemirad

@@ -1,0 +1,126 @@
+#include "hemirad/spherical_triangle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "hemirad/rng.h"
+#include "hemirad/sampling.h"
+
+namespace hemirad {
+namespace {
+
+double angleBetween(const glm::dvec3& u, const glm::dvec3& v) {
+  return std::atan2(glm::length(glm::cross(u, v)), glm::dot(u, v));
+}
+
+// The component of v orthogonal to the unit vector a, normalised.
+glm::dvec3 tangentTowards(const glm::dvec3& a, const glm::dvec3& v) {
+  return glm::normalize(v - glm::dot(v, a) * a);
+}
+
+// Highest z on the great-circle arc from u to v (shorter arc).
+double arcMaxZ(const glm::dvec3& u, const glm::dvec3& v) {
+  double best = std::max(u.z, v.z);
+  const glm::dvec3 m = glm::cross(u, v);
+  const double len = glm::length(m);
+  if (len < 1e-300) return best;
+  const glm::dvec3 n = m / len;
+  const glm::dvec3 top = glm::dvec3(0, 0, 1) - n.z * n;  // z projected on the circle's plane
+  const double tl = glm::length(top);
+  if (tl < 1e-300) return best;  // the circle is the equator: z = 0 along it
+  const glm::dvec3 p = top / tl;
+  // p is on the arc when it lies between u and v (same side of both ends).
+  if (glm::dot(glm::cross(u, p), n) >= 0.0 && glm::dot(glm::cross(p, v), n) >= 0.0)
+    best = std::max(best, p.z);
+  return best;
+}
+
+}  // namespace
+
+double SphericalTriangle::solidAngle() const {
+  const double det = std::abs(glm::dot(a, glm::cross(b, c)));
+  const double den = 1.0 + glm::dot(a, b) + glm::dot(b, c) + glm::dot(c, a);
+  return 2.0 * std::atan2(det, den);
+}
+
+double SphericalTriangle::projectedSolidAngle() const {
+  // Lambert: Int cos dOmega = (1/2) sum_e theta_e (n . g_e); with the
+  // vertices counter-clockwise from outside, g_e = normalize(v_i x v_i+1).
+  const glm::dvec3 v[3] = {a, b, c};
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const glm::dvec3& p = v[i];
+    const glm::dvec3& q = v[(i + 1) % 3];
+    const glm::dvec3 g = glm::cross(p, q);
+    const double len = glm::length(g);
+    if (len < 1e-300) continue;
+    sum += angleBetween(p, q) * (g.z / len);
+  }
+  return std::max(0.0, 0.5 * sum);
+}
+
+bool SphericalTriangle::contains(const glm::dvec3& d) const {
+  // Inside: on the inner side of the three great circles; a tiny negative
+  // tolerance keeps directions on a shared edge inside both triangles.
+  const double eps = -1e-12;
+  return glm::dot(d, glm::cross(a, b)) >= eps && glm::dot(d, glm::cross(b, c)) >= eps &&
+         glm::dot(d, glm::cross(c, a)) >= eps;
+}
+
+double SphericalTriangle::maxCosine() const {
+  if (contains(glm::dvec3(0, 0, 1))) return 1.0;
+  return std::max({arcMaxZ(a, b), arcMaxZ(b, c), arcMaxZ(c, a)});
+}
+
+glm::dvec3 SphericalTriangle::sampleUniform(double u1, double u2) const {
+  // Arvo 1995. alpha is the internal angle at a; the sub-triangle (a, b, c')
+  // of area u1 * Omega fixes c' on the arc a-c, then z along b-c' gives
+  // uniform area.
+  const glm::dvec3 tb = tangentTowards(a, b), tc = tangentTowards(a, c);
+  const double alpha = angleBetween(tb, tc);
+  const double area = solidAngle();
+  const double areaHat = u1 * area;
+  const double s = std::sin(areaHat - alpha), t = std::cos(areaHat - alpha);
+  const double cosAlpha = std::cos(alpha), sinAlpha = std::sin(alpha);
+  const double u = t - cosAlpha;
+  const double v = s + sinAlpha * glm::dot(a, b);
+  double q = ((v * t - u * s) * cosAlpha - v) / ((v * s + u * t) * sinAlpha);
+  q = std::clamp(q, -1.0, 1.0);
+  const glm::dvec3 cHat = q * a + std::sqrt(std::max(0.0, 1.0 - q * q)) * tangentTowards(a, c);
+  const double z = 1.0 - u2 * (1.0 - glm::dot(cHat, b));
+  const glm::dvec3 dir = z * b + std::sqrt(std::max(0.0, 1.0 - z * z)) * tangentTowards(b, cHat);
+  return glm::normalize(dir);
+}
+
+glm::dvec3 SphericalTriangle::sampleCosine(const RayRandom& rnd, uint32_t firstDraw,
+                                           uint32_t maxDraws) const {
+  const double top = maxCosine();
+  glm::dvec3 d(0, 0, 1);
+  for (uint32_t k = 0; k < maxDraws; ++k) {
+    const auto u = rnd.uniforms(firstDraw + k);
+    d = sampleUniform(u[0], u[1]);
+    // Accept with probability cos / max cos: the accepted density is
+    // proportional to cos, i.e. cos / Phi.
+    if (u[2] * top < d.z) return d;
+  }
+  return d;
+}
+
+std::array<SphericalTriangle, 4> SphericalTriangle::children() const {
+  const glm::dvec3 ab = glm::normalize(a + b), bc = glm::normalize(b + c),
+                   ca = glm::normalize(c + a);
+  return {SphericalTriangle{a, ab, ca}, SphericalTriangle{ab, b, bc}, SphericalTriangle{ca, bc, c},
+          SphericalTriangle{ab, bc, ca}};
+}
+
+glm::dvec3 SphericalTriangle::centroidDirection() const { return glm::normalize(a + b + c); }
+
+std::array<SphericalTriangle, 4> initialHemisphere() {
+  const glm::dvec3 pole(0, 0, 1);
+  const glm::dvec3 e[4] = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+  return {SphericalTriangle{pole, e[0], e[1]}, SphericalTriangle{pole, e[1], e[2]},
+          SphericalTriangle{pole, e[2], e[3]}, SphericalTriangle{pole, e[3], e[0]}};
+}
+
+}  // namespace hemirad

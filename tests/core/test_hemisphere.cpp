@@ -1,0 +1,122 @@
+// Spherical triangles, hemisphere subdivision and its sampling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <glm/geometric.hpp>
+
+#include "hemirad/rng.h"
+#include "hemirad/sampling.h"
+#include "hemirad/spherical_triangle.h"
+
+using namespace hemirad;
+
+namespace {
+std::vector<SphericalTriangle> regular(int level) {
+  std::vector<SphericalTriangle> out;
+  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
+    if (l == level) return out.push_back(t);
+    for (const auto& c : t.children()) go(c, l + 1);
+  };
+  for (const auto& t : initialHemisphere()) go(t, 0);
+  return out;
+}
+}  // namespace
+
+TEST(SphericalTriangle, RegularLevelsSumToTwoPiAndPi) {
+  for (int level = 0; level <= 6; ++level) {
+    double omega = 0.0, phi = 0.0;
+    for (const auto& t : regular(level)) {
+      omega += t.solidAngle();
+      phi += t.projectedSolidAngle();
+      ASSERT_GT(glm::dot(t.a, glm::cross(t.b, t.c)), 0.0) << "orientation kept";
+    }
+    EXPECT_NEAR(omega, 2 * kPi, 1e-9) << level;
+    EXPECT_NEAR(phi, kPi, 1e-9) << level;
+  }
+}
+
+TEST(SphericalTriangle, AdaptiveLeavesSumToTwoPiAndPi) {
+  // Split a pseudo-random subset at every level, down to level 7.
+  const Philox4x32 gen(21);
+  std::vector<SphericalTriangle> leaves;
+  uint32_t counter = 0;
+  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
+    const double u = toUnit(gen({counter++, 0, 0, 0})[0]);
+    if (l < 7 && u < 0.45) {
+      for (const auto& c : t.children()) go(c, l + 1);
+    } else {
+      leaves.push_back(t);
+    }
+  };
+  for (const auto& t : initialHemisphere()) go(t, 0);
+  double omega = 0.0, phi = 0.0;
+  for (const auto& t : leaves) {
+    omega += t.solidAngle();
+    phi += t.projectedSolidAngle();
+  }
+  EXPECT_GT(leaves.size(), 20u);
+  EXPECT_NEAR(omega, 2 * kPi, 1e-9);
+  EXPECT_NEAR(phi, kPi, 1e-9);
+}
+
+TEST(SphericalTriangle, ProjectedSolidAngleOfSmallTriangles) {
+  // For a small triangle, Phi ~ cos(centre) * Omega.
+  for (const auto& t : regular(6)) {
+    const double approx = t.centroidDirection().z * t.solidAngle();
+    ASSERT_NEAR(t.projectedSolidAngle(), approx, 2e-3 * t.solidAngle());
+  }
+}
+
+TEST(SphericalTriangle, MaxCosineBoundsTheTriangle) {
+  const Philox4x32 gen(2);
+  for (const auto& t : regular(3)) {
+    const double top = t.maxCosine();
+    EXPECT_GE(top, std::max({t.a.z, t.b.z, t.c.z}) - 1e-15);
+    for (uint32_t i = 0; i < 200; ++i) {
+      const auto u = RayRandom(gen, {1, 2, i}).uniforms(0);
+      ASSERT_LE(t.sampleUniform(u[0], u[1]).z, top + 1e-12);
+    }
+  }
+  EXPECT_EQ(initialHemisphere()[0].maxCosine(), 1.0);
+}
+
+namespace {
+// Fraction of samples falling in each child must match the density: Omega
+// ratios for uniform sampling, Phi ratios for cosine sampling (6 sigma).
+void checkDensity(const SphericalTriangle& t, bool cosine) {
+  const Philox4x32 gen(cosine ? 7 : 8);
+  const auto kids = t.children();
+  const int n = 40000;
+  int in[4] = {0, 0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const RayRandom rnd(gen, {3, 4, static_cast<uint64_t>(i)});
+    const glm::dvec3 d = cosine ? t.sampleCosine(rnd, 1, 200)
+                                : t.sampleUniform(rnd.uniforms(1)[0], rnd.uniforms(1)[1]);
+    ASSERT_NEAR(glm::length(d), 1.0, 1e-12);
+    ASSERT_TRUE(t.contains(d));
+    for (int k = 0; k < 4; ++k)
+      if (kids[k].contains(d)) {
+        ++in[k];
+        break;
+      }
+  }
+  const double total = cosine ? t.projectedSolidAngle() : t.solidAngle();
+  for (int k = 0; k < 4; ++k) {
+    const double p = (cosine ? kids[k].projectedSolidAngle() : kids[k].solidAngle()) / total;
+    EXPECT_NEAR(double(in[k]) / n, p, 6 * std::sqrt(p * (1 - p) / n))
+        << k << (cosine ? " cos" : " uni");
+  }
+}
+}  // namespace
+
+TEST(SphericalTriangle, SamplingMatchesItsDensity) {
+  const auto level3 = regular(3);
+  // An initial triangle, one at the pole, one at the horizon.
+  const SphericalTriangle cases[] = {initialHemisphere()[1], level3[0], level3[level3.size() / 2],
+                                     level3.back()};
+  for (const auto& t : cases) {
+    checkDensity(t, false);
+    checkDensity(t, true);
+  }
+}
