@@ -3,6 +3,8 @@
 #include <sstream>
 
 #include "HemiRadSceneBuilder.h"
+#include "hemirad/criteria.h"
+#include "hemirad/hemisphere_sampler.h"
 #include "hemirad/sampler.h"
 #include "hemirad/scene.h"
 #include "hemirad/solver.h"
@@ -28,8 +30,12 @@ const char* strategyName(int s) {
   switch (s) {
     case vtkHemisphereRadiosity::UNIFORM:
       return "Uniform";
+    case vtkHemisphereRadiosity::LOCAL_DENSITY:
+      return "LocalDensity";
+    case vtkHemisphereRadiosity::VISIBLE_SURFACE:
+      return "VisibleSurface";
   }
-  return "Unknown";
+  return nullptr;
 }
 
 template <class Get>
@@ -121,7 +127,13 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   }
 
   // 2. Solve.
-  hemirad::UniformSampler sampler;
+  std::unique_ptr<hemirad::Sampler> sampler;
+  try {
+    sampler = this->MakeSampler();
+  } catch (const std::exception& e) {
+    vtkErrorMacro(<< e.what());
+    return 0;
+  }
   hemirad::SolverOptions opt;
   opt.rays = static_cast<uint64_t>(this->Rays);
   opt.convergenceThreshold = this->ConvergenceThreshold;
@@ -136,7 +148,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   };
   hemirad::SolverResult r;
   try {
-    r = hemirad::solve(*scene, sampler, opt);
+    r = hemirad::solve(*scene, *sampler, opt);
   } catch (const std::exception& e) {
     vtkErrorMacro("Radiosity solve failed: " << e.what());
     return 0;
@@ -176,10 +188,13 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   transport->SetNumberOfValues(nPatches);
   subdivision->SetNumberOfValues(nPatches);
   complexity->SetNumberOfValues(nPatches);
+  const auto* hemi = dynamic_cast<const hemirad::HemisphereSampler*>(sampler.get());
   for (vtkIdType i = 0; i < nPatches; ++i) {
     surface->SetValue(i, P[i].surfaceId);
     transport->SetValue(i, static_cast<vtkTypeInt64>(r.transportRays[i]));
-    subdivision->SetValue(i, 0);
+    subdivision->SetValue(
+        i,
+        hemi ? static_cast<vtkTypeInt64>(hemi->hemisphere(static_cast<uint32_t>(i)).probeRays) : 0);
     complexity->SetValue(i, r.complexity[i]);
   }
   cd->AddArray(surface);
@@ -205,13 +220,45 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   vtkNew<vtkStringArray> strategy;
   strategy->SetName("Strategy");
   strategy->InsertNextValue(strategyName(this->Strategy));
+  addField(fd, "MaxLevel",
+           static_cast<vtkTypeInt64>(this->Strategy == UNIFORM ? 0 : this->MaxLevel));
   fd->AddArray(strategy);
   return 1;
 }
 
+std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
+  if (this->Strategy == UNIFORM) return std::make_unique<hemirad::UniformSampler>();
+  hemirad::CriterionOptions co;
+  co.subdivision =
+      this->Subdivision == REGULAR ? hemirad::Subdivision::Regular : hemirad::Subdivision::Adaptive;
+  co.maxLevel = this->MaxLevel;
+  co.densityThreshold = this->DensityThreshold;
+  hemirad::HemisphereOptions ho;
+  ho.uniformFraction = this->UniformFraction;
+  std::unique_ptr<hemirad::Criterion> criterion;
+  switch (this->Strategy) {
+    case LOCAL_DENSITY:
+      criterion = hemirad::makeLocalDensityCriterion(co);
+      break;
+    case VISIBLE_SURFACE:
+      criterion = hemirad::makeVisibleSurfaceCriterion(co);
+      break;
+    default:
+      throw std::invalid_argument("Strategy " + std::to_string(this->Strategy) +
+                                  " is not available; use 0 (Uniform), 1 (LocalDensity) or 4 "
+                                  "(VisibleSurface)");
+  }
+  return std::make_unique<hemirad::HemisphereSampler>(std::move(criterion), ho);
+}
+
 void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Strategy: " << strategyName(this->Strategy) << "\n"
+  const char* strategy = strategyName(this->Strategy);
+  os << indent << "Strategy: " << (strategy ? strategy : "(invalid)") << "\n"
+     << indent << "Subdivision: " << (this->Subdivision == REGULAR ? "Regular" : "Adaptive") << "\n"
+     << indent << "MaxLevel: " << this->MaxLevel << "\n"
+     << indent << "UniformFraction: " << this->UniformFraction << "\n"
+     << indent << "DensityThreshold: " << this->DensityThreshold << "\n"
      << indent << "Rays: " << this->Rays << "\n"
      << indent << "ConvergenceThreshold: " << this->ConvergenceThreshold << "\n"
      << indent << "MaxIterations: " << this->MaxIterations << "\n"

@@ -9,9 +9,10 @@
  * channel in [0, 1)) and `Emission` (emitted exitance, W/m^2 when the
  * coordinates are in metres); absent arrays give DefaultReflectance and no
  * emission. An optional integer `SurfaceId` array groups patches into
- * surfaces. Patches are one-sided unless TwoSided is on: a patch emits,
- * receives and reflects on the side its normal points to (right-hand rule of
- * its point order); light reaching a back face is absorbed.
+ * surfaces; without it, edge-connected patches with equal materials and
+ * normals within 1 degree form one surface. Patches are one-sided unless TwoSided is on: a patch
+ * emits, receives and reflects on the side its normal points to (right-hand rule of its point
+ * order); light reaching a back face is absorbed.
  *
  * The solver is stochastic Jacobi shooting (see core/include/hemirad/solver.h):
  * the result converges to the exact radiosity of the mesh as Rays grows, with
@@ -33,8 +34,8 @@
  * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
  * `Seed`, `Converged`, `Partial`.
  *
- * Output port 1 (`Hemispheres`): glyphs of subdivided hemispheres; empty for
- * the Uniform strategy.
+ * Output port 1 (`Hemispheres`): glyphs of subdivided hemispheres (not yet
+ * produced: empty).
  *
  * Caveats: vertex and line cells are dropped (with one warning); cells of zero
  * area take no part in the transport (Radiosity = Emission, Irradiance 0).
@@ -43,10 +44,15 @@
 #ifndef vtkHemisphereRadiosity_h
 #define vtkHemisphereRadiosity_h
 
+#include <memory>
 #include <string>
 
 #include "HemiRadFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
+
+namespace hemirad {
+class Sampler;
+}
 
 class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm {
  public:
@@ -54,14 +60,47 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkTypeMacro(vtkHemisphereRadiosity, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Ray-distribution strategies (ARCHITECTURE.md names).
-  enum StrategyType { UNIFORM = 0 };
+  /// Ray-distribution strategies (ARCHITECTURE.md names; the values of the
+  /// ones not yet implemented are reserved).
+  enum StrategyType { UNIFORM = 0, LOCAL_DENSITY = 1, VISIBLE_SURFACE = 4 };
+  enum SubdivisionType { REGULAR = 0, ADAPTIVE = 1 };
 
   ///@{
   /// How rays are spread over each patch's hemisphere. Uniform: plain
-  /// cosine-weighted sampling.
-  vtkSetClampMacro(Strategy, int, UNIFORM, UNIFORM);
+  /// cosine-weighted sampling. LocalDensity: by the number of patches probe
+  /// rays cross. VisibleSurface: subdivided where probe rays see different
+  /// surfaces. Every strategy is unbiased; they differ in variance.
+  vtkSetMacro(Strategy, int);
   vtkGetMacro(Strategy, int);
+  ///@}
+
+  ///@{
+  /// Regular: subdivide every spherical triangle to MaxLevel and spread rays
+  /// by the criterion's score. Adaptive: subdivide only where the criterion
+  /// asks, then equal rays per leaf. (VisibleSurface is always adaptive.)
+  vtkSetClampMacro(Subdivision, int, REGULAR, ADAPTIVE);
+  vtkGetMacro(Subdivision, int);
+  ///@}
+
+  ///@{
+  /// Deepest subdivision level (0: the four initial spherical triangles; a
+  /// level multiplies the leaves by up to 4).
+  vtkSetClampMacro(MaxLevel, int, 0, 8);
+  vtkGetMacro(MaxLevel, int);
+  ///@}
+
+  ///@{
+  /// Fraction of each patch's rays spread by projected solid angle (as plain
+  /// cosine sampling would), the rest by visual complexity.
+  vtkSetClampMacro(UniformFraction, double, 0.0, 1.0);
+  vtkGetMacro(UniformFraction, double);
+  ///@}
+
+  ///@{
+  /// LocalDensity, adaptive: split a spherical triangle whose mean density
+  /// (patches crossed by its vertex probes) exceeds this.
+  vtkSetClampMacro(DensityThreshold, double, 0.0, 1e9);
+  vtkGetMacro(DensityThreshold, double);
   ///@}
 
   ///@{
@@ -133,7 +172,14 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
  private:
+  /// The engine's sampler for the current properties (throws for an unknown Strategy).
+  std::unique_ptr<hemirad::Sampler> MakeSampler() const;
+
   int Strategy{UNIFORM};
+  int Subdivision{ADAPTIVE};
+  int MaxLevel{3};
+  double UniformFraction{0.2};
+  double DensityThreshold{1.0};
   vtkIdType Rays{1000000};
   double ConvergenceThreshold{1e-3};
   int MaxIterations{1000};

@@ -22,10 +22,41 @@
       <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Uniform"/>
+          <Entry value="1" text="LocalDensity"/>
+          <Entry value="4" text="VisibleSurface"/>
         </EnumerationDomain>
         <Documentation>How each patch's rays are spread over its hemisphere. Uniform: plain
-          cosine-weighted directions (every direction in proportion to its form-factor weight).</Documentation>
+          cosine-weighted directions. LocalDensity: the hemisphere is split into spherical
+          triangles scored by the number of patches their vertex probe rays cross. VisibleSurface:
+          triangles are split while their vertex probes see different surfaces, then every leaf
+          gets the same rays. All are unbiased; they differ in noise and in probe-ray cost.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Subdivision" command="SetSubdivision" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Regular"/>
+          <Entry value="1" text="Adaptive"/>
+        </EnumerationDomain>
+        <Documentation>Regular: every spherical triangle is split down to MaxLevel and rays follow
+          the criterion's score. Adaptive: only triangles that meet the criterion are split
+          (LocalDensity: density above DensityThreshold), then equal rays per leaf.
+          VisibleSurface is always adaptive. Ignored by Uniform.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="MaxLevel" command="SetMaxLevel" number_of_elements="1" default_values="3">
+        <IntRangeDomain name="range" min="0" max="8"/>
+        <Documentation>Deepest subdivision level (0: the four initial spherical triangles; each
+          level splits a triangle into 4). Probe rays per patch grow up to 4 times per level.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="UniformFraction" command="SetUniformFraction" number_of_elements="1" default_values="0.2">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Fraction of each patch's rays spread over the spherical triangles by
+          projected solid angle, as plain cosine sampling would (section 4 of the paper), so no
+          region starves; the rest follows the visual complexity.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DensityThreshold" command="SetDensityThreshold" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>LocalDensity with Adaptive subdivision: a spherical triangle whose mean
+          density (patches crossed by its vertex probe rays) exceeds this is split.</Documentation>
+      </DoubleVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Total number of transport rays of the solve. The error of Radiosity falls
@@ -71,8 +102,9 @@
           >= 0). When absent nothing emits and the result is zero.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="SurfaceIdArrayName" command="SetSurfaceIdArrayName" number_of_elements="1" default_values="SurfaceId" panel_visibility="advanced">
-        <Documentation>Integer cell array grouping patches into surfaces; when absent every patch is
-          its own surface.</Documentation>
+        <Documentation>Integer cell array grouping patches into surfaces (used by VisibleSurface);
+          when absent, edge-connected patches with equal materials and normals within 1 degree
+          form one surface.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="DefaultReflectance" command="SetDefaultReflectance" number_of_elements="1" default_values="0.5">
         <DoubleRangeDomain name="range" min="0" max="0.999"/>
@@ -82,6 +114,10 @@
 
       <PropertyGroup label="Sampling">
         <Property name="Strategy"/>
+        <Property name="Subdivision"/>
+        <Property name="MaxLevel"/>
+        <Property name="UniformFraction"/>
+        <Property name="DensityThreshold"/>
         <Property name="Rays"/>
         <Property name="Seed"/>
         <Property name="Batches"/>

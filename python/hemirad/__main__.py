@@ -20,6 +20,15 @@ def parser():
     p.add_argument("--exposure", type=float, default=None,
                    help="PNG brightness: colour = radiosity (W/m^2) x exposure before sRGB "
                         "encoding (default: automatic)")
+    p.add_argument("--strategy", default="Uniform",
+                   choices=["Uniform", "LocalDensity", "VisibleSurface"],
+                   help="how rays are spread over each patch's hemisphere (default Uniform)")
+    p.add_argument("--subdivision", default="Adaptive", choices=["Regular", "Adaptive"],
+                   help="hemisphere subdivision of the non-uniform strategies (default Adaptive)")
+    p.add_argument("--max-level", type=int, default=3,
+                   help="deepest hemisphere subdivision level, 0..8 (default 3)")
+    p.add_argument("--uniform-fraction", type=float, default=0.2,
+                   help="fraction of rays spread as cosine sampling would, 0..1 (default 0.2)")
     p.add_argument("--rays", type=int, default=1000000,
                    help="total transport rays of the solve (default 1000000); error ~ 1/sqrt(rays)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
@@ -55,6 +64,8 @@ CHECKS = [
     ("threads", lambda v: v >= 0, "an integer >= 0 (0: every core)"),
     ("default_reflectance", lambda v: 0 <= v < 1, "a number in [0, 1)"),
     ("resolution", lambda v: 1 <= v <= 1024, "an integer in [1, 1024]"),
+    ("max_level", lambda v: 0 <= v <= 8, "an integer in [0, 8]"),
+    ("uniform_fraction", lambda v: 0 <= v <= 1, "a number in [0, 1]"),
     ("exposure", lambda v: v is None or v > 0, "a number > 0"),
 ]
 

@@ -85,9 +85,15 @@ def _collect(obj, event):
     return messages
 
 
+# Strategy names (ARCHITECTURE.md) and their vtkHemisphereRadiosity values.
+STRATEGIES = {"Uniform": 0, "LocalDensity": 1, "VisibleSurface": 4}
+SUBDIVISIONS = {"Regular": 0, "Adaptive": 1}
+
+
 def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, batches=8,
           threads=0, two_sided=False, reflectance_array="Reflectance",
           emission_array="Emission", surface_array="SurfaceId", default_reflectance=0.5,
+          strategy="Uniform", subdivision="Adaptive", max_level=3, uniform_fraction=0.2,
           progress=None):
     """Runs vtkHemisphereRadiosity on a vtkPolyData.
 
@@ -107,6 +113,14 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
     f.SetEmissionArrayName(emission_array)
     f.SetSurfaceIdArrayName(surface_array)
     f.SetDefaultReflectance(default_reflectance)
+    if strategy not in STRATEGIES:
+        raise PipelineError("unknown strategy '%s'; one of %s" % (strategy, ", ".join(STRATEGIES)))
+    if subdivision not in SUBDIVISIONS:
+        raise PipelineError("unknown subdivision '%s'; Regular or Adaptive" % subdivision)
+    f.SetStrategy(STRATEGIES[strategy])
+    f.SetSubdivision(SUBDIVISIONS[subdivision])
+    f.SetMaxLevel(int(max_level))
+    f.SetUniformFraction(uniform_fraction)
     errors = _collect(f, vtkCommand.ErrorEvent)
     warnings = _collect(f, vtkCommand.WarningEvent)
     if progress:
@@ -308,7 +322,9 @@ def run(args):
         max_iterations=args.max_iterations, batches=args.batches, threads=args.threads,
         two_sided=args.two_sided, reflectance_array=args.reflectance_array,
         emission_array=args.emission_array, surface_array=args.surface_array,
-        default_reflectance=args.default_reflectance, progress=bar)
+        default_reflectance=args.default_reflectance, strategy=args.strategy,
+        subdivision=args.subdivision, max_level=args.max_level,
+        uniform_fraction=args.uniform_fraction, progress=bar)
     bar.done()
     for w in warnings:
         print("warning: " + w, file=sys.stderr)

@@ -114,6 +114,31 @@ check(abs(field(out, "TotalEmittedPower")[0] - 2.5) < 1e-9,
       "concave polygon area (2.5 m^2) from its triangulation: emitted %.6f"
       % field(out, "TotalEmittedPower")[0])
 
+# --- Hemisphere strategies through the filter: same answer as Uniform. -----
+# Per patch, z = (B_s - B_u) / sqrt(se_s^2 + se_u^2) is ~ Student t (7 dof,
+# variance 1.4) for unbiased estimators: the mean of z over 1216 patches is
+# within 0.2 (6 sigma) of 0 and the mean of z^2 below 2.5.
+ref, _, _ = run(cb, Rays=2000000, Seed=11)
+Bu, su = cell_array(ref, "Radiosity"), cell_array(ref, "RadiosityStdError")
+for strategy, name in ((1, "LocalDensity"), (4, "VisibleSurface")):
+    for sub in (0, 1):
+        out, msgs, _ = run(cb, Rays=2000000, Seed=12, Strategy=strategy, Subdivision=sub)
+        label = "%s/%s" % (name, ("Regular", "Adaptive")[sub])
+        check(not msgs.errors and field(out, "Strategy") == name, label + ": runs, Strategy field")
+        Bs, ss = cell_array(out, "Radiosity"), cell_array(out, "RadiosityStdError")
+        lit = (su[:, 1] > 0) & (ss[:, 1] > 0)
+        z = (Bs[lit, 1] - Bu[lit, 1]) / np.sqrt(ss[lit, 1] ** 2 + su[lit, 1] ** 2)
+        check(abs(z.mean()) < 0.2 and (z ** 2).mean() < 2.5,
+              "%s agrees with Uniform: mean z %.3f, mean z^2 %.2f over %d patches"
+              % (label, z.mean(), (z ** 2).mean(), lit.sum()))
+        sub_rays = cell_array(out, "SubdivisionRays")
+        check(field(out, "SubdivisionRays") == sub_rays.sum() > 0
+              and field(out, "SubdivisionRays") + field(out, "TransportRays") <= 2000000,
+              label + ": subdivision rays counted per patch and within the budget")
+        vc = cell_array(out, "VisualComplexity")
+        check(((vc >= 4) | (sub_rays == 0)).all(), label + ": every subdivided patch has >= 4 leaves")
+        check(field(out, "EnergyBalanceError") < 1e-9, label + ": energy balance")
+
 # --- Orientation of star-shaped polygons: a 5-point star listed counter-
 # clockwise seen from +z must face +z (a corner-sum normal would flip it).
 import math as _m

@@ -112,6 +112,10 @@ code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5" in err and ">= 0" in err, "a negative seed is refused, not clamped")
 code, out, err = cli(vtp, "-o", "x.vtu", "--batches", "1")
 check(code == 2 and "--batches is 1" in err, "batches out of range is refused")
+code, out, err = cli(vtp, "-o", "vs.vtu", "--rays", 50000, "--strategy", "VisibleSurface",
+                     "--max-level", 2)
+check(code == 0 and "strategy VisibleSurface" in out, "CLI runs --strategy VisibleSurface (%s)"
+      % (out.strip().splitlines() or [""])[-1])
 code, out, err = cli("--help")
 check(code == 0 and "--rays" in out and "--seed" in out, "--help lists the options")
 

@@ -18,6 +18,11 @@ f.Rays = 300000
 f.Seed = 7
 check(f.Strategy == "Uniform" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
       "property defaults: Strategy Uniform, ConvergenceThreshold 1e-3, Batches 8")
+domain = f.GetProperty("Strategy").GetAvailable()
+check(all(name in domain for name in ("Uniform", "LocalDensity", "VisibleSurface")),
+      "Strategy drop-down lists Uniform, LocalDensity, VisibleSurface: %s" % list(domain))
+check(list(f.GetProperty("Subdivision").GetAvailable()) == ["Regular", "Adaptive"],
+      "Subdivision drop-down: Regular, Adaptive")
 f.UpdatePipeline()
 out = servermanager.Fetch(f)
 B = cell_array(out, "Radiosity")
@@ -29,6 +34,12 @@ check(B[sid == 7][:, 0].mean() > 3 * B[sid == 7][:, 1].mean() and
 check(field(out, "EnergyBalanceError") < 1e-9, "energy balance through the proxy")
 check(field(out, "Seed") == 7, "Seed reaches the filter")
 hemis = servermanager.Fetch(f, idx=1) if False else None  # port 1 checked below
+f.Strategy = "VisibleSurface"
+f.MaxLevel = 2
+f.UpdatePipeline()
+vs = servermanager.Fetch(f)
+check(field(vs, "Strategy") == "VisibleSurface" and field(vs, "SubdivisionRays") > 0,
+      "Strategy set by name through the proxy reaches the filter")
 info = f.GetDataInformation(1)
 check(info.GetNumberOfCells() == 0, "Hemispheres port exists (empty for Uniform)")
 finish()
