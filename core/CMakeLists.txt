@@ -1,5 +1,6 @@
 # libhemirad: the engine. C++17, Embree 3, GLM, TBB; no VTK.
 add_library(hemirad_core STATIC
+  src/centroid_tree.cpp
   src/criteria.cpp
   src/hemisphere_sampler.cpp
   src/sampling.cpp

@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "hemirad/centroid_tree.h"
 #include "hemirad/sampling.h"
 #include "hemirad/scene.h"
 
@@ -71,6 +72,15 @@ void equalAllocation(std::vector<HemisphereRegion>& leaves) {
   for (auto& r : leaves) r.allocation = 1.0 / static_cast<double>(leaves.size());
 }
 
+// Regular: rays in proportion to density (a hemisphere that sees nothing
+// keeps the cosine share); adaptive: equal rays per leaf.
+void densityAllocation(std::vector<HemisphereRegion>& leaves, bool regular) {
+  if (!regular) return equalAllocation(leaves);
+  double sum = 0.0;
+  for (const auto& r : leaves) sum += r.density;
+  for (auto& r : leaves) r.allocation = sum > 0.0 ? r.density / sum : r.projected / kPi;
+}
+
 void checkOptions(const CriterionOptions& o) {
   if (o.maxLevel < 0 || o.maxLevel > 10)
     throw std::invalid_argument("MaxLevel is " + std::to_string(o.maxLevel) +
@@ -94,21 +104,54 @@ class LocalDensity final : public Criterion {
         probe, o_.maxLevel,
         [&](const std::array<double, 3>& v) { return regular || mean(v) > threshold; },
         [&](const std::array<double, 3>& v, HemisphereRegion& r) { r.density = mean(v); });
-    if (regular) {
-      // Rays in proportion to density; a hemisphere that sees nothing keeps
-      // the cosine share.
-      double sum = 0.0;
-      for (const auto& r : h.leaves) sum += r.density;
-      for (auto& r : h.leaves) r.allocation = sum > 0.0 ? r.density / sum : r.projected / kPi;
-    } else {
-      equalAllocation(h.leaves);
-    }
+    densityAllocation(h.leaves, regular);
     h.probeRays = probe.rays();
     return h;
   }
 
  private:
   CriterionOptions o_;
+};
+
+class GlobalDensity final : public Criterion {
+ public:
+  explicit GlobalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
+  std::string name() const override { return "GlobalDensity"; }
+  void prepare(const Scene& scene) override {
+    std::vector<glm::dvec3> points;
+    std::vector<uint32_t> ids;
+    for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+      if (scene.patch(p).triangleCount == 0) continue;
+      points.push_back(scene.patch(p).centroid);
+      ids.push_back(p);
+    }
+    tree_ = std::make_unique<CentroidTree>(std::move(points), std::move(ids));
+  }
+  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    const glm::dvec3 origin = scene.probeOrigin(p);
+    const Frame frame(scene.patch(p).normal);
+    const bool regular = o_.subdivision == Subdivision::Regular;
+    PatchHemisphere h;
+    std::function<void(const SphericalTriangle&, int)> visit = [&](const SphericalTriangle& t,
+                                                                   int level) {
+      const double count = tree_->countInPyramid(origin, frame.toWorld(t.a), frame.toWorld(t.b),
+                                                 frame.toWorld(t.c), p);
+      if (level < o_.maxLevel && (regular || count > o_.densityThreshold)) {
+        for (const auto& c : t.children()) visit(c, level + 1);
+        return;
+      }
+      HemisphereRegion r = region(t, level);
+      r.density = count;
+      h.leaves.push_back(r);
+    };
+    for (const auto& t : initialHemisphere()) visit(t, 0);
+    densityAllocation(h.leaves, regular);
+    return h;
+  }
+
+ private:
+  CriterionOptions o_;
+  std::unique_ptr<CentroidTree> tree_;
 };
 
 class VisibleSurface final : public Criterion {
@@ -144,6 +187,31 @@ class VisibleSurface final : public Criterion {
 
 std::unique_ptr<Criterion> makeLocalDensityCriterion(const CriterionOptions& options) {
   return std::make_unique<LocalDensity>(options);
+}
+
+std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
+                                             const CriterionOptions& criterion,
+                                             const HemisphereOptions& hemisphere) {
+  if (strategy == "Uniform") return std::make_unique<UniformSampler>();
+  if (strategy == "LocalDensity")
+    return std::make_unique<HemisphereSampler>(makeLocalDensityCriterion(criterion), hemisphere);
+  if (strategy == "GlobalDensity")
+    return std::make_unique<HemisphereSampler>(makeGlobalDensityCriterion(criterion), hemisphere);
+  if (strategy == "GlobalDensityDynamic")
+    return std::make_unique<DynamicHemisphereSampler>(makeGlobalDensityCriterion(criterion),
+                                                      hemisphere);
+  if (strategy == "VisibleSurface")
+    return std::make_unique<HemisphereSampler>(makeVisibleSurfaceCriterion(criterion), hemisphere);
+  if (strategy == "VisibleSurfaceDynamic")
+    return std::make_unique<DynamicHemisphereSampler>(makeVisibleSurfaceCriterion(criterion),
+                                                      hemisphere);
+  throw std::invalid_argument("unknown Strategy '" + strategy +
+                              "'; one of Uniform, LocalDensity, GlobalDensity, "
+                              "GlobalDensityDynamic, VisibleSurface, VisibleSurfaceDynamic");
+}
+
+std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& options) {
+  return std::make_unique<GlobalDensity>(options);
 }
 
 std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& options) {

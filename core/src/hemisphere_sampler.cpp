@@ -28,6 +28,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   const size_t n = scene.patchCount();
   hemispheres_.assign(n, PatchHemisphere{});
   prefix_.assign(n, {});
+  criterion_->prepare(scene);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
   // only its own slot, so the result does not depend on the thread count.
@@ -126,6 +127,41 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
 
 double HemisphereSampler::complexity(uint32_t patch) const {
   return patch < hemispheres_.size() ? static_cast<double>(hemispheres_[patch].leaves.size()) : 0.0;
+}
+
+void DynamicHemisphereSampler::beginBatch() {
+  ratio_.assign(hemispheres_.size(), {});
+  normaliser_.assign(hemispheres_.size(), 0.0);
+}
+
+void DynamicHemisphereSampler::observe(const IterationRays& rays) {
+  std::vector<std::pair<uint32_t, uint32_t>> hits;  // (leaf, patch hit)
+  for (uint32_t p = 0; p < rays.patchCount && p < hemispheres_.size(); ++p) {
+    const auto& prefix = prefix_[p];
+    if (prefix.empty()) continue;  // plain cosine this iteration: no leaf statistics
+    const size_t leaves = prefix.size() - 1;
+    hits.clear();
+    for (uint64_t r = rays.rayOffset[p]; r < rays.rayOffset[p + 1]; ++r)
+      if (rays.hitPatch[r] != kNoPatch) hits.emplace_back(rays.region[r], rays.hitPatch[r]);
+    std::sort(hits.begin(), hits.end());
+    hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+    std::vector<double> distinct(leaves, 0.0);
+    for (const auto& h : hits) distinct[h.first] += 1.0;
+    auto& ratio = ratio_[p];
+    ratio.assign(leaves, 0.0);
+    for (size_t k = 0; k < leaves; ++k)
+      ratio[k] = distinct[k] / static_cast<double>(prefix[k + 1] - prefix[k]);
+    double norm = 0.0;
+    for (size_t k = 0; k < leaves; ++k) norm += hemispheres_[p].leaves[k].allocation * ratio[k];
+    normaliser_[p] = norm;
+  }
+}
+
+double DynamicHemisphereSampler::allocation(uint32_t patch, size_t leaf) const {
+  const double base = hemispheres_[patch].leaves[leaf].allocation;
+  // Not observed yet, or every leaf reached nothing: the criterion alone.
+  if (patch >= normaliser_.size() || !(normaliser_[patch] > 0.0)) return base;
+  return base * ratio_[patch][leaf] / normaliser_[patch];
 }
 
 }  // namespace hemirad

@@ -5,6 +5,7 @@
 #include <functional>
 #include <glm/geometric.hpp>
 
+#include "hemirad/centroid_tree.h"
 #include "hemirad/rng.h"
 #include "hemirad/sampling.h"
 #include "hemirad/spherical_triangle.h"
@@ -118,5 +119,30 @@ TEST(SphericalTriangle, SamplingMatchesItsDensity) {
   for (const auto& t : cases) {
     checkDensity(t, false);
     checkDensity(t, true);
+  }
+}
+
+TEST(CentroidTree, CountsEqualBruteForce) {
+  const Philox4x32 gen(33);
+  std::vector<glm::dvec3> pts;
+  std::vector<uint32_t> ids;
+  for (uint32_t i = 0; i < 3000; ++i) {
+    const auto u = RayRandom(gen, {9, 0, i}).uniforms(0);
+    pts.emplace_back(4 * u[0] - 2, 4 * u[1] - 2, 4 * u[2] - 2);
+    ids.push_back(i);
+  }
+  const CentroidTree tree(pts, ids);
+  const glm::dvec3 apex(0.1, -0.2, 0.05);
+  for (const auto& t : regular(3)) {
+    // Rotate the hemisphere so that the pyramids point every way.
+    const Frame f(glm::normalize(glm::dvec3(0.3, -0.5, 0.8)));
+    const glm::dvec3 a = f.toWorld(t.a), b = f.toWorld(t.b), c = f.toWorld(t.c);
+    uint32_t brute = 0;
+    for (const auto& p : pts) {
+      const glm::dvec3 d = p - apex;
+      brute += glm::dot(d, glm::cross(a, b)) >= 0 && glm::dot(d, glm::cross(b, c)) >= 0 &&
+               glm::dot(d, glm::cross(c, a)) >= 0;
+    }
+    ASSERT_EQ(tree.countInPyramid(apex, a, b, c, UINT32_MAX), brute);
   }
 }

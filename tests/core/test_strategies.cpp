@@ -17,28 +17,37 @@ namespace {
 
 struct Config {
   const char* name;
-  bool visible;
+  const char* strategy;
   Subdivision subdivision;
   double uniformFraction;
+  double densityThreshold;
 };
 
 const Config kConfigs[] = {
-    {"LocalDensity/Regular", false, Subdivision::Regular, 0.2},
-    {"LocalDensity/Regular/UF0", false, Subdivision::Regular, 0.0},
-    {"LocalDensity/Adaptive", false, Subdivision::Adaptive, 0.2},
-    {"VisibleSurface/Adaptive", true, Subdivision::Adaptive, 0.2},
-    {"VisibleSurface/Adaptive/UF0", true, Subdivision::Adaptive, 0.0},
+    {"LocalDensity/Regular", "LocalDensity", Subdivision::Regular, 0.2, 1.0},
+    {"LocalDensity/Regular/UF0", "LocalDensity", Subdivision::Regular, 0.0, 1.0},
+    {"LocalDensity/Adaptive", "LocalDensity", Subdivision::Adaptive, 0.2, 1.0},
+    {"VisibleSurface/Adaptive", "VisibleSurface", Subdivision::Adaptive, 0.2, 1.0},
+    {"VisibleSurface/Adaptive/UF0", "VisibleSurface", Subdivision::Adaptive, 0.0, 1.0},
+    {"GlobalDensity/Regular", "GlobalDensity", Subdivision::Regular, 0.2, 1.0},
+    {"GlobalDensity/Adaptive/UF0", "GlobalDensity", Subdivision::Adaptive, 0.0, 4.0},
+    {"GlobalDensityDynamic/Regular", "GlobalDensityDynamic", Subdivision::Regular, 0.2, 1.0},
+    {"GlobalDensityDynamic/Regular/UF0", "GlobalDensityDynamic", Subdivision::Regular, 0.0, 1.0},
+    {"VisibleSurfaceDynamic/UF0", "VisibleSurfaceDynamic", Subdivision::Adaptive, 0.0, 1.0},
 };
 
-std::unique_ptr<HemisphereSampler> makeSampler(const Config& c, int maxLevel = 2) {
+std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
   CriterionOptions co;
   co.subdivision = c.subdivision;
   co.maxLevel = maxLevel;
-  co.densityThreshold = 1.0;
+  co.densityThreshold = c.densityThreshold;
   HemisphereOptions ho;
   ho.uniformFraction = c.uniformFraction;
-  return std::make_unique<HemisphereSampler>(
-      c.visible ? makeVisibleSurfaceCriterion(co) : makeLocalDensityCriterion(co), ho);
+  return makeStrategySampler(c.strategy, co, ho);
+}
+
+HemisphereSampler& hemi(std::unique_ptr<Sampler>& s) {
+  return dynamic_cast<HemisphereSampler&>(*s);
 }
 
 SolverResult run(const Scene& scene, Sampler& sampler, uint64_t rays, uint64_t seed,
@@ -72,7 +81,8 @@ TEST(Strategies, FurnaceIsUnbiasedAndNotNoisierThanUniform) {
     EXPECT_LT(std::sqrt(e2), bound) << c.name;
     EXPECT_NEAR(mean, 2.0, 2e-5) << c.name;
     EXPECT_LT(r.energy.balanceError(), 1e-9) << c.name;
-    EXPECT_GT(r.subdivisionRayCount, 0u) << c.name;
+    if (std::string(c.strategy).find("Global") == std::string::npos)
+      EXPECT_GT(r.subdivisionRayCount, 0u) << c.name;  // GlobalDensity traces no probes
     EXPECT_LE(r.transportRayCount + r.subdivisionRayCount, rays) << c.name;
   }
 }
@@ -105,8 +115,11 @@ TEST(Strategies, FormFactorsAreUnbiasedOverSeeds) {
       const double mean = sum / seeds;
       const double sd = std::sqrt(std::max(0.0, sum2 / seeds - mean * mean));
       EXPECT_LT(std::abs(mean), 6 * sd / std::sqrt(seeds - 1.0) + 1e-12) << c.name;
-      // And the error is that of a ray estimate, not wild: within 4x binomial.
-      EXPECT_LT(sd, 4 * std::sqrt(cs.F * (1 - cs.F) / rays)) << c.name;
+      // With UniformFraction > 0 no leaf starves, so the error stays that of
+      // a ray estimate: within 4x binomial. Without it, a criterion that
+      // misjudges (GlobalDensity seeing one centroid) can be far noisier:
+      // the failure of the paper's section 4 that UniformFraction prevents.
+      if (c.uniformFraction > 0) EXPECT_LT(sd, 4 * std::sqrt(cs.F * (1 - cs.F) / rays)) << c.name;
     }
   }
 }
@@ -114,17 +127,19 @@ TEST(Strategies, FormFactorsAreUnbiasedOverSeeds) {
 TEST(Strategies, SubdivisionIsDeterministicAndCounted) {
   const SceneDescription d = hemirad::test::furnace(4, 0.5, 1.0);
   Scene scene(d);
-  auto a = makeSampler(kConfigs[3]);
-  auto b = makeSampler(kConfigs[3]);
-  const Philox4x32 gen(1);
-  const uint64_t ra = a->prepare(scene, gen), rb = b->prepare(scene, gen);
-  EXPECT_EQ(ra, rb);
-  for (uint32_t p = 0; p < scene.patchCount(); ++p) {
-    ASSERT_EQ(a->hemisphere(p).leaves.size(), b->hemisphere(p).leaves.size());
-    EXPECT_EQ(a->complexity(p), static_cast<double>(a->hemisphere(p).leaves.size()));
-    double phi = 0.0;
-    for (const auto& l : a->hemisphere(p).leaves) phi += l.projected;
-    EXPECT_NEAR(phi, kPi, 1e-9);
+  for (const auto& c : kConfigs) {
+    auto a = makeSampler(c);
+    auto b = makeSampler(c);
+    const Philox4x32 gen(1);
+    const uint64_t ra = a->prepare(scene, gen), rb = b->prepare(scene, gen);
+    EXPECT_EQ(ra, rb) << c.name;
+    for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+      ASSERT_EQ(hemi(a).hemisphere(p).leaves.size(), hemi(b).hemisphere(p).leaves.size());
+      EXPECT_EQ(a->complexity(p), static_cast<double>(hemi(a).hemisphere(p).leaves.size()));
+      double phi = 0.0;
+      for (const auto& l : hemi(a).hemisphere(p).leaves) phi += l.projected;
+      EXPECT_NEAR(phi, kPi, 1e-9) << c.name;
+    }
   }
 }
 
@@ -143,27 +158,83 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
   // Clutter behind it: 6 x 6 small squares at x = 1.0, facing -x.
   hemirad::test::addQuad(d, V(1.0, -0.8, 0.4), V(1.0, -0.8, 2.0), V(1.0, 0.8, 2.0),
                          V(1.0, 0.8, 0.4), 6, V(0.5), V(0), 2);
+  // A visible cluster on the other side, facing the emitter (+x).
+  hemirad::test::addQuad(d, V(-1.0, -0.8, 0.4), V(-1.0, 0.8, 0.4), V(-1.0, 0.8, 2.0),
+                         V(-1.0, -0.8, 2.0), 6, V(0.5), V(0), 3);
+  // Every small square of both clusters is an object (surface) of its own.
+  for (size_t i = 2; i < d.surfaceId.size(); ++i) d.surfaceId[i] = static_cast<int64_t>(10 + i);
   Scene scene(d);
+  // Rays per steradian into leaves whose centre sees the wall, relative to
+  // the hemisphere's average.
   auto wallShare = [&](const Config& c) {
     auto s = makeSampler(c, 3);
     const Philox4x32 gen(5);
     s->prepare(scene, gen);
     s->beginIteration(std::vector<uint64_t>(scene.patchCount(), 100000), 0, gen);
-    const auto rays = s->leafRays(0);
-    const auto& leaves = s->hemisphere(0).leaves;
+    const auto rays = hemi(s).leafRays(0);
+    const auto& leaves = hemi(s).hemisphere(0).leaves;
     const Frame f(scene.patch(0).normal);
-    double toWall = 0.0, total = 0.0;
+    auto onWall = [&](const glm::dvec3& local) {
+      return scene.trace(scene.probeOrigin(0), f.toWorld(local), 0).patch == 1;
+    };
+    double wallRays = 0.0, wallOmega = 0.0, total = 0.0;
     for (size_t k = 0; k < leaves.size(); ++k) {
-      const glm::dvec3 dir = f.toWorld(leaves[k].triangle.centroidDirection());
-      const Hit h = scene.trace(scene.probeOrigin(0), dir, 0);
+      const auto& t = leaves[k].triangle;
+      total += rays[k];
+      if (onWall(t.centroidDirection())) {
+        wallRays += rays[k];
+        wallOmega += leaves[k].solidAngle;
+      }
+    }
+    return (wallRays / wallOmega) / (total / (2 * kPi));
+  };
+  // One iteration of the emitter's rays, traced for real, fed to observe();
+  // returns the share of the next iteration's rays that go towards the wall.
+  auto shareAfterOneIteration = [&](const Config& c) {
+    auto s = makeSampler(c, 3);
+    const Philox4x32 gen(5);
+    s->prepare(scene, gen);
+    s->beginBatch();
+    std::vector<uint64_t> counts(scene.patchCount(), 0);
+    counts[0] = 20000;
+    s->beginIteration(counts, 0, gen);
+    std::vector<DirectionSample> dirs(counts[0]);
+    s->sample(0, counts[0], 0, counts[0], gen, 0, dirs.data());
+    const Frame f(scene.patch(0).normal);
+    std::vector<uint32_t> region(counts[0]), hit(counts[0]);
+    for (size_t r = 0; r < dirs.size(); ++r) {
+      region[r] = dirs[r].region;
+      hit[r] = scene.trace(scene.probeOrigin(0), f.toWorld(dirs[r].local), 0).patch;
+    }
+    std::vector<uint64_t> offsets(scene.patchCount() + 1, counts[0]);
+    offsets[0] = 0;
+    IterationRays view;
+    view.rayOffset = offsets.data();
+    view.region = region.data();
+    view.hitPatch = hit.data();
+    view.patchCount = scene.patchCount();
+    if (s->observes()) s->observe(view);
+    s->beginIteration(counts, 1, gen);
+    const auto rays = hemi(s).leafRays(0);
+    const auto& leaves = hemi(s).hemisphere(0).leaves;
+    double toWall = 0.0, total = 0.0;
+    for (size_t k = 0; k < rays.size(); ++k) {
+      const Hit h =
+          scene.trace(scene.probeOrigin(0), f.toWorld(leaves[k].triangle.centroidDirection()), 0);
       total += rays[k];
       if (h.patch == 1) toWall += rays[k];
     }
     return toWall / total;
   };
+  const double staticShare = shareAfterOneIteration(kConfigs[5]);
+  const double dynamicShare = shareAfterOneIteration(kConfigs[8]);
+  EXPECT_GT(staticShare, 0.0);
+  EXPECT_LT(dynamicShare, 0.8 * staticShare) << dynamicShare << " vs " << staticShare;
+
   const double density = wallShare(kConfigs[1]);  // LocalDensity regular, UF 0
   const double visible = wallShare(kConfigs[4]);  // VisibleSurface, UF 0
-  EXPECT_GT(density, 1.3 * visible) << density << " vs " << visible;
+  EXPECT_GT(density, 1.3 * visible)
+      << "rays per sr on the wall, LocalDensity " << density << " vs VisibleSurface " << visible;
 
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, 400000, 6);

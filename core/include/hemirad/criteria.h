@@ -27,10 +27,25 @@ struct CriterionOptions {
 /// triangle's density is the mean over its three vertices.
 std::unique_ptr<Criterion> makeLocalDensityCriterion(const CriterionOptions& options);
 
+/// Section 2.3: the global density of a spherical triangle is the number of
+/// patches inside its pyramid: patches whose centroid c satisfies
+/// c - o = l1 a + l2 b + l3 c with l >= 0 (o the probe origin, a, b, c the
+/// triangle's vertex directions in world space). Counted with a k-d tree of
+/// centroids (CentroidTree); no rays are traced. Regular: rays in proportion
+/// to the count; adaptive: split where the count exceeds DensityThreshold.
+std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& options);
+
 /// Section 3.2: split a triangle while its three vertex probes see different
 /// first-hit surfaces (SurfaceId; the sky is a surface of its own), down to
 /// maxLevel; equal rays per leaf. Its density is the number of distinct
 /// surfaces at its vertices.
 std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& options);
+
+/// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
+/// LocalDensity, GlobalDensity, GlobalDensityDynamic, VisibleSurface,
+/// VisibleSurfaceDynamic. Throws std::invalid_argument for other names.
+std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
+                                             const CriterionOptions& criterion,
+                                             const HemisphereOptions& hemisphere);
 
 }  // namespace hemirad

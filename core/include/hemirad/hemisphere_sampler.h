@@ -39,6 +39,8 @@ class Criterion {
  public:
   virtual ~Criterion() = default;
   virtual std::string name() const = 0;
+  /// Once per solve, before the patches are built (e.g. a spatial index).
+  virtual void prepare(const Scene& scene) { (void)scene; }
   virtual PatchHemisphere build(const Scene& scene, uint32_t patch,
                                 const Philox4x32& gen) const = 0;
 };
@@ -78,6 +80,30 @@ class HemisphereSampler : public Sampler {
   std::vector<PatchHemisphere> hemispheres_;
   /// Per patch shooting this iteration: prefix sums of rays per leaf.
   std::vector<std::vector<uint64_t>> prefix_;
+};
+
+/// Section 2.4's dynamic improvement, for any criterion: after each
+/// iteration, each leaf's ratio (distinct patches that received power from
+/// its rays) / (rays sent into it) measures how much of the scene the leaf
+/// really reaches; the next iteration's allocation is the criterion's times
+/// that ratio (every leaf of a stratified patch gets a ray, so every ratio is
+/// observed; a patch not yet observed uses the criterion's). The allocation
+/// of an iteration depends only on earlier iterations, so the estimate stays
+/// unbiased; each batch starts afresh, so batches stay independent.
+class DynamicHemisphereSampler final : public HemisphereSampler {
+ public:
+  using HemisphereSampler::HemisphereSampler;
+  std::string name() const override { return criterion_->name() + "Dynamic"; }
+  void beginBatch() override;
+  bool observes() const override { return true; }
+  void observe(const IterationRays& rays) override;
+
+ protected:
+  double allocation(uint32_t patch, size_t leaf) const override;
+
+ private:
+  std::vector<std::vector<double>> ratio_;  ///< per patch, per leaf
+  std::vector<double> normaliser_;          ///< per patch: sum of base * ratio; 0: unobserved
 };
 
 }  // namespace hemirad
