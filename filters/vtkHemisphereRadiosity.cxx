@@ -32,8 +32,14 @@ const char* strategyName(int s) {
       return "Uniform";
     case vtkHemisphereRadiosity::LOCAL_DENSITY:
       return "LocalDensity";
+    case vtkHemisphereRadiosity::GLOBAL_DENSITY:
+      return "GlobalDensity";
+    case vtkHemisphereRadiosity::GLOBAL_DENSITY_DYNAMIC:
+      return "GlobalDensityDynamic";
     case vtkHemisphereRadiosity::VISIBLE_SURFACE:
       return "VisibleSurface";
+    case vtkHemisphereRadiosity::VISIBLE_SURFACE_DYNAMIC:
+      return "VisibleSurfaceDynamic";
   }
   return nullptr;
 }
@@ -227,7 +233,12 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
 }
 
 std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
-  if (this->Strategy == UNIFORM) return std::make_unique<hemirad::UniformSampler>();
+  const char* name = strategyName(this->Strategy);
+  if (!name)
+    throw std::invalid_argument(
+        "Strategy " + std::to_string(this->Strategy) +
+        " is not available; use 0 Uniform, 1 LocalDensity, 2 GlobalDensity, 3 "
+        "GlobalDensityDynamic, 4 VisibleSurface or 6 VisibleSurfaceDynamic");
   hemirad::CriterionOptions co;
   co.subdivision =
       this->Subdivision == REGULAR ? hemirad::Subdivision::Regular : hemirad::Subdivision::Adaptive;
@@ -235,20 +246,7 @@ std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
   co.densityThreshold = this->DensityThreshold;
   hemirad::HemisphereOptions ho;
   ho.uniformFraction = this->UniformFraction;
-  std::unique_ptr<hemirad::Criterion> criterion;
-  switch (this->Strategy) {
-    case LOCAL_DENSITY:
-      criterion = hemirad::makeLocalDensityCriterion(co);
-      break;
-    case VISIBLE_SURFACE:
-      criterion = hemirad::makeVisibleSurfaceCriterion(co);
-      break;
-    default:
-      throw std::invalid_argument("Strategy " + std::to_string(this->Strategy) +
-                                  " is not available; use 0 (Uniform), 1 (LocalDensity) or 4 "
-                                  "(VisibleSurface)");
-  }
-  return std::make_unique<hemirad::HemisphereSampler>(std::move(criterion), ho);
+  return hemirad::makeStrategySampler(name, co, ho);
 }
 
 void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {

@@ -62,14 +62,24 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   /// Ray-distribution strategies (ARCHITECTURE.md names; the values of the
   /// ones not yet implemented are reserved).
-  enum StrategyType { UNIFORM = 0, LOCAL_DENSITY = 1, VISIBLE_SURFACE = 4 };
+  enum StrategyType {
+    UNIFORM = 0,
+    LOCAL_DENSITY = 1,
+    GLOBAL_DENSITY = 2,
+    GLOBAL_DENSITY_DYNAMIC = 3,
+    VISIBLE_SURFACE = 4,
+    VISIBLE_SURFACE_DYNAMIC = 6
+  };
   enum SubdivisionType { REGULAR = 0, ADAPTIVE = 1 };
 
   ///@{
   /// How rays are spread over each patch's hemisphere. Uniform: plain
   /// cosine-weighted sampling. LocalDensity: by the number of patches probe
-  /// rays cross. VisibleSurface: subdivided where probe rays see different
-  /// surfaces. Every strategy is unbiased; they differ in variance.
+  /// rays cross. GlobalDensity: by the number of patch centroids inside each
+  /// spherical triangle's pyramid. VisibleSurface: subdivided where probe
+  /// rays see different surfaces. *Dynamic: the allocation is further steered
+  /// by the distinct patches each region's rays reached in the previous
+  /// iteration. Every strategy is unbiased; they differ in variance.
   vtkSetMacro(Strategy, int);
   vtkGetMacro(Strategy, int);
   ///@}

@@ -23,13 +23,19 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="Uniform"/>
           <Entry value="1" text="LocalDensity"/>
+          <Entry value="2" text="GlobalDensity"/>
+          <Entry value="3" text="GlobalDensityDynamic"/>
           <Entry value="4" text="VisibleSurface"/>
+          <Entry value="6" text="VisibleSurfaceDynamic"/>
         </EnumerationDomain>
         <Documentation>How each patch's rays are spread over its hemisphere. Uniform: plain
           cosine-weighted directions. LocalDensity: the hemisphere is split into spherical
-          triangles scored by the number of patches their vertex probe rays cross. VisibleSurface:
-          triangles are split while their vertex probes see different surfaces, then every leaf
-          gets the same rays. All are unbiased; they differ in noise and in probe-ray cost.</Documentation>
+          triangles scored by the number of patches their vertex probe rays cross. GlobalDensity:
+          scored by the number of patch centroids inside each triangle's pyramid (no probe rays).
+          VisibleSurface: triangles are split while their vertex probes see different surfaces,
+          then every leaf gets the same rays. The Dynamic variants also steer each iteration's
+          rays by how many distinct patches each region's rays reached in the previous one. All
+          are unbiased; they differ in noise and in probe-ray cost.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Subdivision" command="SetSubdivision" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">

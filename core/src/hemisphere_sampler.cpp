@@ -27,7 +27,7 @@ HemisphereSampler::HemisphereSampler(std::unique_ptr<Criterion> criterion,
 uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   const size_t n = scene.patchCount();
   hemispheres_.assign(n, PatchHemisphere{});
-  prefix_.assign(n, {});
+  strata_.assign(n, Strata{});
   criterion_->prepare(scene);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
@@ -58,53 +58,74 @@ double HemisphereSampler::allocation(uint32_t patch, size_t leaf) const {
   return hemispheres_[patch].leaves[leaf].allocation;
 }
 
-// Rays per leaf. With L leaves and n >= L rays, every leaf gets one ray and
-// the other n - L are spread systematically over the mixture
+// Strata of one iteration. The n rays are placed systematically over the
+// leaves by the mixture
 //   m_k = UniformFraction * f_k + (1 - UniformFraction) * a_k,
 // f_k = Phi_k / pi the leaf's projected-solid-angle fraction (what cosine
-// sampling gives it) and a_k the criterion's allocation. With n < L the patch
-// uses plain cosine sampling this iteration (no stratum may be left empty).
+// sampling gives it) and a_k the criterion's allocation: leaf k gets c_k in
+// {floor, ceil}(n m_k) of them. Leaves that get none join the next leaf that
+// gets some (in depth-first order, so a stratum is a compact patch of the
+// hemisphere; trailing ones join the last), so that no part of the
+// hemisphere is left without rays, however few rays the patch has: with one
+// ray the single stratum is the whole hemisphere (plain cosine sampling).
 void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
                                        const Philox4x32& gen) {
   const double uf = options_.uniformFraction;
-  for (uint32_t p = 0; p < counts.size() && p < hemispheres_.size(); ++p) {
-    auto& prefix = prefix_[p];
-    prefix.clear();
+  for (uint32_t p = 0; p < counts.size() && p < strata_.size(); ++p) {
+    Strata& st = strata_[p];
+    st = Strata{};
     const auto& leaves = hemispheres_[p].leaves;
     const uint64_t n = counts[p];
-    if (leaves.empty() || n < leaves.size()) continue;
+    if (leaves.empty() || n == 0) continue;
     std::vector<double> mix(leaves.size());
-    for (size_t k = 0; k < leaves.size(); ++k)
-      mix[k] = uf * leaves[k].projected / kPi + (1.0 - uf) * allocation(p, k);
+    st.fCum.assign(leaves.size() + 1, 0.0);
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      const double f = leaves[k].projected / kPi;
+      mix[k] = uf * f + (1.0 - uf) * allocation(p, k);
+      st.fCum[k + 1] = st.fCum[k] + f;
+    }
     const double offset = RayRandom(gen, {stream, p, kAllocationRay}).uniforms(0)[0];
-    const std::vector<uint64_t> extra = systematicCounts(mix, n - leaves.size(), offset);
-    prefix.assign(leaves.size() + 1, 0);
-    for (size_t k = 0; k < leaves.size(); ++k) prefix[k + 1] = prefix[k] + 1 + extra[k];
+    const std::vector<uint64_t> c = systematicCounts(mix, n, offset);
+    st.firstLeaf.push_back(0);
+    st.rayPrefix.push_back(0);
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      if (c[k] == 0) continue;
+      st.firstLeaf.push_back(static_cast<uint32_t>(k + 1));
+      st.rayPrefix.push_back(st.rayPrefix.back() + c[k]);
+    }
+    st.firstLeaf.back() = static_cast<uint32_t>(leaves.size());  // trailing leaves join the last
   }
 }
 
-std::vector<uint64_t> HemisphereSampler::leafRays(uint32_t patch) const {
-  std::vector<uint64_t> out;
-  const auto& prefix = prefix_[patch];
-  for (size_t k = 0; k + 1 < prefix.size(); ++k) out.push_back(prefix[k + 1] - prefix[k]);
+std::vector<double> HemisphereSampler::expectedLeafRays(uint32_t patch) const {
+  const Strata& st = strata_[patch];
+  std::vector<double> out(hemispheres_[patch].leaves.size(), 0.0);
+  for (size_t g = 0; g + 1 < st.rayPrefix.size(); ++g) {
+    const double fg = st.fCum[st.firstLeaf[g + 1]] - st.fCum[st.firstLeaf[g]];
+    const double rays = static_cast<double>(st.rayPrefix[g + 1] - st.rayPrefix[g]);
+    for (uint32_t k = st.firstLeaf[g]; k < st.firstLeaf[g + 1]; ++k)
+      out[k] = fg > 0.0 ? rays * (st.fCum[k + 1] - st.fCum[k]) / fg : 0.0;
+  }
   return out;
 }
 
 // The unbiased weight, in one place. Patch p shoots its unshot power Phi with
 // n rays; ray r carries Phi / n * w_r. The power that should reach patch j is
-// Phi * F_pj = Phi * sum_k f_k P_k(j), P_k(j) the probability that a
-// cosine-distributed direction inside leaf k reaches j. Leaf k gets n_k >= 1
+// Phi * F_pj = Phi * sum_G f_G P_G(j), summed over the strata G, with f_G the
+// stratum's projected-solid-angle fraction and P_G(j) the probability that a
+// cosine-distributed direction inside G reaches j. Stratum G gets n_G >= 1
 // rays (fixed before tracing, independently of what they hit), each drawn
-// with density cos / Phi_k inside it, so the fraction of them reaching j
-// estimates P_k(j) without bias, and
-//     w = n f_k / n_k   gives   E[sum_r Phi/n w_r 1(r hits j)] = Phi sum_k f_k P_k(j).
-// The weights of the n rays sum to n sum_k f_k = n: the patch sends exactly
+// with density cos / Phi_G inside it (a leaf chosen in proportion to f_k,
+// then cosine-distributed inside the leaf), so the fraction of them reaching
+// j estimates P_G(j) without bias, and
+//     w = n f_G / n_G   gives   E[sum_r Phi/n w_r 1(r hits j)] = Phi sum_G f_G P_G(j).
+// The weights of the n rays sum to n sum_G f_G = n: the patch sends exactly
 // Phi (sampler.h's contract). Neither the criterion nor the allocation can
 // bias this; they only move variance.
 void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
                                const Philox4x32& gen, uint32_t stream, DirectionSample* out) const {
-  const auto& prefix = prefix_[patch];
-  if (prefix.empty()) {
+  const Strata& st = strata_[patch];
+  if (st.rayPrefix.size() < 2) {
     for (uint64_t r = begin; r < end; ++r) {
       const auto u = RayRandom(gen, {stream, patch, r}).uniforms(kFirstSamplerDraw);
       out[r - begin] = DirectionSample{sampleCosineHemisphere(u[0], u[1]), 1.0, 0};
@@ -112,16 +133,22 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
     return;
   }
   const auto& leaves = hemispheres_[patch].leaves;
-  size_t k = static_cast<size_t>(std::upper_bound(prefix.begin(), prefix.end(), begin) -
-                                 prefix.begin() - 1);
+  size_t g = static_cast<size_t>(std::upper_bound(st.rayPrefix.begin(), st.rayPrefix.end(), begin) -
+                                 st.rayPrefix.begin() - 1);
   for (uint64_t r = begin; r < end; ++r) {
-    while (prefix[k + 1] <= r) ++k;
-    const uint64_t nk = prefix[k + 1] - prefix[k];
+    while (st.rayPrefix[g + 1] <= r) ++g;
+    const uint64_t ng = st.rayPrefix[g + 1] - st.rayPrefix[g];
+    const double lo = st.fCum[st.firstLeaf[g]], hi = st.fCum[st.firstLeaf[g + 1]];
     const RayRandom rnd(gen, {stream, patch, r});
-    const double f = leaves[k].projected / kPi;
+    // The leaf, in proportion to f_k within the stratum (the 4th number of
+    // the first block; sampleCosine uses the first three of each block).
+    const double pick = lo + rnd.uniforms(kFirstSamplerDraw)[3] * (hi - lo);
+    auto it = std::upper_bound(st.fCum.begin() + st.firstLeaf[g] + 1,
+                               st.fCum.begin() + st.firstLeaf[g + 1], pick);
+    const auto k = static_cast<size_t>(it - st.fCum.begin() - 1);
     out[r - begin] = DirectionSample{
         leaves[k].triangle.sampleCosine(rnd, kFirstSamplerDraw, kMaxTries),
-        static_cast<double>(count) * f / static_cast<double>(nk), static_cast<uint32_t>(k)};
+        static_cast<double>(count) * (hi - lo) / static_cast<double>(ng), static_cast<uint32_t>(k)};
   }
 }
 
@@ -137,20 +164,31 @@ void DynamicHemisphereSampler::beginBatch() {
 void DynamicHemisphereSampler::observe(const IterationRays& rays) {
   std::vector<std::pair<uint32_t, uint32_t>> hits;  // (leaf, patch hit)
   for (uint32_t p = 0; p < rays.patchCount && p < hemispheres_.size(); ++p) {
-    const auto& prefix = prefix_[p];
-    if (prefix.empty()) continue;  // plain cosine this iteration: no leaf statistics
-    const size_t leaves = prefix.size() - 1;
+    const size_t leaves = hemispheres_[p].leaves.size();
+    if (leaves == 0 || strata_[p].rayPrefix.size() < 2) continue;
+    std::vector<double> sent(leaves, 0.0), distinct(leaves, 0.0);
     hits.clear();
-    for (uint64_t r = rays.rayOffset[p]; r < rays.rayOffset[p + 1]; ++r)
+    for (uint64_t r = rays.rayOffset[p]; r < rays.rayOffset[p + 1]; ++r) {
+      sent[rays.region[r]] += 1.0;
       if (rays.hitPatch[r] != kNoPatch) hits.emplace_back(rays.region[r], rays.hitPatch[r]);
+    }
     std::sort(hits.begin(), hits.end());
     hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
-    std::vector<double> distinct(leaves, 0.0);
     for (const auto& h : hits) distinct[h.first] += 1.0;
     auto& ratio = ratio_[p];
-    ratio.assign(leaves, 0.0);
-    for (size_t k = 0; k < leaves; ++k)
-      ratio[k] = distinct[k] / static_cast<double>(prefix[k + 1] - prefix[k]);
+    if (ratio.empty()) ratio.assign(leaves, -1.0);  // -1: never observed
+    double sum = 0.0, observed = 0.0;
+    for (size_t k = 0; k < leaves; ++k) {
+      if (sent[k] > 0.0) ratio[k] = distinct[k] / sent[k];
+      if (ratio[k] >= 0.0) {
+        sum += ratio[k];
+        observed += 1.0;
+      }
+    }
+    // Leaves that never had a ray take the mean of the others.
+    const double mean = sum / observed;
+    for (auto& x : ratio)
+      if (x < 0.0) x = mean;
     double norm = 0.0;
     for (size_t k = 0; k < leaves; ++k) norm += hemispheres_[p].leaves[k].allocation * ratio[k];
     normaliser_[p] = norm;

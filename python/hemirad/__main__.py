@@ -21,7 +21,8 @@ def parser():
                    help="PNG brightness: colour = radiosity (W/m^2) x exposure before sRGB "
                         "encoding (default: automatic)")
     p.add_argument("--strategy", default="Uniform",
-                   choices=["Uniform", "LocalDensity", "VisibleSurface"],
+                   choices=["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic",
+                            "VisibleSurface", "VisibleSurfaceDynamic"],
                    help="how rays are spread over each patch's hemisphere (default Uniform)")
     p.add_argument("--subdivision", default="Adaptive", choices=["Regular", "Adaptive"],
                    help="hemisphere subdivision of the non-uniform strategies (default Adaptive)")

@@ -171,7 +171,7 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
     const Philox4x32 gen(5);
     s->prepare(scene, gen);
     s->beginIteration(std::vector<uint64_t>(scene.patchCount(), 100000), 0, gen);
-    const auto rays = hemi(s).leafRays(0);
+    const auto rays = hemi(s).expectedLeafRays(0);
     const auto& leaves = hemi(s).hemisphere(0).leaves;
     const Frame f(scene.patch(0).normal);
     auto onWall = [&](const glm::dvec3& local) {
@@ -215,7 +215,7 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
     view.patchCount = scene.patchCount();
     if (s->observes()) s->observe(view);
     s->beginIteration(counts, 1, gen);
-    const auto rays = hemi(s).leafRays(0);
+    const auto rays = hemi(s).expectedLeafRays(0);
     const auto& leaves = hemi(s).hemisphere(0).leaves;
     double toWall = 0.0, total = 0.0;
     for (size_t k = 0; k < rays.size(); ++k) {

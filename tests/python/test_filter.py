@@ -120,7 +120,8 @@ check(abs(field(out, "TotalEmittedPower")[0] - 2.5) < 1e-9,
 # within 0.2 (6 sigma) of 0 and the mean of z^2 below 2.5.
 ref, _, _ = run(cb, Rays=2000000, Seed=11)
 Bu, su = cell_array(ref, "Radiosity"), cell_array(ref, "RadiosityStdError")
-for strategy, name in ((1, "LocalDensity"), (4, "VisibleSurface")):
+for strategy, name in ((1, "LocalDensity"), (2, "GlobalDensity"), (3, "GlobalDensityDynamic"),
+                       (4, "VisibleSurface"), (6, "VisibleSurfaceDynamic")):
     for sub in (0, 1):
         out, msgs, _ = run(cb, Rays=2000000, Seed=12, Strategy=strategy, Subdivision=sub)
         label = "%s/%s" % (name, ("Regular", "Adaptive")[sub])
@@ -132,11 +133,13 @@ for strategy, name in ((1, "LocalDensity"), (4, "VisibleSurface")):
               "%s agrees with Uniform: mean z %.3f, mean z^2 %.2f over %d patches"
               % (label, z.mean(), (z ** 2).mean(), lit.sum()))
         sub_rays = cell_array(out, "SubdivisionRays")
-        check(field(out, "SubdivisionRays") == sub_rays.sum() > 0
+        probes = "Global" not in name  # GlobalDensity counts centroids, traces no probe
+        check(field(out, "SubdivisionRays") == sub_rays.sum() and (sub_rays.sum() > 0) == probes
               and field(out, "SubdivisionRays") + field(out, "TransportRays") <= 2000000,
               label + ": subdivision rays counted per patch and within the budget")
         vc = cell_array(out, "VisualComplexity")
-        check(((vc >= 4) | (sub_rays == 0)).all(), label + ": every subdivided patch has >= 4 leaves")
+        check(((vc == 0) | (vc >= 4)).all() and vc.max() >= 4,
+              label + ": subdivided patches have >= 4 leaves")
         check(field(out, "EnergyBalanceError") < 1e-9, label + ": energy balance")
 
 # --- Orientation of star-shaped polygons: a 5-point star listed counter-

@@ -19,8 +19,9 @@ f.Seed = 7
 check(f.Strategy == "Uniform" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
       "property defaults: Strategy Uniform, ConvergenceThreshold 1e-3, Batches 8")
 domain = f.GetProperty("Strategy").GetAvailable()
-check(all(name in domain for name in ("Uniform", "LocalDensity", "VisibleSurface")),
-      "Strategy drop-down lists Uniform, LocalDensity, VisibleSurface: %s" % list(domain))
+expected = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic", "VisibleSurface",
+            "VisibleSurfaceDynamic"]
+check(all(name in domain for name in expected), "Strategy drop-down lists %s" % list(domain))
 check(list(f.GetProperty("Subdivision").GetAvailable()) == ["Regular", "Adaptive"],
       "Subdivision drop-down: Regular, Adaptive")
 f.UpdatePipeline()

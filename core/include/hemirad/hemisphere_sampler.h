@@ -67,19 +67,26 @@ class HemisphereSampler : public Sampler {
   double complexity(uint32_t patch) const override;
 
   const PatchHemisphere& hemisphere(uint32_t patch) const { return hemispheres_[patch]; }
-  /// Rays each leaf of `patch` gets in the current iteration (empty: none).
-  std::vector<uint64_t> leafRays(uint32_t patch) const;
+  /// Expected rays of each leaf of `patch` in the current iteration (its
+  /// stratum's rays shared in proportion to projected solid angle).
+  std::vector<double> expectedLeafRays(uint32_t patch) const;
 
  protected:
   /// Allocation weights (sum 1) of the complexity-driven rays; dynamic
   /// strategies override it from what earlier iterations saw.
   virtual double allocation(uint32_t patch, size_t leaf) const;
 
+  /// One patch's strata in the current iteration (see beginIteration).
+  struct Strata {
+    std::vector<uint32_t> firstLeaf;  ///< stratum g: leaves [firstLeaf[g], firstLeaf[g+1])
+    std::vector<uint64_t> rayPrefix;  ///< stratum g: rays [rayPrefix[g], rayPrefix[g+1])
+    std::vector<double> fCum;         ///< cumulative f_k over the leaves (L + 1 entries)
+  };
+
   std::unique_ptr<Criterion> criterion_;
   HemisphereOptions options_;
   std::vector<PatchHemisphere> hemispheres_;
-  /// Per patch shooting this iteration: prefix sums of rays per leaf.
-  std::vector<std::vector<uint64_t>> prefix_;
+  std::vector<Strata> strata_;  ///< per patch, for the current iteration
 };
 
 /// Section 2.4's dynamic improvement, for any criterion: after each
