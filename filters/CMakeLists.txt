@@ -4,7 +4,9 @@ vtk_module_add_module(HemiRad::Filters
     vtkCornellBoxSource
     vtkHemisphereRadiosity
   SOURCES
+    HemiRadGlyphs.cxx
     HemiRadSceneBuilder.cxx
   PRIVATE_HEADERS
+    HemiRadGlyphs.h
     HemiRadSceneBuilder.h)
 vtk_module_link(HemiRad::Filters PRIVATE hemirad_core)

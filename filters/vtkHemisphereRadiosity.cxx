@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "HemiRadGlyphs.h"
 #include "HemiRadSceneBuilder.h"
 #include "hemirad/criteria.h"
 #include "hemirad/hemisphere_sampler.h"
@@ -209,6 +210,16 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   cd->AddArray(complexity);
   cd->SetActiveScalars("Radiosity");
 
+  if (hemi) {
+    hemirad::adapter::GlyphRequest request;
+    request.cellIds = this->GlyphPatchIds;
+    request.count = this->GlyphCount;
+    request.scale = this->GlyphScale;
+    const std::string warning =
+        hemirad::adapter::buildGlyphs(*scene, *hemi, built.patchCell, request, glyphs);
+    if (!warning.empty()) vtkWarningMacro(<< warning << ".");
+  }
+
   vtkFieldData* fd = output->GetFieldData();
   addField(fd, "TotalEmittedPower", r.energy.emitted);
   addField(fd, "AbsorbedPower", r.energy.absorbed);
@@ -230,6 +241,24 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
            static_cast<vtkTypeInt64>(this->Strategy == UNIFORM ? 0 : this->MaxLevel));
   fd->AddArray(strategy);
   return 1;
+}
+
+void vtkHemisphereRadiosity::SetGlyphPatchIds(const vtkIdType* ids, int n) {
+  this->GlyphPatchIds.assign(ids, ids + std::max(0, n));
+  this->Modified();
+}
+
+void vtkHemisphereRadiosity::SetNumberOfGlyphPatchIds(int n) {
+  if (static_cast<int>(this->GlyphPatchIds.size()) == n) return;
+  this->GlyphPatchIds.resize(std::max(0, n), 0);
+  this->Modified();
+}
+
+void vtkHemisphereRadiosity::SetGlyphPatchId(int i, vtkIdType id) {
+  if (i < 0 || i >= static_cast<int>(this->GlyphPatchIds.size()) || this->GlyphPatchIds[i] == id)
+    return;
+  this->GlyphPatchIds[i] = id;
+  this->Modified();
 }
 
 std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
@@ -257,6 +286,9 @@ void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
      << indent << "MaxLevel: " << this->MaxLevel << "\n"
      << indent << "UniformFraction: " << this->UniformFraction << "\n"
      << indent << "DensityThreshold: " << this->DensityThreshold << "\n"
+     << indent << "GlyphPatchIds: " << this->GlyphPatchIds.size() << " ids\n"
+     << indent << "GlyphCount: " << this->GlyphCount << "\n"
+     << indent << "GlyphScale: " << this->GlyphScale << "\n"
      << indent << "Rays: " << this->Rays << "\n"
      << indent << "ConvergenceThreshold: " << this->ConvergenceThreshold << "\n"
      << indent << "MaxIterations: " << this->MaxIterations << "\n"

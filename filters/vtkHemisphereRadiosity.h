@@ -34,8 +34,11 @@
  * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
  * `Seed`, `Converged`, `Partial`.
  *
- * Output port 1 (`Hemispheres`): glyphs of subdivided hemispheres (not yet
- * produced: empty).
+ * Output port 1 (`Hemispheres`): the leaf spherical triangles of the
+ * hemispheres of the patches in GlyphPatchIds (or the GlyphCount patches with
+ * the most leaves), on each patch's centroid, radius GlyphScale * sqrt(area);
+ * cell data PatchId, Level, Density, Rays, SolidAngle, ProjectedSolidAngle,
+ * VisibleSurfaceId. Empty for Uniform.
  *
  * Caveats: vertex and line cells are dropped (with one warning); cells of zero
  * area take no part in the transport (Radiosity = Emission, Irradiance 0).
@@ -46,6 +49,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "HemiRadFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
@@ -172,6 +176,27 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkGetMacro(DefaultReflectance, double);
   ///@}
 
+  ///@{
+  /// Input cell ids whose hemispheres are drawn on port 1; when empty, the
+  /// GlyphCount patches with the most leaves are drawn.
+  void SetGlyphPatchIds(const vtkIdType* ids, int n);
+  void SetNumberOfGlyphPatchIds(int n);
+  void SetGlyphPatchId(int i, vtkIdType id);
+  int GetNumberOfGlyphPatchIds() const { return static_cast<int>(this->GlyphPatchIds.size()); }
+  ///@}
+
+  ///@{
+  /// Number of hemispheres drawn when GlyphPatchIds is empty.
+  vtkSetClampMacro(GlyphCount, int, 0, 100000);
+  vtkGetMacro(GlyphCount, int);
+  ///@}
+
+  ///@{
+  /// Glyph radius as a multiple of the patch size (sqrt of its area).
+  vtkSetClampMacro(GlyphScale, double, 0.0, 1e6);
+  vtkGetMacro(GlyphScale, double);
+  ///@}
+
   vtkHemisphereRadiosity(const vtkHemisphereRadiosity&) = delete;
   void operator=(const vtkHemisphereRadiosity&) = delete;
 
@@ -201,6 +226,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   std::string EmissionArrayName{"Emission"};
   std::string SurfaceIdArrayName{"SurfaceId"};
   double DefaultReflectance{0.5};
+  std::vector<vtkIdType> GlyphPatchIds;
+  int GlyphCount{4};
+  double GlyphScale{0.5};
 };
 
 #endif

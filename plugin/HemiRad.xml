@@ -118,6 +118,26 @@
           reflectance array.</Documentation>
       </DoubleVectorProperty>
 
+      <IdTypeVectorProperty name="GlyphPatchIds" command="SetGlyphPatchId" set_number_command="SetNumberOfGlyphPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1">
+        <Documentation>Input cell ids whose subdivided hemispheres are drawn on the Hemispheres
+          output. When empty, the GlyphCount patches with the most leaves are drawn.</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="GlyphCount" command="SetGlyphCount" number_of_elements="1" default_values="4">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Number of hemispheres drawn when GlyphPatchIds is empty (the most complex
+          patches first).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="GlyphScale" command="SetGlyphScale" number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Radius of a hemisphere glyph as a multiple of its patch's size (square root
+          of the patch area, in input length units).</Documentation>
+      </DoubleVectorProperty>
+
+      <PropertyGroup label="Glyphs">
+        <Property name="GlyphPatchIds"/>
+        <Property name="GlyphCount"/>
+        <Property name="GlyphScale"/>
+      </PropertyGroup>
       <PropertyGroup label="Sampling">
         <Property name="Strategy"/>
         <Property name="Subdivision"/>

@@ -28,6 +28,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   const size_t n = scene.patchCount();
   hemispheres_.assign(n, PatchHemisphere{});
   strata_.assign(n, Strata{});
+  totals_.assign(n, {});
   criterion_->prepare(scene);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
@@ -94,6 +95,10 @@ void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint
       st.rayPrefix.push_back(st.rayPrefix.back() + c[k]);
     }
     st.firstLeaf.back() = static_cast<uint32_t>(leaves.size());  // trailing leaves join the last
+    const std::vector<double> expected = expectedLeafRays(p);
+    auto& total = totals_[p];
+    total.resize(leaves.size(), 0.0);
+    for (size_t k = 0; k < leaves.size(); ++k) total[k] += expected[k];
   }
 }
 

@@ -24,6 +24,7 @@ hemirad_python_test(python.plugin.pvpython test_plugin.py)
 hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATCH})
 hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
+hemirad_python_test(python.glyphs test_glyphs.py)
 
 # The GUI loads the plugin from PV_PLUGIN_PATH and runs the filter.
 find_program(HEMIRAD_PARAVIEW paraview)

@@ -70,6 +70,8 @@ class HemisphereSampler : public Sampler {
   /// Expected rays of each leaf of `patch` in the current iteration (its
   /// stratum's rays shared in proportion to projected solid angle).
   std::vector<double> expectedLeafRays(uint32_t patch) const;
+  /// The same summed over every iteration of the solve (empty: never shot).
+  const std::vector<double>& totalLeafRays(uint32_t patch) const { return totals_[patch]; }
 
  protected:
   /// Allocation weights (sum 1) of the complexity-driven rays; dynamic
@@ -86,7 +88,8 @@ class HemisphereSampler : public Sampler {
   std::unique_ptr<Criterion> criterion_;
   HemisphereOptions options_;
   std::vector<PatchHemisphere> hemispheres_;
-  std::vector<Strata> strata_;  ///< per patch, for the current iteration
+  std::vector<Strata> strata_;               ///< per patch, for the current iteration
+  std::vector<std::vector<double>> totals_;  ///< per patch, per leaf: expected rays so far
 };
 
 /// Section 2.4's dynamic improvement, for any criterion: after each

@@ -1,0 +1,119 @@
+#include "HemiRadGlyphs.h"
+
+#include <algorithm>
+#include <glm/geometric.hpp>
+#include <map>
+#include <numeric>
+
+#include "hemirad/hemisphere_sampler.h"
+#include "hemirad/sampling.h"
+#include "hemirad/scene.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkTypeInt64Array.h"
+
+namespace hemirad {
+namespace adapter {
+namespace {
+constexpr int kSmoothLevel = 3;  // glyph triangles are at least this fine
+
+void tessellate(const SphericalTriangle& t, int levels, std::vector<SphericalTriangle>& out) {
+  if (levels <= 0) return out.push_back(t);
+  for (const auto& c : t.children()) tessellate(c, levels - 1, out);
+}
+}  // namespace
+
+std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
+                        const std::vector<vtkIdType>& patchCell, const GlyphRequest& request,
+                        vtkPolyData* out) {
+  std::string warning;
+  // Patches to show: the requested cells, or the most complex patches.
+  std::vector<uint32_t> chosen;
+  if (!request.cellIds.empty()) {
+    std::map<vtkIdType, uint32_t> patchOf;
+    for (uint32_t p = 0; p < patchCell.size(); ++p) patchOf[patchCell[p]] = p;
+    std::vector<vtkIdType> unknown;
+    for (vtkIdType id : request.cellIds) {
+      auto it = patchOf.find(id);
+      if (it == patchOf.end() || sampler.hemisphere(it->second).leaves.empty())
+        unknown.push_back(id);
+      else if (std::find(chosen.begin(), chosen.end(), it->second) == chosen.end())
+        chosen.push_back(it->second);
+    }
+    if (!unknown.empty())
+      warning = std::to_string(unknown.size()) +
+                " of GlyphPatchIds (first: " + std::to_string(unknown.front()) +
+                ") are not polygons with a subdivided hemisphere; they get no glyph";
+  } else {
+    std::vector<uint32_t> order(scene.patchCount());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      return sampler.complexity(a) > sampler.complexity(b);
+    });
+    for (uint32_t p : order)
+      if (static_cast<int>(chosen.size()) < request.count && sampler.complexity(p) > 0)
+        chosen.push_back(p);
+  }
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkIdTypeArray> patchId;
+  vtkNew<vtkIntArray> level;
+  vtkNew<vtkDoubleArray> density, rays, solid, projected;
+  vtkNew<vtkTypeInt64Array> surface;
+  patchId->SetName("PatchId");
+  level->SetName("Level");
+  density->SetName("Density");
+  rays->SetName("Rays");
+  solid->SetName("SolidAngle");
+  projected->SetName("ProjectedSolidAngle");
+  surface->SetName("VisibleSurfaceId");
+  std::vector<SphericalTriangle> pieces;
+  for (uint32_t p : chosen) {
+    const Patch& P = scene.patch(p);
+    const Frame frame(P.normal);
+    const glm::dvec3 centre = P.centroid + scene.center();
+    const double radius = request.scale * std::sqrt(P.area);
+    const auto& leaves = sampler.hemisphere(p).leaves;
+    const auto& total = sampler.totalLeafRays(p);
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      const HemisphereRegion& leaf = leaves[k];
+      pieces.clear();
+      tessellate(leaf.triangle, std::max(0, kSmoothLevel - leaf.level), pieces);
+      for (const auto& t : pieces) {
+        vtkIdType ids[3];
+        const glm::dvec3 v[3] = {t.a, t.b, t.c};
+        for (int i = 0; i < 3; ++i) {
+          const glm::dvec3 x = centre + radius * frame.toWorld(v[i]);
+          ids[i] = points->InsertNextPoint(x.x, x.y, x.z);
+        }
+        polys->InsertNextCell(3, ids);
+        patchId->InsertNextValue(patchCell[p]);
+        level->InsertNextValue(leaf.level);
+        density->InsertNextValue(leaf.density);
+        rays->InsertNextValue(k < total.size() ? total[k] : 0.0);
+        solid->InsertNextValue(leaf.solidAngle);
+        projected->InsertNextValue(leaf.projected);
+        surface->InsertNextValue(leaf.visibleSurface == kSkySurface ? -1 : leaf.visibleSurface);
+      }
+    }
+  }
+  out->SetPoints(points);
+  out->SetPolys(polys);
+  vtkCellData* cd = out->GetCellData();
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{patchId, level, density, rays, solid,
+                                                              projected, surface})
+    cd->AddArray(a);
+  cd->SetActiveScalars("Density");
+  return warning;
+}
+
+}  // namespace adapter
+}  // namespace hemirad
