@@ -34,13 +34,18 @@ check(B[sid == 7][:, 0].mean() > 3 * B[sid == 7][:, 1].mean() and
       B[sid == 6][:, 1].mean() > 1.5 * B[sid == 6][:, 0].mean(), "red and green walls")
 check(field(out, "EnergyBalanceError") < 1e-9, "energy balance through the proxy")
 check(field(out, "Seed") == 7, "Seed reaches the filter")
-hemis = servermanager.Fetch(f, idx=1) if False else None  # port 1 checked below
+check(f.GetDataInformation(1).GetNumberOfCells() == 0, "Hemispheres port empty for Uniform")
 f.Strategy = "VisibleSurface"
 f.MaxLevel = 2
 f.UpdatePipeline()
 vs = servermanager.Fetch(f)
 check(field(vs, "Strategy") == "VisibleSurface" and field(vs, "SubdivisionRays") > 0,
       "Strategy set by name through the proxy reaches the filter")
-info = f.GetDataInformation(1)
-check(info.GetNumberOfCells() == 0, "Hemispheres port exists (empty for Uniform)")
+check(f.GetDataInformation(1).GetNumberOfCells() > 0,
+      "Hemispheres port shows the 4 most complex hemispheres for VisibleSurface")
+f.GlyphPatchIds = [3, 40]
+f.UpdatePipeline()
+glyphs = servermanager.Fetch(f, idx=1)
+ids = set(cell_array(glyphs, "PatchId").tolist()) if glyphs.GetNumberOfCells() else set()
+check(ids == {3, 40}, "GlyphPatchIds through the proxy select the glyphs: %s" % sorted(ids))
 finish()
