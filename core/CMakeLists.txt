@@ -2,6 +2,7 @@
 add_library(hemirad_core STATIC
   src/centroid_tree.cpp
   src/criteria.cpp
+  src/hemisphere_neighbours.cpp
   src/hemisphere_sampler.cpp
   src/sampling.cpp
   src/scene.cpp

@@ -39,8 +39,12 @@ const char* strategyName(int s) {
       return "GlobalDensityDynamic";
     case vtkHemisphereRadiosity::VISIBLE_SURFACE:
       return "VisibleSurface";
+    case vtkHemisphereRadiosity::VISIBLE_SURFACE_NEIGHBOURS:
+      return "VisibleSurfaceNeighbours";
     case vtkHemisphereRadiosity::VISIBLE_SURFACE_DYNAMIC:
       return "VisibleSurfaceDynamic";
+    case vtkHemisphereRadiosity::AUTO:
+      return "Auto";
   }
   return nullptr;
 }
@@ -267,7 +271,8 @@ std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
     throw std::invalid_argument(
         "Strategy " + std::to_string(this->Strategy) +
         " is not available; use 0 Uniform, 1 LocalDensity, 2 GlobalDensity, 3 "
-        "GlobalDensityDynamic, 4 VisibleSurface or 6 VisibleSurfaceDynamic");
+        "GlobalDensityDynamic, 4 VisibleSurface, 5 VisibleSurfaceNeighbours, 6 "
+        "VisibleSurfaceDynamic or 7 Auto");
   hemirad::CriterionOptions co;
   co.subdivision =
       this->Subdivision == REGULAR ? hemirad::Subdivision::Regular : hemirad::Subdivision::Adaptive;

@@ -72,7 +72,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
     GLOBAL_DENSITY = 2,
     GLOBAL_DENSITY_DYNAMIC = 3,
     VISIBLE_SURFACE = 4,
-    VISIBLE_SURFACE_DYNAMIC = 6
+    VISIBLE_SURFACE_NEIGHBOURS = 5,
+    VISIBLE_SURFACE_DYNAMIC = 6,
+    AUTO = 7
   };
   enum SubdivisionType { REGULAR = 0, ADAPTIVE = 1 };
 
@@ -81,7 +83,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// cosine-weighted sampling. LocalDensity: by the number of patches probe
   /// rays cross. GlobalDensity: by the number of patch centroids inside each
   /// spherical triangle's pyramid. VisibleSurface: subdivided where probe
-  /// rays see different surfaces. *Dynamic: the allocation is further steered
+  /// rays see different surfaces; VisibleSurfaceNeighbours: where a zone's
+  /// surface differs from an edge neighbour's. Auto: a five-ray pilot per
+  /// patch chooses Uniform or VisibleSurface. *Dynamic: the allocation is steered
   /// by the distinct patches each region's rays reached in the previous
   /// iteration. Every strategy is unbiased; they differ in variance.
   vtkSetMacro(Strategy, int);

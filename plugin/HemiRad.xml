@@ -26,14 +26,18 @@
           <Entry value="2" text="GlobalDensity"/>
           <Entry value="3" text="GlobalDensityDynamic"/>
           <Entry value="4" text="VisibleSurface"/>
+          <Entry value="5" text="VisibleSurfaceNeighbours"/>
           <Entry value="6" text="VisibleSurfaceDynamic"/>
+          <Entry value="7" text="Auto"/>
         </EnumerationDomain>
         <Documentation>How each patch's rays are spread over its hemisphere. Uniform: plain
           cosine-weighted directions. LocalDensity: the hemisphere is split into spherical
           triangles scored by the number of patches their vertex probe rays cross. GlobalDensity:
           scored by the number of patch centroids inside each triangle's pyramid (no probe rays).
           VisibleSurface: triangles are split while their vertex probes see different surfaces,
-          then every leaf gets the same rays. The Dynamic variants also steer each iteration's
+          then every leaf gets the same rays; VisibleSurfaceNeighbours splits a triangle whose
+          surface (seen at its centre) differs from an edge neighbour's. Auto: five pilot rays per
+          patch choose between Uniform and VisibleSurface. The Dynamic variants also steer each iteration's
           rays by how many distinct patches each region's rays reached in the previous one. All
           are unbiased; they differ in noise and in probe-ray cost.</Documentation>
       </IntVectorProperty>

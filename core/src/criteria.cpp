@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "hemirad/centroid_tree.h"
+#include "hemirad/hemisphere_neighbours.h"
 #include "hemirad/sampling.h"
 #include "hemirad/scene.h"
 
@@ -183,7 +184,106 @@ class VisibleSurface final : public Criterion {
   CriterionOptions o_;
 };
 
+class VisibleSurfaceNeighbours final : public Criterion {
+ public:
+  explicit VisibleSurfaceNeighbours(const CriterionOptions& o) : o_(o) { checkOptions(o); }
+  std::string name() const override { return "VisibleSurfaceNeighbours"; }
+  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    const glm::dvec3 origin = scene.probeOrigin(p);
+    ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
+      const Hit hit = scene.trace(origin, dir, p);
+      return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+    });
+    struct Zone {
+      SphericalTriangle t;
+      int level;
+      int64_t surface;
+    };
+    std::vector<Zone> zones;
+    for (const auto& t : initialHemisphere()) zones.push_back({t, 0, probe(t.centroidDirection())});
+    auto neighbours = [&] {
+      std::vector<SphericalTriangle> tris;
+      for (const auto& z : zones) tris.push_back(z.t);
+      return findEdgeNeighbours(tris);
+    };
+    for (int level = 0; level < o_.maxLevel; ++level) {
+      const auto nb = neighbours();
+      std::vector<Zone> next;
+      bool split = false;
+      for (size_t i = 0; i < zones.size(); ++i) {
+        const bool differs = zones[i].level == level &&
+                             std::any_of(nb[i].begin(), nb[i].end(), [&](const Neighbour& n) {
+                               return zones[n.leaf].surface != zones[i].surface;
+                             });
+        if (!differs) {
+          next.push_back(zones[i]);
+          continue;
+        }
+        split = true;
+        for (const auto& c : zones[i].t.children())
+          next.push_back({c, level + 1, probe(c.centroidDirection())});
+      }
+      zones.swap(next);
+      if (!split) break;
+    }
+    const auto nb = neighbours();
+    PatchHemisphere h;
+    for (size_t i = 0; i < zones.size(); ++i) {
+      HemisphereRegion r = region(zones[i].t, zones[i].level);
+      std::vector<int64_t> seen{zones[i].surface};
+      for (const auto& n : nb[i]) seen.push_back(zones[n.leaf].surface);
+      std::sort(seen.begin(), seen.end());
+      r.density = static_cast<double>(std::unique(seen.begin(), seen.end()) - seen.begin());
+      r.visibleSurface = zones[i].surface;
+      h.leaves.push_back(r);
+    }
+    equalAllocation(h.leaves);
+    h.probeRays = probe.rays();
+    return h;
+  }
+
+ private:
+  CriterionOptions o_;
+};
+
+class Auto final : public Criterion {
+ public:
+  explicit Auto(const CriterionOptions& o) : detailed_(o) {}
+  std::string name() const override { return "Auto"; }
+  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32& gen) const override {
+    const glm::dvec3 origin = scene.probeOrigin(p);
+    const Frame frame(scene.patch(p).normal);
+    auto surface = [&](const glm::dvec3& local) {
+      const Hit hit = scene.trace(origin, glm::normalize(frame.toWorld(local)), p);
+      return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+    };
+    const int64_t first = surface(glm::dvec3(0, 0, 1));
+    bool simple = true;
+    for (const auto& t : initialHemisphere())
+      simple = simple && surface(t.centroidDirection()) == first;
+    if (simple) {
+      PatchHemisphere h;  // no leaves: plain cosine sampling
+      h.probeRays = 5;
+      return h;
+    }
+    PatchHemisphere h = detailed_.build(scene, p, gen);
+    h.probeRays += 5;
+    return h;
+  }
+
+ private:
+  VisibleSurface detailed_;
+};
+
 }  // namespace
+
+std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options) {
+  return std::make_unique<Auto>(options);
+}
+
+std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const CriterionOptions& options) {
+  return std::make_unique<VisibleSurfaceNeighbours>(options);
+}
 
 std::unique_ptr<Criterion> makeLocalDensityCriterion(const CriterionOptions& options) {
   return std::make_unique<LocalDensity>(options);
@@ -202,12 +302,18 @@ std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
                                                       hemisphere);
   if (strategy == "VisibleSurface")
     return std::make_unique<HemisphereSampler>(makeVisibleSurfaceCriterion(criterion), hemisphere);
+  if (strategy == "Auto")
+    return std::make_unique<HemisphereSampler>(makeAutoCriterion(criterion), hemisphere);
+  if (strategy == "VisibleSurfaceNeighbours")
+    return std::make_unique<HemisphereSampler>(makeVisibleSurfaceNeighboursCriterion(criterion),
+                                               hemisphere);
   if (strategy == "VisibleSurfaceDynamic")
     return std::make_unique<DynamicHemisphereSampler>(makeVisibleSurfaceCriterion(criterion),
                                                       hemisphere);
   throw std::invalid_argument("unknown Strategy '" + strategy +
                               "'; one of Uniform, LocalDensity, GlobalDensity, "
-                              "GlobalDensityDynamic, VisibleSurface, VisibleSurfaceDynamic");
+                              "GlobalDensityDynamic, VisibleSurface, VisibleSurfaceNeighbours, "
+                              "VisibleSurfaceDynamic, Auto");
 }
 
 std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& options) {

@@ -22,7 +22,8 @@ def parser():
                         "encoding (default: automatic)")
     p.add_argument("--strategy", default="Uniform",
                    choices=["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic",
-                            "VisibleSurface", "VisibleSurfaceDynamic"],
+                            "VisibleSurface", "VisibleSurfaceNeighbours", "VisibleSurfaceDynamic",
+                            "Auto"],
                    help="how rays are spread over each patch's hemisphere (default Uniform)")
     p.add_argument("--subdivision", default="Adaptive", choices=["Regular", "Adaptive"],
                    help="hemisphere subdivision of the non-uniform strategies (default Adaptive)")

@@ -87,7 +87,8 @@ def _collect(obj, event):
 
 # Strategy names (ARCHITECTURE.md) and their vtkHemisphereRadiosity values.
 STRATEGIES = {"Uniform": 0, "LocalDensity": 1, "GlobalDensity": 2, "GlobalDensityDynamic": 3,
-              "VisibleSurface": 4, "VisibleSurfaceDynamic": 6}
+              "VisibleSurface": 4, "VisibleSurfaceNeighbours": 5, "VisibleSurfaceDynamic": 6,
+              "Auto": 7}
 SUBDIVISIONS = {"Regular": 0, "Adaptive": 1}
 
 

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "hemirad/centroid_tree.h"
+#include "hemirad/hemisphere_neighbours.h"
 #include "hemirad/rng.h"
 #include "hemirad/sampling.h"
 #include "hemirad/spherical_triangle.h"
@@ -145,4 +146,60 @@ TEST(CentroidTree, CountsEqualBruteForce) {
     }
     ASSERT_EQ(tree.countInPyramid(apex, a, b, c, UINT32_MAX), brute);
   }
+}
+
+namespace {
+// Total length of a triangle's edges that are not on the horizon.
+double innerEdgeLength(const SphericalTriangle& t) {
+  const glm::dvec3 v[3] = {t.a, t.b, t.c};
+  double sum = 0.0;
+  for (int e = 0; e < 3; ++e) {
+    const glm::dvec3 &u = v[e], &w = v[(e + 1) % 3];
+    if (std::abs(u.z) < 1e-12 && std::abs(w.z) < 1e-12) continue;
+    sum += std::atan2(glm::length(glm::cross(u, w)), glm::dot(u, w));
+  }
+  return sum;
+}
+
+void checkNeighbours(const std::vector<SphericalTriangle>& tris) {
+  const auto nb = findEdgeNeighbours(tris);
+  for (uint32_t i = 0; i < tris.size(); ++i) {
+    double covered = 0.0;
+    for (const auto& n : nb[i]) {
+      covered += n.overlap;
+      // Symmetric: i is among n's neighbours with the same overlap.
+      const auto& back = nb[n.leaf];
+      const bool found = std::any_of(back.begin(), back.end(), [&](const Neighbour& m) {
+        return m.leaf == i && std::abs(m.overlap - n.overlap) < 1e-12;
+      });
+      ASSERT_TRUE(found) << i << " -> " << n.leaf;
+    }
+    // Complete: every non-horizon edge is shared along its whole length.
+    ASSERT_NEAR(covered, innerEdgeLength(tris[i]), 1e-9) << i;
+  }
+}
+}  // namespace
+
+TEST(Neighbours, RegularSubdivisionsAreSymmetricAndComplete) {
+  for (int level = 0; level <= 4; ++level) checkNeighbours(regular(level));
+  // Level 0: each initial triangle has its two neighbours across the pole edges.
+  const auto nb = findEdgeNeighbours(regular(0));
+  for (const auto& n : nb) EXPECT_EQ(n.size(), 2u);
+}
+
+TEST(Neighbours, AcrossLevelsAndInitialTriangles) {
+  // Adaptive: a pseudo-random subset split, down to level 6.
+  const Philox4x32 gen(44);
+  std::vector<SphericalTriangle> leaves;
+  uint32_t counter = 0;
+  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
+    if (l < 6 && toUnit(gen({counter++, 1, 0, 0})[0]) < 0.5) {
+      for (const auto& c : t.children()) go(c, l + 1);
+    } else {
+      leaves.push_back(t);
+    }
+  };
+  for (const auto& t : initialHemisphere()) go(t, 0);
+  ASSERT_GT(leaves.size(), 30u);
+  checkNeighbours(leaves);
 }

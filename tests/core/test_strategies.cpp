@@ -34,6 +34,9 @@ const Config kConfigs[] = {
     {"GlobalDensityDynamic/Regular", "GlobalDensityDynamic", Subdivision::Regular, 0.2, 1.0},
     {"GlobalDensityDynamic/Regular/UF0", "GlobalDensityDynamic", Subdivision::Regular, 0.0, 1.0},
     {"VisibleSurfaceDynamic/UF0", "VisibleSurfaceDynamic", Subdivision::Adaptive, 0.0, 1.0},
+    {"VisibleSurfaceNeighbours", "VisibleSurfaceNeighbours", Subdivision::Adaptive, 0.2, 1.0},
+    {"VisibleSurfaceNeighbours/UF0", "VisibleSurfaceNeighbours", Subdivision::Adaptive, 0.0, 1.0},
+    {"Auto", "Auto", Subdivision::Adaptive, 0.2, 1.0},
 };
 
 std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
@@ -245,4 +248,29 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
     const double se = std::hypot(r.radiosityStdError[1].x, ru.radiosityStdError[1].x);
     EXPECT_NEAR(r.radiosity[1].x, ru.radiosity[1].x, 6 * se) << c.name;
   }
+}
+
+TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
+  // Inside a sphere that is one surface, every pilot sees that surface: Auto
+  // samples exactly like Uniform (same random numbers) with the budget less
+  // its five pilot rays a patch, so the results are bitwise those of Uniform
+  // given that smaller budget.
+  SceneDescription d = hemirad::test::sphereInterior(8, 16, 0.5, 0.5, 1.0);
+  d.surfaceId.assign(d.reflectance.size(), 0);
+  Scene scene(d);
+  CriterionOptions co;
+  HemisphereOptions ho;
+  auto automatic = makeStrategySampler("Auto", co, ho);
+  const SolverResult ra = run(scene, *automatic, 200000, 3, 1e-3);
+  EXPECT_EQ(ra.subdivisionRayCount, 5 * scene.patchCount());
+  for (uint32_t p = 0; p < scene.patchCount(); ++p) EXPECT_EQ(automatic->complexity(p), 0.0);
+  UniformSampler uniform;
+  const SolverResult ru = run(scene, uniform, 200000 - 5 * scene.patchCount(), 3, 1e-3);
+  EXPECT_EQ(ra.radiosity, ru.radiosity);
+  // In the furnace (six surfaces) the pilot sees several and subdivides.
+  const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
+  Scene furnaceScene(f);
+  auto again = makeStrategySampler("Auto", co, ho);
+  const SolverResult rf = run(furnaceScene, *again, 200000, 3, 1e-3);
+  EXPECT_GT(rf.subdivisionRayCount, 5 * furnaceScene.patchCount());
 }

@@ -121,7 +121,8 @@ check(abs(field(out, "TotalEmittedPower")[0] - 2.5) < 1e-9,
 ref, _, _ = run(cb, Rays=2000000, Seed=11)
 Bu, su = cell_array(ref, "Radiosity"), cell_array(ref, "RadiosityStdError")
 for strategy, name in ((1, "LocalDensity"), (2, "GlobalDensity"), (3, "GlobalDensityDynamic"),
-                       (4, "VisibleSurface"), (6, "VisibleSurfaceDynamic")):
+                       (4, "VisibleSurface"), (5, "VisibleSurfaceNeighbours"),
+                       (6, "VisibleSurfaceDynamic"), (7, "Auto")):
     for sub in (0, 1):
         out, msgs, _ = run(cb, Rays=2000000, Seed=12, Strategy=strategy, Subdivision=sub)
         label = "%s/%s" % (name, ("Regular", "Adaptive")[sub])

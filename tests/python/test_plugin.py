@@ -20,7 +20,7 @@ check(f.Strategy == "Uniform" and f.ConvergenceThreshold == 0.001 and f.Batches 
       "property defaults: Strategy Uniform, ConvergenceThreshold 1e-3, Batches 8")
 domain = f.GetProperty("Strategy").GetAvailable()
 expected = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic", "VisibleSurface",
-            "VisibleSurfaceDynamic"]
+            "VisibleSurfaceNeighbours", "VisibleSurfaceDynamic", "Auto"]
 check(all(name in domain for name in expected), "Strategy drop-down lists %s" % list(domain))
 check(list(f.GetProperty("Subdivision").GetAvailable()) == ["Regular", "Adaptive"],
       "Subdivision drop-down: Regular, Adaptive")

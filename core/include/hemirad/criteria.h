@@ -41,9 +41,24 @@ std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& op
 /// surfaces at its vertices.
 std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& options);
 
+/// Section 3.1 in 3D: a probe ray to the centre of every zone (spherical
+/// triangle); a zone whose visible surface differs from that of an edge
+/// neighbour (findEdgeNeighbours: across levels and across the four initial
+/// triangles) is split, level by level, down to maxLevel; equal rays per
+/// leaf. Its density is the number of distinct surfaces among the leaf and
+/// its neighbours.
+std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const CriterionOptions& options);
+
+/// Auto: a pilot of five probe rays per patch (the pole and the centres of
+/// the four initial triangles) decides. When they all see one surface the
+/// patch keeps plain cosine sampling (no further probes: a simple scene costs
+/// Uniform plus five rays a patch); otherwise VisibleSurface subdivides it.
+std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
+
 /// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
 /// LocalDensity, GlobalDensity, GlobalDensityDynamic, VisibleSurface,
-/// VisibleSurfaceDynamic. Throws std::invalid_argument for other names.
+/// VisibleSurfaceNeighbours, VisibleSurfaceDynamic, Auto. Throws std::invalid_argument for other
+/// names.
 std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
                                              const CriterionOptions& criterion,
                                              const HemisphereOptions& hemisphere);
