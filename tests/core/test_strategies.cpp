@@ -274,3 +274,52 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   const SolverResult rf = run(furnaceScene, *again, 200000, 3, 1e-3);
   EXPECT_GT(rf.subdivisionRayCount, 5 * furnaceScene.patchCount());
 }
+
+TEST(Strategies, SphereInteriorIsUnbiased) {
+  // B_i = E_i + rho Ebar / (1 - rho) up to facets (see SphereInterior in
+  // test_solver.cpp): the area-weighted mean exactly, per patch within the
+  // reported standard error plus the facet allowance.
+  const double rho = 0.6, E = 5.0;
+  const SceneDescription d = hemirad::test::sphereInterior(12, 24, rho, 0.7, E);
+  Scene scene(d);
+  double area = 0.0, emitted = 0.0;
+  for (const auto& p : scene.patches()) {
+    area += p.area;
+    emitted += p.area * p.emission.x;
+  }
+  const double ebar = emitted / area;
+  for (const auto& c : kConfigs) {
+    auto sampler = makeSampler(c);
+    const SolverResult r = run(scene, *sampler, 600000, 41);
+    double err2 = 0.0, se2 = 0.0, meanB = 0.0;
+    for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+      const double exact = scene.patch(i).emission.x + rho * ebar / (1 - rho);
+      err2 += scene.patch(i).area * std::pow((r.radiosity[i].x - exact) / exact, 2);
+      se2 += scene.patch(i).area * std::pow(r.radiosityStdError[i].x / exact, 2);
+      meanB += scene.patch(i).area * r.radiosity[i].x / area;
+    }
+    EXPECT_NEAR(meanB, ebar / (1 - rho), 1e-5 * ebar / (1 - rho)) << c.name;
+    EXPECT_LT(std::sqrt(err2 / area), 1.5 * std::sqrt(se2 / area) + 0.01) << c.name;
+    EXPECT_LT(std::sqrt(se2 / area), 0.05) << c.name;
+  }
+}
+
+TEST(Strategies, LeafLimitGivesAClearError) {
+  const SceneDescription d = hemirad::test::furnace(4, 0.5, 1.0);
+  Scene scene(d);
+  CriterionOptions co;
+  co.subdivision = Subdivision::Regular;
+  co.maxLevel = 3;
+  HemisphereOptions ho;
+  ho.maxLeaves = 1000;  // 96 patches x 256 leaves would need 24576
+  auto s = makeStrategySampler("LocalDensity", co, ho);
+  try {
+    run(scene, *s, 10000, 1);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("24576 leaves, above the limit of 1000"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("MaxLevel"), std::string::npos);
+  }
+}
