@@ -73,15 +73,23 @@ TEST(Strategies, FurnaceIsUnbiasedAndNotNoisierThanUniform) {
   Scene scene(d);
   const uint64_t rays = 800000;
   const double bound = 1.5 * 0.5 * std::sqrt(384.0 / rays);
+  auto rmse = [](const SolverResult& r) {
+    double e2 = 0.0;
+    for (const auto& b : r.radiosity) e2 += std::pow(b.x / 2.0 - 1.0, 2) / r.radiosity.size();
+    return std::sqrt(e2);
+  };
   for (const auto& c : kConfigs) {
     auto sampler = makeSampler(c);
     const SolverResult r = run(scene, *sampler, rays, 31);
-    double e2 = 0.0, mean = 0.0;
-    for (const auto& b : r.radiosity) {
-      e2 += std::pow(b.x / 2.0 - 1.0, 2) / r.radiosity.size();
-      mean += b.x / r.radiosity.size();
-    }
-    EXPECT_LT(std::sqrt(e2), bound) << c.name;
+    double mean = 0.0;
+    for (const auto& b : r.radiosity) mean += b.x / r.radiosity.size();
+    EXPECT_LT(rmse(r), bound) << c.name;
+    // A quarter of the rays: twice the error (each RMSE is known to ~4%, so
+    // the ratio to ~6%; 1.5 and 2.7 are beyond 6 sigma), i.e. no bias floor.
+    auto fewer = makeSampler(c);
+    const double ratio = rmse(run(scene, *fewer, rays / 4, 32)) / rmse(r);
+    EXPECT_GT(ratio, 1.5) << c.name;
+    EXPECT_LT(ratio, 2.7) << c.name;
     EXPECT_NEAR(mean, 2.0, 2e-5) << c.name;
     EXPECT_LT(r.energy.balanceError(), 1e-9) << c.name;
     if (std::string(c.strategy).find("Global") == std::string::npos)
