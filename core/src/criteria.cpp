@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <glm/geometric.hpp>
 #include <map>
@@ -83,9 +84,11 @@ void densityAllocation(std::vector<HemisphereRegion>& leaves, bool regular) {
 }
 
 void checkOptions(const CriterionOptions& o) {
-  if (o.maxLevel < 0 || o.maxLevel > 10)
+  if (o.maxLevel < 0 || o.maxLevel > 8)
     throw std::invalid_argument("MaxLevel is " + std::to_string(o.maxLevel) +
-                                "; it must be in [0, 10]");
+                                "; it must be in [0, 8]");
+  if (!(o.densityThreshold >= 0.0) || !std::isfinite(o.densityThreshold))
+    throw std::invalid_argument("DensityThreshold must be finite and >= 0");
 }
 
 class LocalDensity final : public Criterion {

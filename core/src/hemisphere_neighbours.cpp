@@ -10,6 +10,7 @@ namespace hemirad {
 namespace {
 
 struct EdgeOnCircle {
+  glm::dvec3 u, w;    // endpoints
   glm::dvec3 circle;  // unit normal of the great circle, canonical sign
   double lo, hi;      // angular interval along the circle
   uint32_t tri;
@@ -36,7 +37,7 @@ std::vector<std::vector<Neighbour>> findEdgeNeighbours(const std::vector<Spheric
       const glm::dvec3 side = glm::cross(m, top);
       const double tu = std::atan2(glm::dot(u, side), glm::dot(u, top));
       const double tw = std::atan2(glm::dot(w, side), glm::dot(w, top));
-      edges.push_back({m, std::min(tu, tw), std::max(tu, tw), t});
+      edges.push_back({u, w, m, std::min(tu, tw), std::max(tu, tw), t});
     }
   }
   // Group by circle: the normals, rounded to 1e-7, are the key. Edges of one
@@ -59,6 +60,15 @@ std::vector<std::vector<Neighbour>> findEdgeNeighbours(const std::vector<Spheric
       for (size_t y = x + 1; y < group.size() && edges[group[y]].lo < ei.hi - 1e-12; ++y) {
         const EdgeOnCircle& ej = edges[group[y]];
         if (ei.tri == ej.tri) continue;
+        // The key only says "nearly the same circle": two circles crossing
+        // at a shared vertex at a tiny angle can share it. Truly shared
+        // edges have each endpoint on the other's circle.
+        auto onCircle = [](const glm::dvec3& v, const glm::dvec3& m) {
+          return std::abs(glm::dot(v, m)) < 1e-12;
+        };
+        if (!onCircle(ei.u, ej.circle) || !onCircle(ei.w, ej.circle) ||
+            !onCircle(ej.u, ei.circle) || !onCircle(ej.w, ei.circle))
+          continue;
         const double overlap = std::min(ei.hi, ej.hi) - ej.lo;
         if (overlap <= 1e-12) continue;
         out[ei.tri].push_back({ej.tri, overlap});

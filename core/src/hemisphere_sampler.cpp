@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 
 #include "hemirad/sampling.h"
@@ -13,6 +14,7 @@ namespace hemirad {
 namespace {
 // Tries of the cosine rejection sampler per ray (see sampleCosine).
 constexpr uint32_t kMaxTries = 200;
+static_assert(kFirstSamplerDraw + kMaxTries <= 256, "RayRandom has 256 draw blocks per ray");
 // Counter slot of a patch's per-iteration allocation offset (no ray has it).
 constexpr uint64_t kAllocationRay = ~uint64_t{0};
 }  // namespace
@@ -33,25 +35,28 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
   // only its own slot, so the result does not depend on the thread count.
+  // The leaf limit is watched while building (once passed, the remaining
+  // patches are skipped and the error below is certain, whatever the order).
+  std::atomic<uint64_t> built{0};
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(n), 16),
                     [&](const tbb::blocked_range<uint32_t>& r) {
                       for (uint32_t p = r.begin(); p < r.end(); ++p) {
+                        if (built.load() > options_.maxLeaves) return;
                         const Patch& P = scene.patch(p);
                         const bool shoots =
                             P.triangleCount > 0 &&
                             (P.emission != glm::dvec3(0.0) || P.reflectance != glm::dvec3(0.0));
-                        if (shoots) hemispheres_[p] = criterion_->build(scene, p, gen);
+                        if (!shoots) continue;
+                        hemispheres_[p] = criterion_->build(scene, p, gen);
+                        built += hemispheres_[p].leaves.size();
                       }
                     });
-  uint64_t rays = 0, leaves = 0;
-  for (const auto& h : hemispheres_) {
-    rays += h.probeRays;
-    leaves += h.leaves.size();
-  }
-  if (leaves > options_.maxLeaves)
-    throw std::runtime_error("the hemisphere subdivision made " + std::to_string(leaves) +
-                             " leaves, above the limit of " + std::to_string(options_.maxLeaves) +
-                             "; lower MaxLevel or use adaptive subdivision");
+  if (built.load() > options_.maxLeaves)
+    throw std::runtime_error("the hemisphere subdivision needs more than " +
+                             std::to_string(options_.maxLeaves) +
+                             " leaves, the limit; lower MaxLevel or use adaptive subdivision");
+  uint64_t rays = 0;
+  for (const auto& h : hemispheres_) rays += h.probeRays;
   return rays;
 }
 
@@ -190,6 +195,7 @@ void DynamicHemisphereSampler::observe(const IterationRays& rays) {
         observed += 1.0;
       }
     }
+    if (observed == 0.0) continue;  // nothing seen yet: keep the criterion's allocation
     // Leaves that never had a ray take the mean of the others.
     const double mean = sum / observed;
     for (auto& x : ratio)

@@ -174,8 +174,9 @@ void checkNeighbours(const std::vector<SphericalTriangle>& tris) {
       });
       ASSERT_TRUE(found) << i << " -> " << n.leaf;
     }
-    // Complete: every non-horizon edge is shared along its whole length.
-    ASSERT_NEAR(covered, innerEdgeLength(tris[i]), 1e-9) << i;
+    // Complete: every non-horizon edge is shared along its whole length
+    // (a vertex-only contact would add a spurious sliver to the sum).
+    ASSERT_NEAR(covered, innerEdgeLength(tris[i]), 1e-12) << i;
   }
 }
 }  // namespace
@@ -188,18 +189,21 @@ TEST(Neighbours, RegularSubdivisionsAreSymmetricAndComplete) {
 }
 
 TEST(Neighbours, AcrossLevelsAndInitialTriangles) {
-  // Adaptive: a pseudo-random subset split, down to level 6.
-  const Philox4x32 gen(44);
-  std::vector<SphericalTriangle> leaves;
-  uint32_t counter = 0;
-  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
-    if (l < 6 && toUnit(gen({counter++, 1, 0, 0})[0]) < 0.5) {
-      for (const auto& c : t.children()) go(c, l + 1);
-    } else {
-      leaves.push_back(t);
-    }
-  };
-  for (const auto& t : initialHemisphere()) go(t, 0);
-  ASSERT_GT(leaves.size(), 30u);
-  checkNeighbours(leaves);
+  for (uint32_t trial = 0; trial < 10; ++trial) {
+    // Adaptive: a pseudo-random subset split, down to level 8 (deep levels
+    // near the pole have nearly parallel great circles meeting at vertices).
+    const Philox4x32 gen(44 + trial);
+    std::vector<SphericalTriangle> leaves;
+    uint32_t counter = 0;
+    std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
+      if (l < 8 && toUnit(gen({counter++, 1, 0, 0})[0]) < 0.45) {
+        for (const auto& c : t.children()) go(c, l + 1);
+      } else {
+        leaves.push_back(t);
+      }
+    };
+    for (const auto& t : initialHemisphere()) go(t, 0);
+    ASSERT_GT(leaves.size(), 30u);
+    checkNeighbours(leaves);
+  }
 }

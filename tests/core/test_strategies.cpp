@@ -84,12 +84,19 @@ TEST(Strategies, FurnaceIsUnbiasedAndNotNoisierThanUniform) {
     double mean = 0.0;
     for (const auto& b : r.radiosity) mean += b.x / r.radiosity.size();
     EXPECT_LT(rmse(r), bound) << c.name;
-    // A quarter of the rays: twice the error (each RMSE is known to ~4%, so
-    // the ratio to ~6%; 1.5 and 2.7 are beyond 6 sigma), i.e. no bias floor.
+    // No bias floor: the error scales as 1/sqrt(transport rays). Both runs
+    // stop at threshold 1e-3 (truncation 1e-3, far below both errors); the
+    // expected ratio is sqrt of the transport rays' ratio (probe rays come
+    // out of the budget). Each RMSE is known to ~4-10% (per config), so 0.6x
+    // and 1.6x of the expectation are beyond 5 sigma.
+    auto more = makeSampler(c);
     auto fewer = makeSampler(c);
-    const double ratio = rmse(run(scene, *fewer, rays / 4, 32)) / rmse(r);
-    EXPECT_GT(ratio, 1.5) << c.name;
-    EXPECT_LT(ratio, 2.7) << c.name;
+    const SolverResult big = run(scene, *more, rays, 33, 1e-3);
+    const SolverResult small = run(scene, *fewer, rays / 4, 34, 1e-3);
+    const double expected = std::sqrt(double(big.transportRayCount) / small.transportRayCount);
+    const double ratio = rmse(small) / rmse(big);
+    EXPECT_GT(ratio, 0.6 * expected) << c.name << " " << ratio << " vs " << expected;
+    EXPECT_LT(ratio, 1.6 * expected) << c.name << " " << ratio << " vs " << expected;
     EXPECT_NEAR(mean, 2.0, 2e-5) << c.name;
     EXPECT_LT(r.energy.balanceError(), 1e-9) << c.name;
     if (std::string(c.strategy).find("Global") == std::string::npos)
@@ -237,8 +244,9 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
     }
     return toWall / total;
   };
+  // Same UniformFraction (0.2): only the dynamic ratio differs.
   const double staticShare = shareAfterOneIteration(kConfigs[5]);
-  const double dynamicShare = shareAfterOneIteration(kConfigs[8]);
+  const double dynamicShare = shareAfterOneIteration(kConfigs[7]);
   EXPECT_GT(staticShare, 0.0);
   EXPECT_LT(dynamicShare, 0.8 * staticShare) << dynamicShare << " vs " << staticShare;
 
@@ -325,9 +333,7 @@ TEST(Strategies, LeafLimitGivesAClearError) {
     run(scene, *s, 10000, 1);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("24576 leaves, above the limit of 1000"),
-              std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than 1000 leaves"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("MaxLevel"), std::string::npos);
   }
 }

@@ -96,8 +96,8 @@ class HemisphereSampler : public Sampler {
 /// iteration, each leaf's ratio (distinct patches that received power from
 /// its rays) / (rays sent into it) measures how much of the scene the leaf
 /// really reaches; the next iteration's allocation is the criterion's times
-/// that ratio (every leaf of a stratified patch gets a ray, so every ratio is
-/// observed; a patch not yet observed uses the criterion's). The allocation
+/// that ratio (a leaf that has had no ray yet takes the mean ratio of those
+/// that have; a patch not yet observed uses the criterion's). The allocation
 /// of an iteration depends only on earlier iterations, so the estimate stays
 /// unbiased; each batch starts afresh, so batches stay independent.
 class DynamicHemisphereSampler final : public HemisphereSampler {

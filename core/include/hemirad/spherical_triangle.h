@@ -35,9 +35,10 @@ struct SphericalTriangle {
   /// Direction with density cos(theta) / projectedSolidAngle(): uniform
   /// samples accepted with probability cos / maxCosine(), one try per block
   /// `firstDraw`, `firstDraw + 1`, ... of `rnd`, at most `maxDraws` tries.
-  /// The acceptance rate is mean(cos) / max(cos), about 1/2 or more for the
-  /// triangles of a subdivided hemisphere, so running out (then the last try
-  /// is returned) has probability below 2^-maxDraws.
+  /// The acceptance rate is mean(cos) / max(cos): at least 1/3 for the
+  /// triangles of a subdivided hemisphere (1/3 for the thin ones along the
+  /// horizon), so running out (then the last try is returned) has
+  /// probability below (2/3)^maxDraws.
   glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
 
   /// The four children of the 4-way subdivision at normalised edge
