@@ -105,6 +105,9 @@ class Scene {
   /// Half the largest bounding-box extent, in input units.
   double scale() const { return scale_; }
 
+  /// Vertices (recentred) of triangle t, in the Scene's patch-sorted order:
+  /// patch p owns triangles [firstTriangle, firstTriangle + triangleCount).
+  const std::array<glm::dvec3, 3>& triangleVertices(uint32_t t) const { return triVerts_[t]; }
   /// Unit normal of triangle t (the Scene's patch-sorted order).
   const glm::dvec3& triangleNormal(uint32_t t) const { return triNormal_[t]; }
   /// Distance a ray origin on triangle t is pushed along its normal: a few
