@@ -83,6 +83,13 @@ void densityAllocation(std::vector<HemisphereRegion>& leaves, bool regular) {
   for (auto& r : leaves) r.allocation = sum > 0.0 ? r.density / sum : r.projected / kPi;
 }
 
+// The surface a probe from `origin` sees first (kSkySurface when it escapes).
+int64_t surfaceSeen(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
+                    uint32_t patch) {
+  const Hit hit = scene.trace(origin, dir, patch);
+  return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+}
+
 void checkOptions(const CriterionOptions& o) {
   if (o.maxLevel < 0 || o.maxLevel > 8)
     throw std::invalid_argument("MaxLevel is " + std::to_string(o.maxLevel) +
@@ -165,8 +172,7 @@ class VisibleSurface final : public Criterion {
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
-      const Hit hit = scene.trace(origin, dir, p);
-      return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+      return surfaceSeen(scene, origin, dir, p);
     });
     auto distinct = [](const std::array<int64_t, 3>& v) {
       return 1 + (v[1] != v[0]) + (v[2] != v[0] && v[2] != v[1]);
@@ -194,8 +200,7 @@ class VisibleSurfaceNeighbours final : public Criterion {
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
-      const Hit hit = scene.trace(origin, dir, p);
-      return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+      return surfaceSeen(scene, origin, dir, p);
     });
     struct Zone {
       SphericalTriangle t;
@@ -257,8 +262,7 @@ class Auto final : public Criterion {
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
     auto surface = [&](const glm::dvec3& local) {
-      const Hit hit = scene.trace(origin, glm::normalize(frame.toWorld(local)), p);
-      return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+      return surfaceSeen(scene, origin, glm::normalize(frame.toWorld(local)), p);
     };
     const int64_t first = surface(glm::dvec3(0, 0, 1));
     bool simple = true;

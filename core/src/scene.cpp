@@ -40,21 +40,60 @@ void embreeError(void* user, RTCError code, const char* message) {
 
 // The ray context carries the source patch and triangle; the filter rejects
 // them, so a ray never re-hits the surface it leaves (no absolute epsilon).
+//
+// One-sided scenes: a back face is not taken as the hit at once. Its distance
+// is remembered and traversal goes on, so that a front face at the same
+// distance (a wall modelled as two coincident, back-to-back faces) wins over
+// it; otherwise the nearest back face absorbs the ray as before.
 struct ExcludeContext {
   RTCIntersectContext base;
   const uint32_t* triPatch;
+  const glm::dvec3* triNormal;  // null: two-sided (every face is a front)
   uint32_t excludePatch;
   uint32_t excludeTriangle;
+  float backDistance;
+  uint32_t backPrim;
 };
 
 void excludeSource(const RTCFilterFunctionNArguments* args) {
-  const auto* ctx = reinterpret_cast<const ExcludeContext*>(args->context);
+  auto* ctx = reinterpret_cast<ExcludeContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (prim == ctx->excludeTriangle || ctx->triPatch[prim] == ctx->excludePatch)
+    if (prim == ctx->excludeTriangle || ctx->triPatch[prim] == ctx->excludePatch) {
       args->valid[i] = 0;
+      continue;
+    }
+    if (!ctx->triNormal) continue;
+    const glm::dvec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                       RTCRayN_dir_z(args->ray, args->N, i));
+    if (glm::dot(d, ctx->triNormal[prim]) >= 0.0) {  // a back face: remember, go on
+      const float t = RTCRayN_tfar(args->ray, args->N, i);
+      if (t < ctx->backDistance) {
+        ctx->backDistance = t;
+        ctx->backPrim = prim;
+      }
+      args->valid[i] = 0;
+    }
   }
+}
+
+// A ray from origin along dir, every field set, t in (0, inf).
+RTCRayHit newRayHit(const glm::dvec3& origin, const glm::dvec3& dir) {
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(origin.x);
+  rh.ray.org_y = static_cast<float>(origin.y);
+  rh.ray.org_z = static_cast<float>(origin.z);
+  rh.ray.dir_x = static_cast<float>(dir.x);
+  rh.ray.dir_y = static_cast<float>(dir.y);
+  rh.ray.dir_z = static_cast<float>(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
 }
 
 }  // namespace
@@ -357,18 +396,7 @@ uint32_t Scene::countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& di
   ctx.triPatch = triPatch_.data();
   ctx.exclude = excludePatch;
   ctx.seen = &seen;
-  RTCRayHit rh{};
-  rh.ray.org_x = static_cast<float>(origin.x);
-  rh.ray.org_y = static_cast<float>(origin.y);
-  rh.ray.org_z = static_cast<float>(origin.z);
-  rh.ray.dir_x = static_cast<float>(dir.x);
-  rh.ray.dir_y = static_cast<float>(dir.y);
-  rh.ray.dir_z = static_cast<float>(dir.z);
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = newRayHit(origin, dir);
   rtcIntersect1(bvh_->scene, &ctx.base, &rh);
   return static_cast<uint32_t>(seen.size());
 }
@@ -383,29 +411,24 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   ctx.triPatch = triPatch_.data();
   ctx.excludePatch = excludePatch;
   ctx.excludeTriangle = excludeTriangle;
+  ctx.triNormal = options_.twoSided ? nullptr : triNormal_.data();
+  ctx.backDistance = std::numeric_limits<float>::infinity();
+  ctx.backPrim = 0;
 
-  RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(origin.x);
-  rh.ray.org_y = static_cast<float>(origin.y);
-  rh.ray.org_z = static_cast<float>(origin.z);
-  rh.ray.dir_x = static_cast<float>(dir.x);
-  rh.ray.dir_y = static_cast<float>(dir.y);
-  rh.ray.dir_z = static_cast<float>(dir.z);
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.time = 0.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = newRayHit(origin, dir);
   rtcIntersect1(bvh_->scene, &ctx.base, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-  const uint32_t prim = rh.hit.primID;
-  hit.patch = triPatch_[prim];
-  hit.distance = rh.ray.tfar;
-  hit.frontFace = options_.twoSided || glm::dot(dir, triNormal_[prim]) < 0.0;
+  const bool front = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  // A front face within float rounding of the nearest back face wins.
+  const float tol = 1e-6f * ctx.backDistance;
+  if (front && !(rh.ray.tfar > ctx.backDistance + tol)) {
+    hit.patch = triPatch_[rh.hit.primID];
+    hit.distance = rh.ray.tfar;
+    hit.frontFace = true;
+  } else if (ctx.backDistance < std::numeric_limits<float>::infinity()) {
+    hit.patch = triPatch_[ctx.backPrim];
+    hit.distance = ctx.backDistance;
+    hit.frontFace = false;
+  }
   return hit;
 }
 

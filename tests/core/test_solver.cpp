@@ -342,3 +342,18 @@ TEST(Abort, BeforeAnyTransportGivesEmission) {
   EXPECT_EQ(r.transportRayCount, 0u);
   EXPECT_LT(r.energy.balanceError(), 1e-12);
 }
+
+TEST(Geometry, BackToBackFacesActAsOneWall) {
+  // The receiver of the parallel squares doubled by a coincident twin facing
+  // the other way (a wall modelled with two faces). Rays from the emitter
+  // meet both at the same distance; the front face must win: H = F.
+  SceneDescription d = hemirad::test::parallelSquares(1.0);
+  using V = glm::dvec3;
+  hemirad::test::addQuad(d, V(0, 0, 1), V(1, 0, 1), V(1, 1, 1), V(0, 1, 1), 1, V(0), V(0), 2);
+  const double F = hemirad::test::parallelRectanglesF(1, 1, 1);
+  const uint64_t rays = 200000;
+  const SolverResult r = run(d, rays, 13);
+  EXPECT_NEAR(r.irradiance[1].x, F, 6 * std::sqrt(F * (1 - F) / rays));
+  EXPECT_EQ(r.energy.backFace.x, 0.0);
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
