@@ -11,6 +11,7 @@ tables RESULTS.md includes). Errors are judged only where they are at least
 """
 import argparse
 import csv
+import hashlib
 import math
 import os
 import statistics
@@ -129,11 +130,17 @@ def write_vtp(pd, path):
 
 
 def reference(name, pd, cache, rays_per_patch):
-    """Reference B (cells x 3) and its relative RMS standard error, cached."""
+    """Reference B (cells x 3) and its relative RMS standard error, cached
+    under a key of the scene and of the sources that compute it."""
     os.makedirs(cache, exist_ok=True)
     vtp = os.path.join(cache, name + ".vtp")
-    out = os.path.join(cache, "%s_ref_%d.csv" % (name, rays_per_patch))
     write_vtp(pd, vtp)
+    digest = hashlib.sha1()
+    for path in (vtp, os.path.join(HERE, "reference_solver.cpp"),
+                 os.path.join(HERE, "..", "core", "src", "scene.cpp")):
+        with open(path, "rb") as f:
+            digest.update(f.read())
+    out = os.path.join(cache, "%s_ref_%d_%s.csv" % (name, rays_per_patch, digest.hexdigest()[:10]))
     if not os.path.isfile(out):
         exe = os.path.join(BUILD, "bin", "hemirad_reference")
         subprocess.run([exe, vtp, out, str(rays_per_patch), "1"], check=True)
