@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <stdexcept>
 
 #include "hemirad/sampling.h"
@@ -30,7 +31,6 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   const size_t n = scene.patchCount();
   hemispheres_.assign(n, PatchHemisphere{});
   strata_.assign(n, Strata{});
-  totals_.assign(n, {});
   criterion_->prepare(scene);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
@@ -56,7 +56,21 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
                              std::to_string(options_.maxLeaves) +
                              " leaves, the limit; lower MaxLevel or use adaptive subdivision");
   uint64_t rays = 0;
-  for (const auto& h : hemispheres_) rays += h.probeRays;
+  samplers_.assign(n, {});
+  fCum_.assign(n, {});
+  mixCum_.assign(n, {});
+  mixDirty_.assign(n, 1);
+  rayDensity_.assign(n, {});
+  for (size_t p = 0; p < n; ++p) {
+    const auto& leaves = hemispheres_[p].leaves;
+    rays += hemispheres_[p].probeRays;
+    fCum_[p].assign(leaves.size() + 1, 0.0);
+    rayDensity_[p].assign(leaves.size() + 1, 0.0);
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      samplers_[p].emplace_back(leaves[k].triangle);
+      fCum_[p][k + 1] = fCum_[p][k] + leaves[k].projected / kPi;
+    }
+  }
   return rays;
 }
 
@@ -64,57 +78,87 @@ double HemisphereSampler::allocation(uint32_t patch, size_t leaf) const {
   return hemispheres_[patch].leaves[leaf].allocation;
 }
 
-// Strata of one iteration. The n rays are placed systematically over the
-// leaves by the mixture
+// Strata of one iteration. The n rays sit at the systematic positions
+// (j + u) / n, j = 0..n-1, of the cumulative mixture
 //   m_k = UniformFraction * f_k + (1 - UniformFraction) * a_k,
 // f_k = Phi_k / pi the leaf's projected-solid-angle fraction (what cosine
-// sampling gives it) and a_k the criterion's allocation: leaf k gets c_k in
-// {floor, ceil}(n m_k) of them. Leaves that get none join the next leaf that
-// gets some (in depth-first order, so a stratum is a compact patch of the
-// hemisphere; trailing ones join the last), so that no part of the
+// sampling gives it) and a_k the criterion's allocation, so leaf k gets
+// n m_k rays in expectation (floor or ceil). Leaves that get none join the
+// next leaf that gets some (in depth-first order, so a stratum is a compact
+// patch of the hemisphere; trailing ones join the last), so no part of the
 // hemisphere is left without rays, however few rays the patch has: with one
 // ray the single stratum is the whole hemisphere (plain cosine sampling).
+// Cost O(n log L) per patch and iteration, not O(L).
 void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
                                        const Philox4x32& gen) {
   const double uf = options_.uniformFraction;
   for (uint32_t p = 0; p < counts.size() && p < strata_.size(); ++p) {
     Strata& st = strata_[p];
-    st = Strata{};
+    st.firstLeaf.clear();
+    st.rayPrefix.clear();
     const auto& leaves = hemispheres_[p].leaves;
     const uint64_t n = counts[p];
     if (leaves.empty() || n == 0) continue;
-    std::vector<double> mix(leaves.size());
-    st.fCum.assign(leaves.size() + 1, 0.0);
-    for (size_t k = 0; k < leaves.size(); ++k) {
-      const double f = leaves[k].projected / kPi;
-      mix[k] = uf * f + (1.0 - uf) * allocation(p, k);
-      st.fCum[k + 1] = st.fCum[k] + f;
+    auto& mix = mixCum_[p];
+    if (mixDirty_[p]) {
+      mix.assign(leaves.size() + 1, 0.0);
+      for (size_t k = 0; k < leaves.size(); ++k)
+        mix[k + 1] = mix[k] + uf * leaves[k].projected / kPi + (1.0 - uf) * allocation(p, k);
+      mixDirty_[p] = 0;
     }
+    const double total = mix.back();
+    if (!(total > 0.0) || !std::isfinite(total)) continue;  // plain cosine sampling
     const double offset = RayRandom(gen, {stream, p, kAllocationRay}).uniforms(0)[0];
-    const std::vector<uint64_t> c = systematicCounts(mix, n, offset);
     st.firstLeaf.push_back(0);
     st.rayPrefix.push_back(0);
-    for (size_t k = 0; k < leaves.size(); ++k) {
-      if (c[k] == 0) continue;
-      st.firstLeaf.push_back(static_cast<uint32_t>(k + 1));
-      st.rayPrefix.push_back(st.rayPrefix.back() + c[k]);
+    size_t lastLeaf = leaves.size();  // leaf of the previous position
+    for (uint64_t j = 0; j < n; ++j) {
+      const double x = (static_cast<double>(j) + offset) / static_cast<double>(n) * total;
+      auto it = std::upper_bound(mix.begin() + 1, mix.end(), x);
+      const size_t k = std::min(static_cast<size_t>(it - mix.begin()) - 1, leaves.size() - 1);
+      if (k == lastLeaf) {
+        ++st.rayPrefix.back();
+      } else {
+        st.firstLeaf.push_back(static_cast<uint32_t>(k + 1));
+        st.rayPrefix.push_back(st.rayPrefix.back() + 1);
+        lastLeaf = k;
+      }
     }
     st.firstLeaf.back() = static_cast<uint32_t>(leaves.size());  // trailing leaves join the last
-    const std::vector<double> expected = expectedLeafRays(p);
-    auto& total = totals_[p];
-    total.resize(leaves.size(), 0.0);
-    for (size_t k = 0; k < leaves.size(); ++k) total[k] += expected[k];
+    // Expected rays per leaf, accumulated in O(strata).
+    auto& density = rayDensity_[p];
+    const auto& f = fCum_[p];
+    for (size_t g = 0; g + 1 < st.rayPrefix.size(); ++g) {
+      const double fg = f[st.firstLeaf[g + 1]] - f[st.firstLeaf[g]];
+      if (!(fg > 0.0)) continue;
+      const double perF = static_cast<double>(st.rayPrefix[g + 1] - st.rayPrefix[g]) / fg;
+      density[st.firstLeaf[g]] += perF;
+      density[st.firstLeaf[g + 1]] -= perF;
+    }
   }
 }
 
 std::vector<double> HemisphereSampler::expectedLeafRays(uint32_t patch) const {
   const Strata& st = strata_[patch];
+  const auto& f = fCum_[patch];
   std::vector<double> out(hemispheres_[patch].leaves.size(), 0.0);
   for (size_t g = 0; g + 1 < st.rayPrefix.size(); ++g) {
-    const double fg = st.fCum[st.firstLeaf[g + 1]] - st.fCum[st.firstLeaf[g]];
+    const double fg = f[st.firstLeaf[g + 1]] - f[st.firstLeaf[g]];
     const double rays = static_cast<double>(st.rayPrefix[g + 1] - st.rayPrefix[g]);
     for (uint32_t k = st.firstLeaf[g]; k < st.firstLeaf[g + 1]; ++k)
-      out[k] = fg > 0.0 ? rays * (st.fCum[k + 1] - st.fCum[k]) / fg : 0.0;
+      out[k] = fg > 0.0 ? rays * (f[k + 1] - f[k]) / fg : 0.0;
+  }
+  return out;
+}
+
+std::vector<double> HemisphereSampler::totalLeafRays(uint32_t patch) const {
+  const auto& density = rayDensity_[patch];
+  const auto& f = fCum_[patch];
+  std::vector<double> out(hemispheres_[patch].leaves.size(), 0.0);
+  double running = 0.0;
+  for (size_t k = 0; k < out.size(); ++k) {
+    running += density[k];
+    out[k] = running * (f[k + 1] - f[k]);
   }
   return out;
 }
@@ -142,22 +186,22 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
     }
     return;
   }
-  const auto& leaves = hemispheres_[patch].leaves;
   size_t g = static_cast<size_t>(std::upper_bound(st.rayPrefix.begin(), st.rayPrefix.end(), begin) -
                                  st.rayPrefix.begin() - 1);
   for (uint64_t r = begin; r < end; ++r) {
     while (st.rayPrefix[g + 1] <= r) ++g;
     const uint64_t ng = st.rayPrefix[g + 1] - st.rayPrefix[g];
-    const double lo = st.fCum[st.firstLeaf[g]], hi = st.fCum[st.firstLeaf[g + 1]];
+    const auto& fCum = fCum_[patch];
+    const double lo = fCum[st.firstLeaf[g]], hi = fCum[st.firstLeaf[g + 1]];
     const RayRandom rnd(gen, {stream, patch, r});
     // The leaf, in proportion to f_k within the stratum (the 4th number of
     // the first block; sampleCosine uses the first three of each block).
     const double pick = lo + rnd.uniforms(kFirstSamplerDraw)[3] * (hi - lo);
-    auto it = std::upper_bound(st.fCum.begin() + st.firstLeaf[g] + 1,
-                               st.fCum.begin() + st.firstLeaf[g + 1], pick);
-    const auto k = static_cast<size_t>(it - st.fCum.begin() - 1);
+    auto it = std::upper_bound(fCum.begin() + st.firstLeaf[g] + 1,
+                               fCum.begin() + st.firstLeaf[g + 1], pick);
+    const auto k = static_cast<size_t>(it - fCum.begin() - 1);
     out[r - begin] = DirectionSample{
-        leaves[k].triangle.sampleCosine(rnd, kFirstSamplerDraw, kMaxTries),
+        samplers_[patch][k].sampleCosine(rnd, kFirstSamplerDraw, kMaxTries),
         static_cast<double>(count) * (hi - lo) / static_cast<double>(ng), static_cast<uint32_t>(k)};
   }
 }
@@ -169,6 +213,7 @@ double HemisphereSampler::complexity(uint32_t patch) const {
 void DynamicHemisphereSampler::beginBatch() {
   ratio_.assign(hemispheres_.size(), {});
   normaliser_.assign(hemispheres_.size(), 0.0);
+  for (uint32_t p = 0; p < hemispheres_.size(); ++p) markAllocationChanged(p);
 }
 
 void DynamicHemisphereSampler::observe(const IterationRays& rays) {
@@ -203,6 +248,7 @@ void DynamicHemisphereSampler::observe(const IterationRays& rays) {
     double norm = 0.0;
     for (size_t k = 0; k < leaves; ++k) norm += hemispheres_[p].leaves[k].allocation * ratio[k];
     normaliser_[p] = norm;
+    markAllocationChanged(p);
   }
 }
 

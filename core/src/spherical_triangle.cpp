@@ -19,21 +19,27 @@ glm::dvec3 tangentTowards(const glm::dvec3& a, const glm::dvec3& v) {
   return glm::normalize(v - glm::dot(v, a) * a);
 }
 
-// Highest z on the great-circle arc from u to v (shorter arc).
-double arcMaxZ(const glm::dvec3& u, const glm::dvec3& v) {
-  double best = std::max(u.z, v.z);
+// Largest dot(axis, d) for d on the great-circle arc from u to v (shorter arc).
+double arcMax(const glm::dvec3& u, const glm::dvec3& v, const glm::dvec3& axis) {
+  double best = std::max(glm::dot(u, axis), glm::dot(v, axis));
   const glm::dvec3 m = glm::cross(u, v);
   const double len = glm::length(m);
   if (len < 1e-300) return best;
   const glm::dvec3 n = m / len;
-  const glm::dvec3 top = glm::dvec3(0, 0, 1) - n.z * n;  // z projected on the circle's plane
+  const glm::dvec3 top = axis - glm::dot(axis, n) * n;  // the axis projected on the circle's plane
   const double tl = glm::length(top);
-  if (tl < 1e-300) return best;  // the circle is the equator: z = 0 along it
+  if (tl < 1e-300) return best;  // the circle is perpendicular to the axis: constant 0
   const glm::dvec3 p = top / tl;
   // p is on the arc when it lies between u and v (same side of both ends).
   if (glm::dot(glm::cross(u, p), n) >= 0.0 && glm::dot(glm::cross(p, v), n) >= 0.0)
-    best = std::max(best, p.z);
+    best = std::max(best, glm::dot(p, axis));
   return best;
+}
+
+// Largest dot(axis, d) over the triangle.
+double triangleMax(const SphericalTriangle& t, const glm::dvec3& axis) {
+  if (t.contains(axis)) return 1.0;
+  return std::max({arcMax(t.a, t.b, axis), arcMax(t.b, t.c, axis), arcMax(t.c, t.a, axis)});
 }
 
 }  // namespace
@@ -68,41 +74,75 @@ bool SphericalTriangle::contains(const glm::dvec3& d) const {
          glm::dot(d, glm::cross(c, a)) >= eps;
 }
 
-double SphericalTriangle::maxCosine() const {
-  if (contains(glm::dvec3(0, 0, 1))) return 1.0;
-  return std::max({arcMaxZ(a, b), arcMaxZ(b, c), arcMaxZ(c, a)});
-}
+double SphericalTriangle::maxCosine() const { return triangleMax(*this, glm::dvec3(0, 0, 1)); }
 
 glm::dvec3 SphericalTriangle::sampleUniform(double u1, double u2) const {
-  // Arvo 1995. alpha is the internal angle at a; the sub-triangle (a, b, c')
-  // of area u1 * Omega fixes c' on the arc a-c, then z along b-c' gives
-  // uniform area.
-  const glm::dvec3 tb = tangentTowards(a, b), tc = tangentTowards(a, c);
-  const double alpha = angleBetween(tb, tc);
-  const double area = solidAngle();
-  const double areaHat = u1 * area;
-  const double s = std::sin(areaHat - alpha), t = std::cos(areaHat - alpha);
-  const double cosAlpha = std::cos(alpha), sinAlpha = std::sin(alpha);
-  const double u = t - cosAlpha;
-  const double v = s + sinAlpha * glm::dot(a, b);
-  double q = ((v * t - u * s) * cosAlpha - v) / ((v * s + u * t) * sinAlpha);
-  q = std::clamp(q, -1.0, 1.0);
-  const glm::dvec3 cHat = q * a + std::sqrt(std::max(0.0, 1.0 - q * q)) * tangentTowards(a, c);
-  const double z = 1.0 - u2 * (1.0 - glm::dot(cHat, b));
-  const glm::dvec3 dir = z * b + std::sqrt(std::max(0.0, 1.0 - z * z)) * tangentTowards(b, cHat);
-  return glm::normalize(dir);
+  return TriangleSampler(*this).sampleUniform(u1, u2);
 }
 
 glm::dvec3 SphericalTriangle::sampleCosine(const RayRandom& rnd, uint32_t firstDraw,
                                            uint32_t maxDraws) const {
-  const double top = maxCosine();
+  return TriangleSampler(*this).sampleCosine(rnd, firstDraw, maxDraws);
+}
+
+TriangleSampler::TriangleSampler(const SphericalTriangle& t, Method method)
+    : t_(t),
+      towardsC_(tangentTowards(t.a, t.c)),
+      edge_{glm::cross(t.a, t.b), glm::cross(t.b, t.c), glm::cross(t.c, t.a)},
+      area_(t.solidAngle()),
+      alpha_(angleBetween(tangentTowards(t.a, t.b), towardsC_)),
+      cosAlpha_(std::cos(alpha_)),
+      sinAlpha_(std::sin(alpha_)),
+      cosAB_(glm::dot(t.a, t.b)),
+      maxCos_(t.maxCosine()) {
+  x0_ = -triangleMax(t, glm::dvec3(-1, 0, 0));
+  y0_ = -triangleMax(t, glm::dvec3(0, -1, 0));
+  dx_ = triangleMax(t, glm::dvec3(1, 0, 0)) - x0_;
+  dy_ = triangleMax(t, glm::dvec3(0, 1, 0)) - y0_;
+  // The projection's area on the disk is the projected solid angle.
+  const double fill = dx_ * dy_ > 0.0 ? t.projectedSolidAngle() / (dx_ * dy_) : 0.0;
+  disk_ = method == Method::Disk || (method == Method::Automatic && fill >= 0.25);
+}
+
+glm::dvec3 TriangleSampler::sampleUniform(double u1, double u2) const {
+  // Arvo 1995. alpha is the internal angle at a; the sub-triangle (a, b, c')
+  // of area u1 * Omega fixes c' on the arc a-c, then z along b-c' gives
+  // uniform area.
+  const double areaHat = u1 * area_;
+  const double s = std::sin(areaHat - alpha_), t = std::cos(areaHat - alpha_);
+  const double u = t - cosAlpha_;
+  const double v = s + sinAlpha_ * cosAB_;
+  double q = ((v * t - u * s) * cosAlpha_ - v) / ((v * s + u * t) * sinAlpha_);
+  q = std::clamp(q, -1.0, 1.0);
+  const glm::dvec3 cHat = q * t_.a + std::sqrt(std::max(0.0, 1.0 - q * q)) * towardsC_;
+  const double z = 1.0 - u2 * (1.0 - glm::dot(cHat, t_.b));
+  const glm::dvec3 dir =
+      z * t_.b + std::sqrt(std::max(0.0, 1.0 - z * z)) * tangentTowards(t_.b, cHat);
+  return glm::normalize(dir);
+}
+
+glm::dvec3 TriangleSampler::sampleCosine(const RayRandom& rnd, uint32_t firstDraw,
+                                         uint32_t maxDraws) const {
   glm::dvec3 d(0, 0, 1);
+  if (disk_) {
+    for (uint32_t k = 0; k < maxDraws; ++k) {
+      const auto u = rnd.uniforms(firstDraw + k);
+      const double x = x0_ + u[0] * dx_, y = y0_ + u[1] * dy_;
+      const double r2 = x * x + y * y;
+      if (r2 > 1.0) continue;
+      d = glm::dvec3(x, y, std::sqrt(1.0 - r2));
+      if (glm::dot(d, edge_[0]) >= 0.0 && glm::dot(d, edge_[1]) >= 0.0 &&
+          glm::dot(d, edge_[2]) >= 0.0)
+        return d;
+    }
+    return t_.centroidDirection();
+  }
   for (uint32_t k = 0; k < maxDraws; ++k) {
     const auto u = rnd.uniforms(firstDraw + k);
     d = sampleUniform(u[0], u[1]);
     // Accept with probability cos / max cos: the accepted density is
     // proportional to cos, i.e. cos / Phi.
-    if (u[2] * top < d.z) return d;
+    if (u[2] * maxCos_ < d.z) return d;
   }
   return d;
 }

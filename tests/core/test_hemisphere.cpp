@@ -86,15 +86,17 @@ TEST(SphericalTriangle, MaxCosineBoundsTheTriangle) {
 namespace {
 // Fraction of samples falling in each child must match the density: Omega
 // ratios for uniform sampling, Phi ratios for cosine sampling (6 sigma).
-void checkDensity(const SphericalTriangle& t, bool cosine) {
+void checkDensity(const SphericalTriangle& t, bool cosine,
+                  TriangleSampler::Method method = TriangleSampler::Method::Automatic) {
+  const TriangleSampler sampler(t, method);
   const Philox4x32 gen(cosine ? 7 : 8);
   const auto kids = t.children();
   const int n = 40000;
   int in[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; ++i) {
     const RayRandom rnd(gen, {3, 4, static_cast<uint64_t>(i)});
-    const glm::dvec3 d = cosine ? t.sampleCosine(rnd, 1, 200)
-                                : t.sampleUniform(rnd.uniforms(1)[0], rnd.uniforms(1)[1]);
+    const glm::dvec3 d = cosine ? sampler.sampleCosine(rnd, 1, 200)
+                                : sampler.sampleUniform(rnd.uniforms(1)[0], rnd.uniforms(1)[1]);
     ASSERT_NEAR(glm::length(d), 1.0, 1e-12);
     ASSERT_TRUE(t.contains(d));
     for (int k = 0; k < 4; ++k)
@@ -119,8 +121,13 @@ TEST(SphericalTriangle, SamplingMatchesItsDensity) {
                                      level3.back()};
   for (const auto& t : cases) {
     checkDensity(t, false);
-    checkDensity(t, true);
+    // Both exact cosine methods, whichever the automatic choice would take.
+    checkDensity(t, true, TriangleSampler::Method::Disk);
+    checkDensity(t, true, TriangleSampler::Method::Arvo);
   }
+  // The automatic choice takes the disk for compact triangles, Arvo for thin
+  // ones along the horizon.
+  EXPECT_TRUE(TriangleSampler(initialHemisphere()[0]).usesDisk());
 }
 
 TEST(CentroidTree, CountsEqualBruteForce) {

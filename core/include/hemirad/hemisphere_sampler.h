@@ -70,8 +70,8 @@ class HemisphereSampler : public Sampler {
   /// Expected rays of each leaf of `patch` in the current iteration (its
   /// stratum's rays shared in proportion to projected solid angle).
   std::vector<double> expectedLeafRays(uint32_t patch) const;
-  /// The same summed over every iteration of the solve (empty: never shot).
-  const std::vector<double>& totalLeafRays(uint32_t patch) const { return totals_[patch]; }
+  /// The same summed over every iteration of the solve (zeros: never shot).
+  std::vector<double> totalLeafRays(uint32_t patch) const;
 
  protected:
   /// Allocation weights (sum 1) of the complexity-driven rays; dynamic
@@ -82,14 +82,22 @@ class HemisphereSampler : public Sampler {
   struct Strata {
     std::vector<uint32_t> firstLeaf;  ///< stratum g: leaves [firstLeaf[g], firstLeaf[g+1])
     std::vector<uint64_t> rayPrefix;  ///< stratum g: rays [rayPrefix[g], rayPrefix[g+1])
-    std::vector<double> fCum;         ///< cumulative f_k over the leaves (L + 1 entries)
   };
+  /// Recompute a patch's cumulative allocation mixture before its next
+  /// iteration (dynamic strategies call it when they change an allocation).
+  void markAllocationChanged(uint32_t patch) { mixDirty_[patch] = 1; }
 
   std::unique_ptr<Criterion> criterion_;
   HemisphereOptions options_;
   std::vector<PatchHemisphere> hemispheres_;
-  std::vector<Strata> strata_;               ///< per patch, for the current iteration
-  std::vector<std::vector<double>> totals_;  ///< per patch, per leaf: expected rays so far
+  std::vector<Strata> strata_;                          ///< per patch, for the current iteration
+  std::vector<std::vector<TriangleSampler>> samplers_;  ///< per patch, per leaf
+  std::vector<std::vector<double>> fCum_;    ///< per patch: cumulative f_k (L + 1 entries)
+  std::vector<std::vector<double>> mixCum_;  ///< per patch: cumulative mixture m_k
+  std::vector<char> mixDirty_;               ///< per patch: mixCum_ must be recomputed
+  /// Per patch, a difference array over leaves of rays / f_G of the strata so
+  /// far: the expected rays of leaf k are f_k times its prefix sum.
+  std::vector<std::vector<double>> rayDensity_;
 };
 
 /// Section 2.4's dynamic improvement, for any criterion: after each

@@ -48,6 +48,34 @@ struct SphericalTriangle {
   glm::dvec3 centroidDirection() const;
 };
 
+/// What sampling one spherical triangle many times needs, computed once.
+/// Cosine-weighted directions come from one of two exact methods:
+///  - Disk: Malley's projection maps cos(theta)/pi on the hemisphere to the
+///    uniform density on the unit disk, so a uniform point of the triangle's
+///    projection (rejection from its bounding box: inside the disk and the
+///    three edge planes), lifted, has density cos / Phi. No trigonometry.
+///  - Arvo: uniform samples (Arvo 1995) accepted with probability
+///    cos / max cos. Used when the projection fills less than a quarter of
+///    its box (thin triangles along the horizon), where its acceptance of at
+///    least 1/3 is the better one.
+class TriangleSampler {
+ public:
+  enum class Method { Automatic, Disk, Arvo };
+  explicit TriangleSampler(const SphericalTriangle& t, Method method = Method::Automatic);
+  glm::dvec3 sampleUniform(double u1, double u2) const;
+  /// Density cos(theta) / Phi, one try per block of `rnd` from firstDraw.
+  glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
+  bool usesDisk() const { return disk_; }
+
+ private:
+  SphericalTriangle t_;
+  glm::dvec3 towardsC_;  // unit tangent at a towards c
+  glm::dvec3 edge_[3];   // a x b, b x c, c x a: inside where all dots are >= 0
+  double area_, alpha_, cosAlpha_, sinAlpha_, cosAB_, maxCos_;
+  double x0_, y0_, dx_, dy_;  // bounding box of the projection on the disk
+  bool disk_;
+};
+
 /// The four initial triangles: the pole and consecutive equator points
 /// (1,0,0), (0,1,0), (-1,0,0), (0,-1,0) of the patch frame.
 std::array<SphericalTriangle, 4> initialHemisphere();
