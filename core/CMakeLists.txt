@@ -4,6 +4,7 @@ add_library(hemirad_core STATIC
   src/criteria.cpp
   src/hemisphere_neighbours.cpp
   src/hemisphere_sampler.cpp
+  src/ray_plan.cpp
   src/sampling.cpp
   src/scene.cpp
   src/solver.cpp
