@@ -11,6 +11,11 @@ endif()
 
 option(HEMIRAD_BUILD_PARAVIEW "Build the VTK filters, the Python module and the ParaView plugin" ON)
 option(HEMIRAD_BUILD_TESTING "Build the tests" ON)
+option(HEMIRAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HEMIRAD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
