@@ -14,3 +14,11 @@ gtest_discover_tests(hemirad_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT
 if(HEMIRAD_BUILD_PARAVIEW)
   add_subdirectory(python)
 endif()
+
+# A short libFuzzer run (about a minute, clang build in build-fuzz/): bad
+# bytes must be rejected cleanly, results finite, energy conserved.
+find_program(HEMIRAD_CLANGXX clang++)
+if(HEMIRAD_CLANGXX AND NOT HEMIRAD_SANITIZE AND NOT HEMIRAD_FUZZ)
+  add_test(NAME fuzz.short COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --seconds 60)
+  set_tests_properties(fuzz.short PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
+endif()

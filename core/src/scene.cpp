@@ -204,9 +204,10 @@ void Scene::validate(const SceneDescription& d) const {
         throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
                          formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
       // Emission times area, summed over the scene, must stay finite too.
-      if (e > 1e250)
+      if (e > 1e100)
         throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
-                         formatValue(e) + "; at most 1e250 W/m^2 keeps the powers finite");
+                         formatValue(e) +
+                         "; at most 1e100 W/m^2 keeps powers and variances finite");
     }
   }
 }

@@ -253,7 +253,16 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
                                  std::to_string(weightSum[i]) + " for " +
                                  std::to_string(counts[i]) + " rays");
         }
+        const glm::dvec3 before = unshot[i];
         unshot[i] -= share[i] * weightSum[i];
+        // What is left of a fully shot patch is rounding (1e-16 of what it
+        // had), of either sign: count it as absorbed, so that no patch holds
+        // a sliver of negative power and the balance stays exact.
+        for (int c = 0; c < 3; ++c)
+          if (std::abs(unshot[i][c]) <= 1e-9 * std::abs(before[c])) {
+            out.energy.absorbed[c] += unshot[i][c];
+            unshot[i][c] = 0.0;
+          }
       }
       const glm::dvec3 rho = patches[i].reflectance;
       unshot[i] += rho * fresh[i];
