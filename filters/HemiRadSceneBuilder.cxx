@@ -166,6 +166,8 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
     }
   }
   out.hasSurfaceIds = surface != nullptr;
+  if (reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
+  if (emission) d.emissionName = "Emission array '" + names.emission + "'";
 
   const vtkIdType nVerts = input->GetNumberOfVerts(), nLines = input->GetNumberOfLines();
   out.droppedCells = nVerts + nLines;

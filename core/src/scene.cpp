@@ -197,16 +197,17 @@ void Scene::validate(const SceneDescription& d) const {
     for (int c = 0; c < 3; ++c) {
       const double r = d.reflectance[p][c];
       if (!(r >= 0.0 && r < 1.0))
-        throw InputError(label(p) + ": Reflectance channel " + std::to_string(c) + " is " +
-                         formatValue(r) + "; it must be in [0, 1) (1 or more would create energy)");
+        throw InputError(label(p) + ": " + d.reflectanceName + " channel " + std::to_string(c) +
+                         " is " + formatValue(r) +
+                         "; it must be in [0, 1) (1 or more would create energy)");
       const double e = d.emission[p][c];
       if (!(e >= 0.0) || !std::isfinite(e))
-        throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
-                         formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
+        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
+                         " is " + formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
       // Emission times area, summed over the scene, must stay finite too.
       if (e > 1e100)
-        throw InputError(label(p) + ": Emission channel " + std::to_string(c) + " is " +
-                         formatValue(e) +
+        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
+                         " is " + formatValue(e) +
                          "; at most 1e100 W/m^2 keeps powers and variances finite");
     }
   }

@@ -39,7 +39,7 @@ def rejected(data, *needles, what):
 rejected(set_material(parallel_squares(), "Reflectance", [0.5, 1.0]),
          "cell 1", "Reflectance", "is 1", "[0, 1)", what="reflectance 1")
 rejected(set_material(parallel_squares(), "Reflectance", [[0.5, 0.5, 0.5], [0.2, -0.1, 0.2]]),
-         "cell 1", "Reflectance channel 1 is -0.1", what="negative reflectance")
+         "cell 1", "Reflectance array 'Reflectance' channel 1 is -0.1", what="negative reflectance")
 rejected(set_material(parallel_squares(), "Emission", [-1.0, 0.0]),
          "cell 0", "Emission", "is -1", what="negative emission")
 rejected(set_material(parallel_squares(), "Emission", [float("nan"), 0.0]),

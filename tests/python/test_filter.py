@@ -94,6 +94,11 @@ sq = parallel_squares()
 sq.GetCellData().GetArray("Reflectance").SetName("rho")
 out, msgs, _ = run(sq, Rays=1000, ReflectanceArrayName="rho")
 check(np.allclose(cell_array(out, "Reflectance"), 0.0), "a renamed 1-component reflectance array is used")
+sq.GetCellData().GetArray("rho").SetValue(1, 1.5)
+out, msgs, _ = run(sq, Rays=1000, ReflectanceArrayName="rho")
+check(any("array 'rho' channel 0 is 1.5" in e for e in msgs.errors),
+      "a bad value in a renamed array is reported with the array's name: %s" % msgs.errors[-1:])
+sq.GetCellData().GetArray("rho").SetValue(1, 0.0)
 out, msgs, _ = run(sq, Rays=1000, DefaultReflectance=0.25)
 check(np.allclose(cell_array(out, "Reflectance"), 0.25), "without a reflectance array: DefaultReflectance")
 

@@ -39,6 +39,9 @@ struct SceneDescription {
   /// and normals within 1 degree form one surface, see deriveSurfaces)
   std::vector<int64_t> surfaceId;
   std::vector<int64_t> patchLabel;  ///< per patch id used in messages (input cell id); empty: index
+  /// Names of the material arrays in messages (the caller's array names).
+  std::string reflectanceName = "Reflectance";
+  std::string emissionName = "Emission";
 };
 
 struct SceneOptions {
