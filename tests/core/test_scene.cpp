@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "hemirad/sampler.h"
 #include "hemirad/solver.h"
@@ -132,4 +133,30 @@ TEST(SceneGeometry, TraceExcludesSourceAndReportsSide) {
   EXPECT_EQ(h.patch, 0u);
   h = s.trace(glm::dvec3(0.5, 0.5, 0.0) - c, glm::dvec3(1, 0, 0), 0);
   EXPECT_EQ(h.patch, kNoPatch);
+}
+
+TEST(SceneGeometry, SurfacesAreDerivedWithoutSurfaceIds) {
+  // The furnace's faces are flat grids of patches with equal materials: one
+  // surface per face (edges matched by coordinates: its quads share no point
+  // ids). Across a cube edge the normals differ by 90 degrees: no joining.
+  SceneDescription d = hemirad::test::furnace(4, 0.5, 1.0);
+  d.surfaceId.clear();
+  Scene s(d);
+  std::set<int64_t> surfaces;
+  for (const auto& p : s.patches()) surfaces.insert(p.surfaceId);
+  EXPECT_EQ(surfaces.size(), 6u);
+  for (uint32_t p = 0; p < s.patchCount(); ++p)  // a face is 16 consecutive patches
+    EXPECT_EQ(s.patch(p).surfaceId, s.patch(p - p % 16).surfaceId);
+  // A different reflectance splits a face.
+  d.reflectance[5] = glm::dvec3(0.4);
+  Scene t(d);
+  std::set<int64_t> split;
+  for (const auto& p : t.patches()) split.insert(p.surfaceId);
+  EXPECT_EQ(split.size(), 7u);
+  // Facets of a coarse sphere differ by more than a degree: all separate.
+  SceneDescription sphere = hemirad::test::sphereInterior(6, 12, 0.5, 0.5, 1.0);
+  Scene u(sphere);
+  std::set<int64_t> facets;
+  for (const auto& p : u.patches()) facets.insert(p.surfaceId);
+  EXPECT_EQ(facets.size(), u.patchCount());
 }
