@@ -37,6 +37,10 @@ const Config kConfigs[] = {
     {"VisibleSurfaceNeighbours", "VisibleSurfaceNeighbours", Subdivision::Adaptive, 0.2, 1.0},
     {"VisibleSurfaceNeighbours/UF0", "VisibleSurfaceNeighbours", Subdivision::Adaptive, 0.0, 1.0},
     {"Auto", "Auto", Subdivision::Adaptive, 0.2, 1.0},
+    {"Auto/UF0", "Auto", Subdivision::Adaptive, 0.0, 1.0},
+    {"LocalDensity/Adaptive/UF0", "LocalDensity", Subdivision::Adaptive, 0.0, 1.0},
+    {"GlobalDensityDynamic/Adaptive", "GlobalDensityDynamic", Subdivision::Adaptive, 0.2, 4.0},
+    {"VisibleSurfaceDynamic", "VisibleSurfaceDynamic", Subdivision::Adaptive, 0.2, 1.0},
 };
 
 std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
