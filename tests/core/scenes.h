@@ -6,6 +6,7 @@
 
 #include "hemirad/sampling.h"
 #include "hemirad/scene.h"
+#include "hemirad/solver.h"
 
 namespace hemirad::test {
 
@@ -122,6 +123,29 @@ inline SceneDescription sphereInterior(int rings, int segments, double rho, doub
       d.emission.push_back(glm::dvec3(centre.z > capZ ? emission : 0.0));
     }
   return d;
+}
+
+/// How a solve of sphereInterior compares with B_i = E_i + rho Ebar/(1 - rho):
+/// area-weighted relative RMSE and RMS standard error (red channel), and the
+/// area-weighted mean radiosity against its exact value Ebar / (1 - rho).
+struct SphereComparison {
+  double rmse, se, meanB, exactMean;
+};
+inline SphereComparison compareWithSphere(const Scene& scene, const SolverResult& r, double rho) {
+  double area = 0.0, emitted = 0.0;
+  for (const auto& p : scene.patches()) {
+    area += p.area;
+    emitted += p.area * p.emission.x;
+  }
+  const double ebar = emitted / area;
+  double err2 = 0.0, se2 = 0.0, meanB = 0.0;
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+    const double exact = scene.patch(i).emission.x + rho * ebar / (1 - rho);
+    err2 += scene.patch(i).area * std::pow((r.radiosity[i].x - exact) / exact, 2);
+    se2 += scene.patch(i).area * std::pow(r.radiosityStdError[i].x / exact, 2);
+    meanB += scene.patch(i).area * r.radiosity[i].x / area;
+  }
+  return {std::sqrt(err2 / area), std::sqrt(se2 / area), meanB, ebar / (1 - rho)};
 }
 
 }  // namespace hemirad::test

@@ -134,25 +134,13 @@ TEST(SphereInterior, MatchesAnalyticUpToFacets) {
   const SceneDescription d = hemirad::test::sphereInterior(24, 48, rho, 0.7, E);
   Scene scene(d);
   const SolverResult r = run(d, 2000000, 5);
-  double area = 0.0, emitted = 0.0;
-  for (const auto& p : scene.patches()) {
-    area += p.area;
-    emitted += p.area * p.emission.x;
-  }
-  const double ebar = emitted / area;
-  double err2 = 0.0, se2 = 0.0, meanB = 0.0;
-  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
-    const double exact = scene.patch(i).emission.x + rho * ebar / (1 - rho);
-    err2 += scene.patch(i).area * std::pow((r.radiosity[i].x - exact) / exact, 2);
-    se2 += scene.patch(i).area * std::pow(r.radiosityStdError[i].x / exact, 2);
-    meanB += scene.patch(i).area * r.radiosity[i].x / area;
-  }
-  const double rmse = std::sqrt(err2 / area), se = std::sqrt(se2 / area);
+  const auto cmp = hemirad::test::compareWithSphere(scene, r, rho);
+  const double rmse = cmp.rmse, se = cmp.se;
   EXPECT_LT(se, 0.03);  // ~ rho sqrt(P / N) = 0.014, times the cap's share
   EXPECT_LT(rmse, 1.5 * se + 0.005);
   // The mean misses only the unshot power (threshold 1e-6) and the noise of
   // the total, which a closed enclosure does not have: 1e-5 relative.
-  EXPECT_NEAR(meanB, ebar / (1 - rho), 1e-5 * ebar / (1 - rho));
+  EXPECT_NEAR(cmp.meanB, cmp.exactMean, 1e-5 * cmp.exactMean);
   EXPECT_LT(r.energy.balanceError(), 1e-9);
 }
 

@@ -302,25 +302,13 @@ TEST(Strategies, SphereInteriorIsUnbiased) {
   const double rho = 0.6, E = 5.0;
   const SceneDescription d = hemirad::test::sphereInterior(12, 24, rho, 0.7, E);
   Scene scene(d);
-  double area = 0.0, emitted = 0.0;
-  for (const auto& p : scene.patches()) {
-    area += p.area;
-    emitted += p.area * p.emission.x;
-  }
-  const double ebar = emitted / area;
   for (const auto& c : kConfigs) {
     auto sampler = makeSampler(c);
     const SolverResult r = run(scene, *sampler, 600000, 41);
-    double err2 = 0.0, se2 = 0.0, meanB = 0.0;
-    for (uint32_t i = 0; i < scene.patchCount(); ++i) {
-      const double exact = scene.patch(i).emission.x + rho * ebar / (1 - rho);
-      err2 += scene.patch(i).area * std::pow((r.radiosity[i].x - exact) / exact, 2);
-      se2 += scene.patch(i).area * std::pow(r.radiosityStdError[i].x / exact, 2);
-      meanB += scene.patch(i).area * r.radiosity[i].x / area;
-    }
-    EXPECT_NEAR(meanB, ebar / (1 - rho), 1e-5 * ebar / (1 - rho)) << c.name;
-    EXPECT_LT(std::sqrt(err2 / area), 1.5 * std::sqrt(se2 / area) + 0.01) << c.name;
-    EXPECT_LT(std::sqrt(se2 / area), 0.05) << c.name;
+    const auto cmp = hemirad::test::compareWithSphere(scene, r, rho);
+    EXPECT_NEAR(cmp.meanB, cmp.exactMean, 1e-5 * cmp.exactMean) << c.name;
+    EXPECT_LT(cmp.rmse, 1.5 * cmp.se + 0.01) << c.name;
+    EXPECT_LT(cmp.se, 0.05) << c.name;
   }
 }
 
