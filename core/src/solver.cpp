@@ -142,6 +142,8 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
                                      const std::function<bool(uint64_t)>& progress) {
   const size_t n = scene_.patchCount();
   const auto& patches = scene_.patches();
+  const Distribution& dist = opt_.distribution;
+  const bool distributed = dist.active();
   Output out;
   out.received.assign(n, glm::dvec3(0.0));
   out.rays.assign(n, 0);
@@ -165,13 +167,15 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
 
   sampler_.beginBatch();
   std::vector<double> weights(n);
-  std::vector<uint64_t> offsets(n + 1);
+  std::vector<uint64_t> offsets(n + 1), mine;
   std::vector<glm::dvec3> share(n, glm::dvec3(0.0)), fresh(n, glm::dvec3(0.0));
   std::vector<double> weightSum(n);
   std::vector<RayRecord> records;
   std::vector<uint32_t> regionLog, hitLog;
+  std::vector<double> message;  // what one iteration sums over processes
   uint64_t remaining = budget;
-  uint64_t done = 0;
+  uint64_t done = 0;            // rays this process traced in the batch
+  uint64_t globalBefore = 0;    // rays all processes traced in earlier iterations
 
   for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
     double unshotSum = 0.0;
@@ -192,24 +196,35 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
         raysThisIteration(remaining, ratio, unshotSum / emittedSum, opt_.convergenceThreshold,
                           opt_.maxIterations - it, holders);
     const double offset = toUnit(gen_({0, kNoPatch, stream, 0})[0]);
+    // The counts are a function of the (replicated) unshot power, so they are
+    // the same on every process; this process traces those of its patches.
     const std::vector<uint64_t> counts = systematicCounts(weights, rays, offset);
-    sampler_.beginIteration(counts, stream, gen_);
+    if (distributed) {
+      mine.assign(n, 0);
+      for (size_t i = 0; i < n; ++i)
+        if (dist.owned[i]) mine[i] = counts[i];
+    }
+    const std::vector<uint64_t>& traced = distributed ? mine : counts;
+    sampler_.beginIteration(traced, stream, gen_);
     offsets[0] = 0;
     for (size_t i = 0; i < n; ++i) {
-      offsets[i + 1] = offsets[i] + counts[i];
+      offsets[i + 1] = offsets[i] + traced[i];
       share[i] = counts[i] > 0 ? unshot[i] / static_cast<double>(counts[i]) : glm::dvec3(0.0);
       weightSum[i] = 0.0;
     }
+    const uint64_t local = offsets[n];
     const bool logRays = sampler_.observes();
     if (logRays) {
-      regionLog.resize(rays);
-      hitLog.resize(rays);
+      regionLog.resize(local);
+      hitLog.resize(local);
     }
 
-    for (uint64_t begin = 0; begin < rays && !out.aborted; begin += kBlockRays) {
-      const uint64_t end = std::min(rays, begin + kBlockRays);
+    bool stopped = false;  // this process's progress callback said stop
+    glm::dvec3 escaped(0.0), backFace(0.0);
+    for (uint64_t begin = 0; begin < local && !stopped; begin += kBlockRays) {
+      const uint64_t end = std::min(local, begin + kBlockRays);
       records.resize(end - begin);
-      traceBlock(stream, counts, offsets, begin, end, records);
+      traceBlock(stream, traced, offsets, begin, end, records);
       // Serial, in ray order: the sums do not depend on the thread count.
       auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), begin) -
                                      offsets.begin() - 1);
@@ -221,11 +236,10 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
         ++out.rays[p];
         switch (rec.outcome) {
           case Outcome::Miss:
-            out.energy.escaped += power;
+            escaped += power;
             break;
           case Outcome::Back:
-            out.energy.absorbed += power;
-            out.energy.backFace += power;
+            backFace += power;
             break;
           case Outcome::Front:
             fresh[rec.hit] += power;
@@ -237,13 +251,50 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
         }
       }
       done += end - begin;
-      if (progress && !progress(done)) out.aborted = true;
+      // Progress in rays of the whole solve: this process's share of the
+      // iteration stands for the iteration.
+      const uint64_t estimate =
+          globalBefore + static_cast<uint64_t>(static_cast<double>(rays) *
+                                                static_cast<double>(end) / local);
+      if (progress && !progress(distributed ? estimate : done)) stopped = true;
     }
+    out.aborted = stopped;
+    if (distributed) {
+      // One message per iteration: received power and weights sent (3 + 1
+      // doubles per patch), escaped and back-face power, the abort flag.
+      // Only a patch's owner sends its weights, so their sum is exact.
+      message.assign(4 * n + 7, 0.0);
+      for (size_t i = 0; i < n; ++i) {
+        message[3 * i] = fresh[i].x;
+        message[3 * i + 1] = fresh[i].y;
+        message[3 * i + 2] = fresh[i].z;
+        message[3 * n + i] = weightSum[i];
+      }
+      for (int c = 0; c < 3; ++c) {
+        message[4 * n + c] = escaped[c];
+        message[4 * n + 3 + c] = backFace[c];
+      }
+      message[4 * n + 6] = stopped ? 1.0 : 0.0;
+      dist.sumOverProcesses(message.data(), message.size());
+      for (size_t i = 0; i < n; ++i) {
+        fresh[i] = {message[3 * i], message[3 * i + 1], message[3 * i + 2]};
+        weightSum[i] = message[3 * n + i];
+      }
+      for (int c = 0; c < 3; ++c) {
+        escaped[c] = message[4 * n + c];
+        backFace[c] = message[4 * n + 3 + c];
+      }
+      out.aborted = message[4 * n + 6] > 0.0;
+    }
+    out.energy.escaped += escaped;
+    out.energy.absorbed += backFace;
+    out.energy.backFace += backFace;
 
     // What each shooter sent is share * (sum of its weights), which is what
     // leaves its unshot power: the balance holds by construction. A complete
     // iteration sends all of it (the weights sum to the count, to rounding);
-    // an aborted one keeps what it did not send.
+    // an aborted one keeps what it did not send. From here on every process
+    // computes the same numbers from the same sums.
     double nextSum = 0.0;
     for (uint32_t i = 0; i < n; ++i) {
       if (counts[i] > 0) {
@@ -280,6 +331,7 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
       sampler_.observe(view);
     }
     remaining -= rays;
+    globalBefore += rays;
     out.iterations = it + 1;
     // The observed decay, power kept by patches without rays included: the
     // plan then sees how fast the unshot power really falls.
@@ -293,6 +345,12 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     if (!out.converged && remaining == 0) out.budgetSpent = true;
   }
   for (const auto& u : unshot) out.energy.unshot += u;
+  if (distributed) {
+    // Rays per patch: only the owner counted them, so the sum is exact.
+    std::vector<double> rays(out.rays.begin(), out.rays.end());
+    dist.sumOverProcesses(rays.data(), rays.size());
+    for (size_t i = 0; i < n; ++i) out.rays[i] = static_cast<uint64_t>(rays[i]);
+  }
   return out;
 }
 
@@ -311,6 +369,89 @@ void checkOptions(const SolverOptions& o) {
   if (o.threads < 0)
     throw std::invalid_argument("NumberOfThreads is " + std::to_string(o.threads) +
                                 "; it must be >= 0 (0: all cores)");
+}
+
+// A fingerprint of what every process of a distributed solve must share:
+// the scene (patch order included), the sampler and the options that steer
+// the iterations. FNV-1a over their bytes, folded to 32 bits so that a sum
+// of fingerprints over processes is exact in a double.
+double fingerprint(const Scene& scene, const Sampler& sampler, const SolverOptions& o) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  const uint64_t n = scene.patchCount();
+  mix(&n, sizeof n);
+  for (const Patch& p : scene.patches()) {
+    mix(&p.area, sizeof p.area);
+    mix(&p.centroid, sizeof p.centroid);
+    mix(&p.normal, sizeof p.normal);
+    mix(&p.reflectance, sizeof p.reflectance);
+    mix(&p.emission, sizeof p.emission);
+    mix(&p.surfaceId, sizeof p.surfaceId);
+    mix(&p.triangleCount, sizeof p.triangleCount);
+  }
+  const char twoSided = scene.options().twoSided ? 1 : 0;
+  mix(&twoSided, 1);
+  const std::string name = sampler.name();
+  mix(name.data(), name.size());
+  mix(&o.rays, sizeof o.rays);
+  mix(&o.convergenceThreshold, sizeof o.convergenceThreshold);
+  mix(&o.maxIterations, sizeof o.maxIterations);
+  mix(&o.seed, sizeof o.seed);
+  mix(&o.batches, sizeof o.batches);
+  return static_cast<double>((h ^ (h >> 32)) & 0xFFFFFFFFull);
+}
+
+// Collective checks before a distributed solve, with the same outcome on
+// every process: the same patch count, each patch with exactly one owner,
+// and the same fingerprint everywhere.
+// Returns whether any process asked to stop.
+bool checkDistribution(const Scene& scene, const Sampler& sampler, const SolverOptions& o,
+                       bool stop) {
+  const Distribution& dist = o.distribution;
+  const size_t n = scene.patchCount();
+  // Sizes may differ between processes: never throw before the first sum.
+  const bool sized = dist.owned.size() == n;
+  const double f = fingerprint(scene, sampler, o);
+  std::vector<double> v(n + 4, 0.0);
+  v[0] = 1.0;
+  v[1] = f;
+  v[2] = stop ? 1.0 : 0.0;
+  v[3] = sized ? 0.0 : 1.0;
+  for (size_t i = 0; i < n && sized; ++i) v[4 + i] = dist.owned[i] ? 1.0 : 0.0;
+  // The message below has n + 4 entries: first make sure n is the same
+  // everywhere (a process sees a mismatch when sum n != P n; those that do
+  // tell the others).
+  double count[2] = {1.0, static_cast<double>(n)};
+  dist.sumOverProcesses(count, 2);
+  const double processes = count[0];
+  double mismatch = count[1] != processes * static_cast<double>(n) ? 1.0 : 0.0;
+  dist.sumOverProcesses(&mismatch, 1);
+  if (mismatch > 0.0)
+    throw std::invalid_argument(
+        "the processes of a distributed solve have different scenes (their patch counts differ; "
+        "this one has " +
+        std::to_string(n) + ")");
+  dist.sumOverProcesses(v.data(), v.size());
+  // Every process has the same f iff sum (f_r - mean)^2 == 0; with sums only:
+  // each process sends |f * P - sum f| (exact integers), summed again.
+  double spread = std::abs(f * processes - v[1]);
+  dist.sumOverProcesses(&spread, 1);
+  if (v[3] > 0.0)
+    throw std::invalid_argument("Distribution::owned must have one entry per patch (" +
+                                std::to_string(n) + ") on every process");
+  if (spread != 0.0)
+    throw std::invalid_argument(
+        "the processes of a distributed solve differ in their scene (patch order, geometry or "
+        "materials), strategy or options; each must build the same scene in the same order");
+  for (size_t i = 0; i < n; ++i)
+    if (v[4 + i] != 1.0)
+      throw std::invalid_argument(scene.describePatch(static_cast<uint32_t>(i)) + " is owned by " +
+                                  std::to_string(static_cast<int64_t>(v[4 + i])) +
+                                  " processes; every patch needs exactly one owner");
+  return v[2] > 0.0;
 }
 
 }  // namespace
@@ -342,7 +483,9 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
   uint32_t done = 0;
   bool budgetSpent = false, notConverged = false;
   arena.execute([&] {
-    if (opt.progress && !opt.progress(0.0, "Preparing the sampler")) {
+    bool stop = opt.progress && !opt.progress(0.0, "Preparing the sampler");
+    if (opt.distribution.active()) stop = checkDistribution(scene, sampler, opt, stop);
+    if (stop) {
       res.aborted = true;
       return;
     }

@@ -16,6 +16,18 @@
 // random streams; the result is their mean and the standard error comes from
 // their spread, which accounts for every source of noise (including noise
 // carried from one iteration to the next).
+//
+// Distributed runs (SolverOptions::distribution): every process holds the
+// whole Scene, in the same patch order, and shoots only from the patches it
+// owns. The per-iteration state every process needs to take the same
+// decisions (received power, the weights each shooter sent, escaped and
+// back-face power, an abort flag) is summed over the processes by a callback,
+// so each process keeps the whole, identical, unshot power; the counts of an
+// iteration are then the same everywhere and a ray keeps the random stream
+// (batch, iteration, patch, ray) it has in a serial run. A distributed solve
+// therefore equals the serial one up to the order of floating-point sums
+// (about 1e-15 relative), provided the patch order does not depend on the
+// partition (the caller's job: global ids or a canonical key).
 #pragma once
 
 #include <cstdint>
@@ -29,6 +41,21 @@ namespace hemirad {
 class Scene;
 class Sampler;
 
+/// How a solve is split over processes. The engine knows nothing of MPI: the
+/// caller passes which patches this process shoots and a sum over processes.
+struct Distribution {
+  /// Per patch, in the Scene's order: non-zero if this process shoots from
+  /// it. Every patch must be owned by exactly one process (checked).
+  std::vector<char> owned;
+  /// Replaces values[0..count) by their element-wise sum over all processes.
+  /// Must give every process bitwise the same result (sum in a fixed order,
+  /// e.g. rank 0, 1, ...). The solver calls it the same number of times with
+  /// the same count on every process; it may throw to abort the solve.
+  std::function<void(double* values, size_t count)> sumOverProcesses;
+  /// Empty `sumOverProcesses`: a serial solve (every patch is this process's).
+  bool active() const { return static_cast<bool>(sumOverProcesses); }
+};
+
 struct SolverOptions {
   uint64_t rays = 1000000;             ///< transport rays of the whole solve
   double convergenceThreshold = 1e-3;  ///< stop when unshot / emitted power falls below
@@ -40,6 +67,10 @@ struct SolverOptions {
   /// fraction of the ray budget done and the phase; return false to abort
   /// (the result is then partial and marked so).
   std::function<bool(double fraction, const std::string& phase)> progress;
+  /// Empty: serial. Otherwise see Distribution; the sampler then sees only
+  /// the rays of owned patches (beginIteration gets 0 for the others) and
+  /// the result, complete and identical on every process, is the global one.
+  Distribution distribution;
 };
 
 struct EnergyTotals {
@@ -70,7 +101,9 @@ struct SolverResult {
   std::vector<std::string> warnings;
 };
 
-/// Runs the solve. Throws std::invalid_argument for bad options.
+/// Runs the solve. Throws std::invalid_argument for bad options (on every
+/// process of a distributed solve alike, including when processes disagree
+/// on the scene, the options or the ownership).
 SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& options);
 
 }  // namespace hemirad

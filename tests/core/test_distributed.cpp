@@ -1,0 +1,354 @@
+// Distributed solves (SolverOptions::distribution) simulated in one process:
+// each "rank" is a thread with its own Scene and sampler, and the sum over
+// ranks is an all-gather summed in rank order, as the VTK layer does over
+// MPI. A distributed solve must equal the serial one to 1e-12 relative,
+// whatever the partition, including a rank that owns no patch; every rank
+// must hold the same result; disagreements must fail on every rank alike.
+// Also: 1 and 2 threads give bitwise-identical results for every strategy.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "hemirad/criteria.h"
+#include "hemirad/hemisphere_sampler.h"
+#include "hemirad/solver.h"
+#include "scenes.h"
+
+using namespace hemirad;
+
+namespace {
+
+const char* const kStrategies[] = {"Uniform",        "LocalDensity",
+                                   "GlobalDensity",  "GlobalDensityDynamic",
+                                   "VisibleSurface", "VisibleSurfaceNeighbours",
+                                   "VisibleSurfaceDynamic", "Auto"};
+
+std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
+  CriterionOptions co;
+  co.maxLevel = 2;
+  return makeStrategySampler(strategy, co, HemisphereOptions{});
+}
+
+/// An open box (no top) with varied materials, two emitters on one wall and a
+/// small plate facing the floor's far side: rays escape, hit back faces and
+/// bleed colour, and the hemisphere strategies find structure to subdivide.
+SceneDescription openBox() {
+  using V = glm::dvec3;
+  SceneDescription d;
+  const int m = 3;
+  test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), m, V(0.6), V(0), 0);  // floor
+  test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 0, 1), V(0, 0, 1), m, V(0.7, 0.2, 0.2), V(0), 1);
+  test::addQuad(d, V(0, 1, 0), V(0, 1, 1), V(1, 1, 1), V(1, 1, 0), m, V(0.2, 0.7, 0.2), V(0), 2);
+  test::addQuad(d, V(0, 0, 0), V(0, 0, 1), V(0, 1, 1), V(0, 1, 0), m, V(0.5), V(0), 3);
+  test::addQuad(d, V(1, 0, 0), V(1, 1, 0), V(1, 1, 1), V(1, 0, 1), m, V(0.4), V(0), 4);
+  test::orientTowards(d, V(0.5, 0.5, 0.5));
+  test::addQuad(d, V(0.3, 0.3, 0.5), V(0.7, 0.3, 0.5), V(0.7, 0.7, 0.5), V(0.3, 0.7, 0.5), 1,
+                V(0.5), V(0), 5);  // faces +z: its back faces the floor
+  d.emission[3 * m * m + 4] = V(20.0, 15.0, 10.0);
+  d.emission[3 * m * m + 1] = V(5.0);
+  return d;
+}
+
+SolverOptions baseOptions() {
+  SolverOptions o;
+  o.rays = 200000;
+  o.batches = 4;
+  o.seed = 11;
+  o.convergenceThreshold = 1e-3;
+  o.threads = 1;
+  return o;
+}
+
+/// K ranks meeting in sum(): every rank deposits its values, then each sums
+/// all deposits in rank order (so every rank gets the same bits). A rank that
+/// does not arrive within a minute makes the others throw instead of hang.
+class FakeWorld {
+ public:
+  explicit FakeWorld(int size) : size_(size), slots_(size) {}
+
+  void sum(int rank, double* values, size_t count) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      slots_[rank].assign(values, values + count);
+    }
+    barrier();
+    for (int r = 0; r < size_; ++r)
+      if (slots_[r].size() != count) {
+        barrier();
+        throw std::runtime_error("fake world: ranks summed different counts");
+      }
+    for (size_t k = 0; k < count; ++k) {
+      double s = slots_[0][k];
+      for (int r = 1; r < size_; ++r) s += slots_[r][k];
+      values[k] = s;
+    }
+    barrier();  // every rank has read before any deposits again
+  }
+
+ private:
+  void barrier() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const uint64_t generation = generation_;
+    if (++arrived_ == size_) {
+      arrived_ = 0;
+      ++generation_;
+      cv_.notify_all();
+      return;
+    }
+    if (!cv_.wait_for(lock, std::chrono::seconds(60), [&] { return generation != generation_; }))
+      throw std::runtime_error("fake world: a rank did not arrive");
+  }
+
+  const int size_;
+  std::vector<std::vector<double>> slots_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int arrived_ = 0;
+  uint64_t generation_ = 0;
+};
+
+struct RankRun {
+  SolverResult result;
+  std::string error;  ///< what() of an exception, empty if none
+};
+
+/// Runs `ranks` threads, rank r owning the patches with owner(i) == r, each
+/// with its own Scene (from the same description) and sampler. `tweak` may
+/// change a rank's description or options (for the disagreement tests).
+std::vector<RankRun> runRanks(
+    int ranks, const SceneDescription& d, const std::string& strategy,
+    const std::function<int(uint32_t)>& owner,
+    const std::function<void(int, SceneDescription&, SolverOptions&)>& tweak = {}) {
+  FakeWorld world(ranks);
+  std::vector<RankRun> runs(ranks);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+    threads.emplace_back([&, r] {
+      try {
+        SceneDescription mine = d;
+        SolverOptions o = baseOptions();
+        o.distribution.owned.assign(d.reflectance.size(), 0);
+        for (uint32_t i = 0; i < d.reflectance.size(); ++i)
+          o.distribution.owned[i] = owner(i) == r ? 1 : 0;
+        if (tweak) tweak(r, mine, o);
+        Scene scene(mine);
+        auto sampler = makeSampler(strategy);
+        o.distribution.sumOverProcesses = [&world, r](double* v, size_t n) {
+          world.sum(r, v, n);
+        };
+        runs[r].result = solve(scene, *sampler, o);
+      } catch (const std::exception& e) {
+        runs[r].error = e.what();
+      }
+    });
+  for (auto& t : threads) t.join();
+  return runs;
+}
+
+SolverResult runSerial(const SceneDescription& d, const std::string& strategy, int threads = 1) {
+  Scene scene(d);
+  auto sampler = makeSampler(strategy);
+  SolverOptions o = baseOptions();
+  o.threads = threads;
+  return solve(scene, *sampler, o);
+}
+
+double sum3(const glm::dvec3& v) { return v.x + v.y + v.z; }
+
+// |a - b| relative to `scale` (the larger magnitude when not given).
+double relDiff(double a, double b, double scale = 0.0) {
+  const double s = std::max({std::abs(a), std::abs(b), scale});
+  return s > 0.0 ? std::abs(a - b) / s : 0.0;
+}
+
+double worstVec(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b,
+                const std::vector<glm::dvec3>* scale = nullptr) {
+  double worst = 0.0;
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, relDiff(a[i][c], b[i][c], scale ? (*scale)[i][c] : 0.0));
+  return worst;
+}
+
+void expectEqualsSerial(const SolverResult& serial, const SolverResult& r) {
+  ASSERT_EQ(serial.radiosity.size(), r.radiosity.size());
+  EXPECT_LT(worstVec(serial.radiosity, r.radiosity), 1e-12);
+  EXPECT_LT(worstVec(serial.irradiance, r.irradiance), 1e-12);
+  // The standard error is a difference of batch values: relative to B.
+  EXPECT_LT(worstVec(serial.radiosityStdError, r.radiosityStdError, &serial.radiosity), 1e-12);
+  EXPECT_EQ(serial.transportRays, r.transportRays);
+  EXPECT_EQ(serial.iterations, r.iterations);
+  EXPECT_EQ(serial.transportRayCount, r.transportRayCount);
+  EXPECT_EQ(serial.subdivisionRayCount, r.subdivisionRayCount);
+  EXPECT_EQ(serial.converged, r.converged);
+  EXPECT_EQ(serial.complexity, r.complexity);
+  const double e = sum3(serial.energy.emitted);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(relDiff(serial.energy.emitted[c], r.energy.emitted[c]), 1e-12);
+    EXPECT_LT(relDiff(serial.energy.absorbed[c], r.energy.absorbed[c]), 1e-12);
+    // Escaped, back-face and unshot power relative to the emitted power.
+    EXPECT_LT(relDiff(serial.energy.escaped[c], r.energy.escaped[c], e), 1e-12);
+    EXPECT_LT(relDiff(serial.energy.backFace[c], r.energy.backFace[c], e), 1e-12);
+    EXPECT_LT(relDiff(serial.energy.unshot[c], r.energy.unshot[c], e), 1e-12);
+  }
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}
+
+void expectRanksIdentical(const std::vector<RankRun>& runs) {
+  for (size_t r = 1; r < runs.size(); ++r) {
+    const SolverResult &a = runs[0].result, &b = runs[r].result;
+    ASSERT_EQ(a.radiosity.size(), b.radiosity.size());
+    EXPECT_EQ(0, std::memcmp(a.radiosity.data(), b.radiosity.data(),
+                             a.radiosity.size() * sizeof(glm::dvec3)))
+        << "rank " << r;
+    EXPECT_EQ(0, std::memcmp(a.radiosityStdError.data(), b.radiosityStdError.data(),
+                             a.radiosity.size() * sizeof(glm::dvec3)))
+        << "rank " << r;
+    EXPECT_EQ(a.transportRays, b.transportRays);
+    EXPECT_EQ(0, std::memcmp(&a.energy, &b.energy, sizeof a.energy)) << "rank " << r;
+  }
+}
+
+uint32_t scramble(uint32_t i) { return (i * 2654435761u) >> 7; }
+
+}  // namespace
+
+TEST(Distributed, TwoAndThreeRanksEqualTheSerialSolve) {
+  const SceneDescription d = openBox();
+  const SolverResult serial = runSerial(d, "Uniform");
+  ASSERT_GT(serial.energy.escaped.x, 0.0);
+  ASSERT_GT(serial.energy.backFace.x, 0.0);
+  const std::vector<std::pair<int, std::function<int(uint32_t)>>> partitions = {
+      {2, [](uint32_t i) { return static_cast<int>(i % 2); }},
+      {2, [&](uint32_t i) { return i < d.reflectance.size() / 3 ? 0 : 1; }},
+      // Rank 2 owns nothing; rank 1 owns the emitters.
+      {3, [](uint32_t i) { return (i >= 27 && i < 36) ? 1 : 0; }},
+      {3, [](uint32_t i) { return static_cast<int>(scramble(i) % 3); }},
+  };
+  for (const auto& [ranks, owner] : partitions) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const auto runs = runRanks(ranks, d, "Uniform", owner);
+    for (const auto& run : runs) {
+      ASSERT_EQ(run.error, "");
+      expectEqualsSerial(serial, run.result);
+    }
+    expectRanksIdentical(runs);
+  }
+}
+
+TEST(Distributed, HemisphereStrategiesEqualTheSerialSolve) {
+  // The dynamic strategies learn from the rays of each iteration: a rank
+  // sees only its own patches' rays, which is all its patches need.
+  const SceneDescription d = openBox();
+  for (const char* strategy : {"VisibleSurface", "GlobalDensityDynamic", "VisibleSurfaceDynamic"}) {
+    SCOPED_TRACE(strategy);
+    const SolverResult serial = runSerial(d, strategy);
+    ASSERT_GT(serial.subdivisionRayCount + (std::string(strategy) == "GlobalDensityDynamic"), 0u);
+    const auto runs = runRanks(3, d, strategy, [](uint32_t i) {
+      return i == 0 ? 2 : static_cast<int>(scramble(i) % 2);  // rank 2 owns one patch
+    });
+    for (const auto& run : runs) {
+      ASSERT_EQ(run.error, "");
+      expectEqualsSerial(serial, run.result);
+    }
+    expectRanksIdentical(runs);
+  }
+}
+
+TEST(Distributed, OneRankOwningEverythingIsTheSerialSolveBitForBit) {
+  // With one process the sum is the identity: nothing may change a bit.
+  const SceneDescription d = openBox();
+  const SolverResult serial = runSerial(d, "VisibleSurfaceDynamic");
+  const auto runs = runRanks(1, d, "VisibleSurfaceDynamic", [](uint32_t) { return 0; });
+  ASSERT_EQ(runs[0].error, "");
+  const SolverResult& r = runs[0].result;
+  EXPECT_EQ(0, std::memcmp(serial.radiosity.data(), r.radiosity.data(),
+                           r.radiosity.size() * sizeof(glm::dvec3)));
+  EXPECT_EQ(0, std::memcmp(&serial.energy, &r.energy, sizeof r.energy));
+}
+
+TEST(Distributed, DisagreementsFailOnEveryRank) {
+  const SceneDescription d = openBox();
+  auto expectAllThrow = [](const std::vector<RankRun>& runs, const std::string& part) {
+    for (size_t r = 0; r < runs.size(); ++r)
+      EXPECT_NE(runs[r].error.find(part), std::string::npos)
+          << "rank " << r << ": '" << runs[r].error << "'";
+  };
+  // A patch owned by nobody, one owned twice, an ownership of another size.
+  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t i) { return i == 5 ? 7 : 0; }),
+                 "patch 5 is owned by 0 processes");
+  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t) { return 0; },
+                          [](int r, SceneDescription&, SolverOptions& o) {
+                            if (r == 1) o.distribution.owned[3] = 1;
+                          }),
+                 "patch 3 is owned by 2 processes");
+  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t) { return 0; },
+                          [](int r, SceneDescription&, SolverOptions& o) {
+                            if (r == 1) o.distribution.owned.clear();
+                          }),
+                 "one entry per patch");
+  // A rank whose scene has another order (two patches swapped) or seed.
+  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 2); },
+                          [](int r, SceneDescription& s, SolverOptions&) {
+                            if (r == 1) std::swap(s.reflectance[0], s.reflectance[20]);
+                          }),
+                 "differ in their scene");
+  expectAllThrow(runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+                          [](int r, SceneDescription&, SolverOptions& o) {
+                            if (r == 2) o.seed = 12;
+                          }),
+                 "differ in their scene");
+  // A rank with another patch count.
+  expectAllThrow(runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+                          [](int r, SceneDescription& s, SolverOptions&) {
+                            if (r == 1) {
+                              test::addQuad(s, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 1, 0}, 1,
+                                            glm::dvec3(0.5), glm::dvec3(0), 9);
+                            }
+                          }),
+                 "patch counts differ");
+}
+
+TEST(Distributed, AnAbortOnOneRankStopsEveryRank) {
+  const SceneDescription d = openBox();
+  const auto runs = runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+                             [](int r, SceneDescription&, SolverOptions& o) {
+                               if (r != 1) return;
+                               auto calls = std::make_shared<int>(0);
+                               o.progress = [calls](double, const std::string&) {
+                                 return ++*calls < 4;  // stops during the first batch
+                               };
+                             });
+  for (const auto& run : runs) {
+    ASSERT_EQ(run.error, "");
+    EXPECT_TRUE(run.result.aborted);
+    EXPECT_LT(run.result.energy.balanceError(), 1e-9);
+    EXPECT_LT(run.result.transportRayCount, baseOptions().rays / 2);
+  }
+  expectRanksIdentical(runs);
+}
+
+TEST(Determinism, EveryStrategyIsBitwiseIdenticalOnOneAndTwoThreads) {
+  const SceneDescription d = openBox();
+  for (const char* strategy : kStrategies) {
+    SCOPED_TRACE(strategy);
+    const SolverResult one = runSerial(d, strategy, 1);
+    const SolverResult two = runSerial(d, strategy, 2);
+    ASSERT_EQ(one.radiosity.size(), two.radiosity.size());
+    EXPECT_EQ(0, std::memcmp(one.radiosity.data(), two.radiosity.data(),
+                             one.radiosity.size() * sizeof(glm::dvec3)));
+    EXPECT_EQ(0, std::memcmp(one.radiosityStdError.data(), two.radiosityStdError.data(),
+                             one.radiosity.size() * sizeof(glm::dvec3)));
+    EXPECT_EQ(0, std::memcmp(&one.energy, &two.energy, sizeof one.energy));
+    EXPECT_EQ(one.transportRays, two.transportRays);
+    EXPECT_EQ(one.complexity, two.complexity);
+    EXPECT_EQ(one.subdivisionRayCount, two.subdivisionRayCount);
+    EXPECT_EQ(one.iterations, two.iterations);
+  }
+}
