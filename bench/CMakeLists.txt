@@ -20,3 +20,40 @@ if(HEMIRAD_BUILD_PARAVIEW)
   target_include_directories(hemirad_reference PRIVATE ${CMAKE_SOURCE_DIR}/filters)
   target_link_libraries(hemirad_reference PRIVATE hemirad_core TBB::tbb VTK::IOXML VTK::CommonDataModel)
 endif()
+
+# Google Benchmark micro-kernels of the engine (libbenchmark-dev): sampling,
+# subdivision, criteria, tracing. Public headers of hemirad_core only.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(hemirad_bench_micro_kernels micro_kernels.cpp)
+  target_link_libraries(hemirad_bench_micro_kernels PRIVATE hemirad_core benchmark::benchmark)
+  target_include_directories(hemirad_bench_micro_kernels PRIVATE ${CMAKE_SOURCE_DIR}/tests/core)
+  if(HEMIRAD_BUILD_TESTING)
+    # Every kernel once, briefly: checks the program works, not a speed.
+    add_test(NAME bench.micro_kernels.quick
+             COMMAND hemirad_bench_micro_kernels --benchmark_min_time=0.001)
+    set_tests_properties(bench.micro_kernels.quick PROPERTIES LABELS bench TIMEOUT 300)
+  endif()
+else()
+  message(STATUS "Google Benchmark not found: hemirad_bench_micro_kernels is not built")
+endif()
+
+# The VTK-only baseline: the same uniform shooting with first hits from
+# vtkStaticCellLocator, vtkCellLocator (VTK::CommonDataModel), vtkOBBTree
+# (VTK::FiltersGeneral) and vtkModifiedBSPTree (VTK::FiltersFlowPaths in
+# ParaView 5.11), against the engine on the same triangles and rays.
+if(HEMIRAD_BUILD_PARAVIEW)
+  add_executable(hemirad_bench_vtk_baseline vtk_baseline.cpp
+                 ${CMAKE_SOURCE_DIR}/filters/HemiRadSceneBuilder.cxx)
+  target_include_directories(hemirad_bench_vtk_baseline PRIVATE ${CMAKE_SOURCE_DIR}/filters
+                             ${CMAKE_SOURCE_DIR}/tests/core)
+  target_link_libraries(hemirad_bench_vtk_baseline PRIVATE hemirad_core TBB::tbb VTK::IOXML
+                        VTK::CommonDataModel VTK::FiltersFlowPaths VTK::FiltersGeneral)
+  if(HEMIRAD_BUILD_TESTING)
+    # A quick run under the bench label: it checks the program works (and that
+    # the reliable locators miss no ray in the closed furnace), not a speed.
+    add_test(NAME bench.vtk_baseline.quick
+             COMMAND hemirad_bench_vtk_baseline 20000 1 ${CMAKE_SOURCE_DIR}/data/cornell_box_r4.vtp)
+    set_tests_properties(bench.vtk_baseline.quick PROPERTIES LABELS bench TIMEOUT 300)
+  endif()
+endif()
