@@ -48,4 +48,21 @@ pvpython "$root/bench/strategies.py" $quick --out "$out"
   echo
   cat "$out/strategies.md"
 } > "$results"
+
+# The VTK-only baseline and the micro-kernels: their own files and sections
+# (bench/sections_extra.py), appended after the sections above.
+bin="$HEMIRAD_BUILD/bin"
+if [ -x "$bin/hemirad_bench_vtk_baseline" ]; then
+  if [ -n "$quick" ]; then
+    "$bin/hemirad_bench_vtk_baseline" 50000 1 "$root/data/cornell_box_r4.vtp" > "$out/vtk_baseline.csv"
+  else
+    "$bin/hemirad_bench_vtk_baseline" 400000 1 "$root/data/cornell_box_r4.vtp" > "$out/vtk_baseline.csv"
+  fi
+fi
+if [ -x "$bin/hemirad_bench_micro_kernels" ]; then
+  if [ -n "$quick" ]; then mintime=0.02; else mintime=0.5; fi
+  "$bin/hemirad_bench_micro_kernels" --benchmark_min_time=$mintime \
+    --benchmark_out="$out/micro_kernels.json" --benchmark_out_format=json > /dev/null
+fi
+python3 "$root/bench/sections_extra.py" "$out" >> "$results"
 echo "wrote $results"
