@@ -55,6 +55,17 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
     throw std::runtime_error("the hemisphere subdivision needs more than " +
                              std::to_string(options_.maxLeaves) +
                              " leaves, the limit; lower MaxLevel or use adaptive subdivision");
+  if (options_.allocation == Allocation::Projected) {
+    for (auto& h : hemispheres_) {
+      double sum = 0.0;
+      for (auto& r : h.leaves) {
+        r.allocation *= r.solidAngle > 0.0 ? r.projected / r.solidAngle : 0.0;
+        sum += r.allocation;
+      }
+      // Nothing left to share (every scored leaf on the horizon): cosine shares.
+      for (auto& r : h.leaves) r.allocation = sum > 0.0 ? r.allocation / sum : r.projected / kPi;
+    }
+  }
   uint64_t rays = 0;
   samplers_.assign(n, {});
   fCum_.assign(n, {});

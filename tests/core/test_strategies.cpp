@@ -21,6 +21,7 @@ struct Config {
   Subdivision subdivision;
   double uniformFraction;
   double densityThreshold;
+  Allocation allocation = Allocation::Projected;
 };
 
 const Config kConfigs[] = {
@@ -41,6 +42,13 @@ const Config kConfigs[] = {
     {"LocalDensity/Adaptive/UF0", "LocalDensity", Subdivision::Adaptive, 0.0, 1.0},
     {"GlobalDensityDynamic/Adaptive", "GlobalDensityDynamic", Subdivision::Adaptive, 0.2, 4.0},
     {"VisibleSurfaceDynamic", "VisibleSurfaceDynamic", Subdivision::Adaptive, 0.2, 1.0},
+    // The paper's allocation as written (equal rays per leaf / by score).
+    {"LocalDensity/Regular/PerLeaf", "LocalDensity", Subdivision::Regular, 0.2, 1.0,
+     Allocation::PerLeaf},
+    {"VisibleSurface/PerLeaf/UF0", "VisibleSurface", Subdivision::Adaptive, 0.0, 1.0,
+     Allocation::PerLeaf},
+    {"GlobalDensityDynamic/Regular/PerLeaf", "GlobalDensityDynamic", Subdivision::Regular, 0.2,
+     1.0, Allocation::PerLeaf},
 };
 
 std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
@@ -50,6 +58,7 @@ std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
   co.densityThreshold = c.densityThreshold;
   HemisphereOptions ho;
   ho.uniformFraction = c.uniformFraction;
+  ho.allocation = c.allocation;
   return makeStrategySampler(c.strategy, co, ho);
 }
 
@@ -267,6 +276,53 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
     // Both estimate the same wall irradiance: within 6 combined standard errors.
     const double se = std::hypot(r.radiosityStdError[1].x, ru.radiosityStdError[1].x);
     EXPECT_NEAR(r.radiosity[1].x, ru.radiosity[1].x, 6 * se) << c.name;
+  }
+}
+
+TEST(Strategies, ProjectedAllocationIsThePapersTimesTheMeanCosine) {
+  // Same leaves either way; the Projected share of leaf k is the PerLeaf
+  // share times Phi_k / Omega_k, renormalised: a_k / (p_k cos_k) is one
+  // constant per patch.
+  const SceneDescription d = hemirad::test::furnace(4, 0.5, 1.0);
+  Scene scene(d);
+  for (const char* strategy : {"LocalDensity", "VisibleSurface", "GlobalDensity"}) {
+    for (Subdivision sub : {Subdivision::Regular, Subdivision::Adaptive}) {
+      CriterionOptions co;
+      co.subdivision = sub;
+      HemisphereOptions projected, perLeaf;
+      perLeaf.allocation = Allocation::PerLeaf;
+      auto a = makeStrategySampler(strategy, co, projected);
+      auto b = makeStrategySampler(strategy, co, perLeaf);
+      const Philox4x32 gen(5);
+      a->prepare(scene, gen);
+      b->prepare(scene, gen);
+      bool horizonLighter = false, cosinesDiffer = false;
+      for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+        const auto& la = hemi(a).hemisphere(p).leaves;
+        const auto& lb = hemi(b).hemisphere(p).leaves;
+        ASSERT_EQ(la.size(), lb.size());
+        double sum = 0.0, constant = -1.0;
+        for (size_t k = 0; k < la.size(); ++k) {
+          const double cosK = la[k].projected / la[k].solidAngle;
+          if (std::abs(cosK - la[0].projected / la[0].solidAngle) > 1e-9) cosinesDiffer = true;
+          sum += la[k].allocation;
+          if (lb[k].allocation <= 0.0) {
+            EXPECT_EQ(la[k].allocation, 0.0);
+            continue;
+          }
+          const double c = la[k].allocation / (lb[k].allocation * la[k].projected / la[k].solidAngle);
+          if (constant < 0.0) constant = c;
+          EXPECT_NEAR(c, constant, 1e-9 * constant) << strategy << " patch " << p << " leaf " << k;
+          // A leaf that touches the horizon (a vertex with z = 0) loses share.
+          const auto& t = la[k].triangle;
+          if (std::min({t.a.z, t.b.z, t.c.z}) < 1e-12 && la[k].allocation < lb[k].allocation)
+            horizonLighter = true;
+        }
+        if (!la.empty()) EXPECT_NEAR(sum, 1.0, 1e-12) << strategy;
+      }
+      // (Leaves all alike, as when nothing splits: the shares are the same.)
+      EXPECT_EQ(horizonLighter, cosinesDiffer) << strategy;
+    }
   }
 }
 

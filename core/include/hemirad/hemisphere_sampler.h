@@ -45,7 +45,24 @@ class Criterion {
                                 const Philox4x32& gen) const = 0;
 };
 
+/// How the criterion's scores become ray shares (HemisphereOptions::allocation).
+enum class Allocation {
+  /// The paper's rule, times each leaf's mean cosine Phi_k / Omega_k. The
+  /// paper spreads rays over solid angle (equal rays per leaf, or in
+  /// proportion to a score); HemiRad's rays are cosine-distributed, so taken
+  /// literally that rule sends the thin leaves along the horizon, which carry
+  /// almost no power, as many rays as the leaves near the normal. With the
+  /// correction, a leaf's ray density relative to cosine sampling is what the
+  /// paper's ray density is relative to uniform sampling: finer or denser
+  /// leaves get proportionally more, wherever they are.
+  Projected,
+  /// The paper's rule as written: equal rays per leaf (adaptive) or in
+  /// proportion to the score (regular), whatever the leaf's cosine.
+  PerLeaf
+};
+
 struct HemisphereOptions {
+  Allocation allocation = Allocation::Projected;
   /// Fraction of each patch's rays spread by projected solid angle, i.e. as
   /// plain cosine-weighted sampling spreads them (section 4 of the paper):
   /// no region starves, whatever its complexity.
