@@ -280,6 +280,8 @@ std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
   co.densityThreshold = this->DensityThreshold;
   hemirad::HemisphereOptions ho;
   ho.uniformFraction = this->UniformFraction;
+  ho.allocation = this->Allocation == PER_LEAF ? hemirad::Allocation::PerLeaf
+                                               : hemirad::Allocation::Projected;
   return hemirad::makeStrategySampler(name, co, ho);
 }
 
@@ -288,6 +290,8 @@ void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
   const char* strategy = strategyName(this->Strategy);
   os << indent << "Strategy: " << (strategy ? strategy : "(invalid)") << "\n"
      << indent << "Subdivision: " << (this->Subdivision == REGULAR ? "Regular" : "Adaptive") << "\n"
+     << indent << "Allocation: " << (this->Allocation == PER_LEAF ? "PerLeaf" : "Projected")
+     << "\n"
      << indent << "MaxLevel: " << this->MaxLevel << "\n"
      << indent << "UniformFraction: " << this->UniformFraction << "\n"
      << indent << "DensityThreshold: " << this->DensityThreshold << "\n"

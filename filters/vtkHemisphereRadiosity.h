@@ -77,6 +77,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
     AUTO = 7
   };
   enum SubdivisionType { REGULAR = 0, ADAPTIVE = 1 };
+  enum AllocationType { PROJECTED = 0, PER_LEAF = 1 };
 
   ///@{
   /// How rays are spread over each patch's hemisphere. Uniform: plain
@@ -98,6 +99,16 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// asks, then equal rays per leaf. (VisibleSurface is always adaptive.)
   vtkSetClampMacro(Subdivision, int, REGULAR, ADAPTIVE);
   vtkGetMacro(Subdivision, int);
+  ///@}
+
+  ///@{
+  /// How those shares meet the cosine. Projected (default): each leaf's
+  /// share is multiplied by its mean cosine, so thin leaves along the horizon,
+  /// which carry little power, get rays in proportion. PerLeaf: the paper's
+  /// rule as written (equal rays per leaf, or by score, whatever the cosine).
+  /// Both are unbiased; they differ in variance (bench/RESULTS.md).
+  vtkSetClampMacro(Allocation, int, PROJECTED, PER_LEAF);
+  vtkGetMacro(Allocation, int);
   ///@}
 
   ///@{
@@ -216,6 +227,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   int Strategy{UNIFORM};
   int Subdivision{ADAPTIVE};
+  int Allocation{PROJECTED};
   int MaxLevel{3};
   double UniformFraction{0.2};
   double DensityThreshold{1.0};

@@ -51,6 +51,17 @@
           (LocalDensity: density above DensityThreshold), then equal rays per leaf.
           VisibleSurface is always adaptive. Ignored by Uniform.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Allocation" command="SetAllocation" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Projected"/>
+          <Entry value="1" text="PerLeaf"/>
+        </EnumerationDomain>
+        <Documentation>How the spherical triangles' ray shares meet the cosine. Projected: each
+          share (equal per leaf, or by score) is multiplied by the triangle's mean cosine, so the
+          thin triangles along the horizon, which carry little power, get rays in proportion.
+          PerLeaf: the paper's rule as written, whatever the cosine. Both are unbiased; they
+          differ in noise. Ignored by Uniform.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="MaxLevel" command="SetMaxLevel" number_of_elements="1" default_values="3">
         <IntRangeDomain name="range" min="0" max="8"/>
         <Documentation>Deepest subdivision level (0: the four initial spherical triangles; each
@@ -145,6 +156,7 @@
       <PropertyGroup label="Sampling">
         <Property name="Strategy"/>
         <Property name="Subdivision"/>
+        <Property name="Allocation"/>
         <Property name="MaxLevel"/>
         <Property name="UniformFraction"/>
         <Property name="DensityThreshold"/>

@@ -27,6 +27,9 @@ def parser():
                    help="how rays are spread over each patch's hemisphere (default Uniform)")
     p.add_argument("--subdivision", default="Adaptive", choices=["Regular", "Adaptive"],
                    help="hemisphere subdivision of the non-uniform strategies (default Adaptive)")
+    p.add_argument("--allocation", default="Projected", choices=["Projected", "PerLeaf"],
+                   help="ray shares of the spherical triangles: Projected (times each one's mean "
+                        "cosine) or PerLeaf (the paper's rule as written) (default Projected)")
     p.add_argument("--max-level", type=int, default=3,
                    help="deepest hemisphere subdivision level, 0..8 (default 3)")
     p.add_argument("--uniform-fraction", type=float, default=0.2,

@@ -90,13 +90,14 @@ STRATEGIES = {"Uniform": 0, "LocalDensity": 1, "GlobalDensity": 2, "GlobalDensit
               "VisibleSurface": 4, "VisibleSurfaceNeighbours": 5, "VisibleSurfaceDynamic": 6,
               "Auto": 7}
 SUBDIVISIONS = {"Regular": 0, "Adaptive": 1}
+ALLOCATIONS = {"Projected": 0, "PerLeaf": 1}
 
 
 def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, batches=8,
           threads=0, two_sided=False, reflectance_array="Reflectance",
           emission_array="Emission", surface_array="SurfaceId", default_reflectance=0.5,
           strategy="Uniform", subdivision="Adaptive", max_level=3, uniform_fraction=0.2,
-          progress=None):
+          progress=None, allocation="Projected"):
     """Runs vtkHemisphereRadiosity on a vtkPolyData.
 
     Returns (output polydata, warnings list). Raises PipelineError with the
@@ -121,6 +122,9 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
         raise PipelineError("unknown subdivision '%s'; Regular or Adaptive" % subdivision)
     f.SetStrategy(STRATEGIES[strategy])
     f.SetSubdivision(SUBDIVISIONS[subdivision])
+    if allocation not in ALLOCATIONS:
+        raise PipelineError("unknown allocation '%s'; Projected or PerLeaf" % allocation)
+    f.SetAllocation(ALLOCATIONS[allocation])
     f.SetMaxLevel(int(max_level))
     f.SetUniformFraction(uniform_fraction)
     errors = _collect(f, vtkCommand.ErrorEvent)
@@ -326,7 +330,7 @@ def run(args):
         emission_array=args.emission_array, surface_array=args.surface_array,
         default_reflectance=args.default_reflectance, strategy=args.strategy,
         subdivision=args.subdivision, max_level=args.max_level,
-        uniform_fraction=args.uniform_fraction, progress=bar)
+        uniform_fraction=args.uniform_fraction, progress=bar, allocation=args.allocation)
     bar.done()
     for w in warnings:
         print("warning: " + w, file=sys.stderr)
