@@ -23,102 +23,30 @@ import numpy as np
 
 from hemirad import pipeline
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+import scenes as scene_lib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD = os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build"))
 
-# (label, Strategy, Subdivision)
+# (label, Strategy, Subdivision, Allocation)
 CONFIGS = [
-    ("Uniform", "Uniform", "Adaptive"),
-    ("LocalDensity/Regular", "LocalDensity", "Regular"),
-    ("LocalDensity/Adaptive", "LocalDensity", "Adaptive"),
-    ("GlobalDensity/Regular", "GlobalDensity", "Regular"),
-    ("GlobalDensityDynamic/Regular", "GlobalDensityDynamic", "Regular"),
-    ("VisibleSurface", "VisibleSurface", "Adaptive"),
-    ("VisibleSurfaceNeighbours", "VisibleSurfaceNeighbours", "Adaptive"),
-    ("VisibleSurfaceDynamic", "VisibleSurfaceDynamic", "Adaptive"),
-    ("Auto", "Auto", "Adaptive"),
+    ("Uniform", "Uniform", "Adaptive", "Projected"),
+    ("LocalDensity/Regular", "LocalDensity", "Regular", "Projected"),
+    ("LocalDensity/Adaptive", "LocalDensity", "Adaptive", "Projected"),
+    ("GlobalDensity/Regular", "GlobalDensity", "Regular", "Projected"),
+    ("GlobalDensity/Adaptive", "GlobalDensity", "Adaptive", "Projected"),
+    ("GlobalDensityDynamic/Regular", "GlobalDensityDynamic", "Regular", "Projected"),
+    ("VisibleSurface", "VisibleSurface", "Adaptive", "Projected"),
+    ("VisibleSurfaceNeighbours", "VisibleSurfaceNeighbours", "Adaptive", "Projected"),
+    ("VisibleSurfaceDynamic", "VisibleSurfaceDynamic", "Adaptive", "Projected"),
+    ("Auto", "Auto", "Adaptive", "Projected"),
+    # The paper's allocation as written (equal rays per leaf / by score).
+    ("LocalDensity/Regular/PerLeaf", "LocalDensity", "Regular", "PerLeaf"),
+    ("VisibleSurface/PerLeaf", "VisibleSurface", "Adaptive", "PerLeaf"),
 ]
-
-
-def quads_scene(quads):
-    """vtkPolyData from (corners, rho, emission, surface) quads."""
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetDataTypeToDouble()
-    polys = vtkCellArray()
-    rho, emi, sid = vtkDoubleArray(), vtkDoubleArray(), vtkDoubleArray()
-    for a, name in ((rho, "Reflectance"), (emi, "Emission"), (sid, "SurfaceId")):
-        a.SetName(name)
-    rho.SetNumberOfComponents(3)
-    emi.SetNumberOfComponents(3)
-    for corners, r, e, s in quads:
-        ids = [pts.InsertNextPoint(*c) for c in corners]
-        polys.InsertNextCell(4, ids)
-        rho.InsertNextTuple3(*r)
-        emi.InsertNextTuple3(*e)
-        sid.InsertNextValue(s)
-    pd.SetPoints(pts)
-    pd.SetPolys(polys)
-    for a in (rho, emi, sid):
-        pd.GetCellData().AddArray(a)
-    return pd
-
-
-def grid(p0, p1, p3, m):
-    """m x m quads spanning the parallelogram p0, p1, p0 + (p1 - p0) + (p3 - p0), p3."""
-    p0, p1, p3 = map(np.asarray, (p0, p1, p3))
-    u, v = (p1 - p0) / m, (p3 - p0) / m
-    for j in range(m):
-        for i in range(m):
-            a = p0 + i * u + j * v
-            yield [tuple(a), tuple(a + u), tuple(a + u + v), tuple(a + v)]
-
-
-def wall_clutter(m=6, clutter=6):
-    """The paper's figure 5 in a room: a light on the ceiling, a wall in the
-    middle of the floor hiding a cluster of small boxes' faces behind it."""
-    white, black = (0.7, 0.7, 0.7), (0.0, 0.0, 0.0)
-    quads, sid = [], 0
-    room = [  # normals inwards: counter-clockwise seen from inside
-        ((0, 0, 0), (0, 0, 2), (2, 0, 0)),   # floor y = 0
-        ((0, 2, 0), (2, 2, 0), (0, 2, 2)),   # ceiling y = 2
-        ((0, 0, 2), (0, 2, 2), (2, 0, 2)),   # back z = 2
-        ((0, 0, 0), (2, 0, 0), (0, 2, 0)),   # front z = 0
-        ((0, 0, 0), (0, 2, 0), (0, 0, 2)),   # left x = 0
-        ((2, 0, 0), (2, 0, 2), (2, 2, 0)),   # right x = 2
-    ]
-    for p0, p1, p3 in room:
-        for q in grid(p0, p1, p3, m):
-            quads.append((q, white, black, sid))
-        sid += 1
-    light = ((0.8, 1.999, 0.2), (0.8, 1.999, 0.6), (1.2, 1.999, 0.2))  # facing down
-    for q in grid(*light, 2):
-        quads.append((q, (0.78,) * 3, (20.0, 20.0, 20.0), sid))
-    sid += 1
-    # The wall across the room at z = 1, both faces, 1.2 high.
-    for p0, p1, p3 in (((0.2, 0, 1.0), (0.2, 1.2, 1.0), (1.8, 0, 1.0)),
-                       ((0.2, 0, 1.0), (1.8, 0, 1.0), (0.2, 1.2, 1.0))):
-        for q in grid(p0, p1, p3, m):
-            quads.append((q, white, black, sid))
-        sid += 1
-    # Clutter behind the wall: small squares facing the light, each its own surface.
-    for j in range(clutter):
-        for i in range(clutter):
-            x, z, y = 0.4 + i * 0.2, 1.2 + j * 0.12, 0.05 + 0.1 * ((i + j) % 3)
-            q = [(x, y, z), (x, y, z + 0.08), (x + 0.15, y, z + 0.08), (x + 0.15, y, z)]
-            quads.append((q, (0.6, 0.5, 0.4), black, sid))
-            sid += 1
-    return quads_scene(quads)
-
-
-def scenes(quick):
-    yield "cornell_r4", pipeline.cornell_box(4)
-    if not quick:
-        yield "wall_clutter", wall_clutter()
+QUICK_CONFIGS = ["Uniform", "LocalDensity/Regular", "VisibleSurface", "Auto"]
 
 
 def write_vtp(pd, path):
@@ -152,10 +80,55 @@ def reference(name, pd, cache, rays_per_patch):
     return data[order, 2:5], data[order, 1], rms_se
 
 
-def rmse(B, ref, area):
+def metrics(B, ref, area):
+    """Errors of one run against the reference, over the patches the
+    reference lights (B > 0): area-weighted relative RMSE of the luminance
+    (mean of RGB) and of each channel, the 95th percentile of the patches'
+    relative luminance error, and the area-weighted mean signed relative
+    error (bias: for an unbiased estimator its median over seeds is ~0)."""
     lum, rl = B.mean(1), ref.mean(1)
     lit = rl > 0
-    return math.sqrt(np.sum(area[lit] * ((lum[lit] - rl[lit]) / rl[lit]) ** 2) / np.sum(area[lit]))
+    w = area[lit] / np.sum(area[lit])
+    rel = (lum[lit] - rl[lit]) / rl[lit]
+    out = dict(rmse=math.sqrt(np.sum(w * rel ** 2)), p95=float(np.percentile(np.abs(rel), 95)),
+               bias=float(np.sum(w * rel)))
+    for c, name in enumerate("rgb"):
+        lc = ref[:, c] > 0
+        wc = area[lc] / np.sum(area[lc])
+        out["rmse_" + name] = math.sqrt(np.sum(wc * ((B[lc, c] - ref[lc, c]) / ref[lc, c]) ** 2))
+    return out
+
+
+def rmse(B, ref, area):
+    return metrics(B, ref, area)["rmse"]
+
+
+def time_to(rows, target):
+    """Seconds to reach an RMSE of `target`, interpolated log-log between the
+    budgets that bracket it (None when no budget reaches it, or the first
+    already does: then it is only known to be below the smallest time)."""
+    pts = sorted((r["seconds"], r["rmse"]) for r in rows)
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if e0 >= target >= e1 and e0 > e1:
+            a = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp(math.log(t0) + a * (math.log(t1) - math.log(t0)))
+    return None
+
+
+def peak_memory(scene_vtp, strategy, subdivision, allocation, rays):
+    """Peak resident memory (MiB) of a separate pvpython solving the scene
+    once, less that of the same process stopping before the solve."""
+    code = ("import resource, sys\nfrom hemirad import pipeline\n"
+            "pd = pipeline.read_surface(sys.argv[1])\n"
+            "if sys.argv[2] != 'none':\n"
+            "    pipeline.solve(pd, rays=int(sys.argv[3]), seed=1, threshold=1e-5, strategy=sys.argv[2],"
+            " subdivision=sys.argv[4], allocation=sys.argv[5], max_level=3)\n"
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+    def rss(strat):
+        out = subprocess.run(["pvpython", "-c", code, scene_vtp, strat, str(rays), subdivision, allocation],
+                             check=True, capture_output=True, text=True).stdout
+        return int(out.strip().splitlines()[-1]) / 1024.0
+    return rss(strategy) - rss("none")
 
 
 def main():
@@ -167,49 +140,84 @@ def main():
     budgets = [100000, 400000] if args.quick else [100000, 400000, 1600000, 6400000]
     seeds = [1, 2] if args.quick else [1, 2, 3]
     ref_rays = 200000 if args.quick else 2000000
-    rows = []
-    for name, pd in scenes(args.quick):
-        ref, area, ref_se = reference(name, pd, os.path.join(args.out, "cache"), ref_rays)
-        print("%s: %d patches, reference relative RMS SE %.2g" % (name, len(area), ref_se))
-        for label, strategy, subdivision in CONFIGS:
+    configs = [c for c in CONFIGS if not args.quick or c[0] in QUICK_CONFIGS]
+    rows, memory = [], []
+    cache = os.path.join(args.out, "cache")
+    for name, build, exact in scene_lib.all_scenes(args.quick):
+        pd = build()
+        if exact is not None:
+            ref, area, ref_se = analytic_reference(pd, exact)
+        else:
+            ref, area, ref_se = reference(name, pd, cache, ref_rays)
+        print("%s: %d patches, reference relative RMS SE %.2g" % (name, len(area), ref_se), flush=True)
+        for label, strategy, subdivision, allocation in configs:
             for rays in budgets:
-                errs, secs, trans, sub = [], [], [], []
+                runs = []
                 for seed in seeds:
-                    t = time.time()
                     out, _ = pipeline.solve(pd, rays=rays, seed=seed, threshold=1e-5,
                                             strategy=strategy, subdivision=subdivision,
-                                            max_level=3)
+                                            allocation=allocation, max_level=3)
                     B = vtk_to_numpy(out.GetCellData().GetArray("Radiosity"))
-                    errs.append(rmse(B, ref, area))
-                    secs.append(pipeline.field_value(out, "SolveSeconds"))
-                    trans.append(pipeline.field_value(out, "TransportRays"))
-                    sub.append(pipeline.field_value(out, "SubdivisionRays"))
-                e, s = statistics.median(errs), statistics.median(secs)
-                rows.append(dict(scene=name, strategy=label, rays=rays, rmse=e, seconds=s,
-                                 transport_rays=statistics.median(trans),
-                                 subdivision_rays=statistics.median(sub),
-                                 efficiency=1.0 / (e * e * s), reference_se=ref_se,
-                                 judged=int(e >= 10 * ref_se)))
-                print("  %-30s %8d rays  rmse %.4f  %.3f s%s" % (
-                    label, rays, e, s, "" if e >= 10 * ref_se else "  (below 10x reference SE)"))
+                    m = metrics(B, ref, area)
+                    m.update(seconds=pipeline.field_value(out, "SolveSeconds"),
+                             transport_rays=pipeline.field_value(out, "TransportRays"),
+                             subdivision_rays=pipeline.field_value(out, "SubdivisionRays"))
+                    runs.append(m)
+                row = dict(scene=name, strategy=label, rays=rays, patches=len(area))
+                for key in runs[0]:
+                    row[key] = statistics.median(r[key] for r in runs)
+                row.update(efficiency=1.0 / (row["rmse"] ** 2 * row["seconds"]), reference_se=ref_se,
+                           judged=int(row["rmse"] >= 10 * ref_se))
+                rows.append(row)
+                print("  %-30s %8d rays  rmse %.4f  p95 %.4f  bias %+.4f  %.3f s%s" % (
+                    label, rays, row["rmse"], row["p95"], row["bias"], row["seconds"],
+                    "" if row["judged"] else "  (below 10x reference SE)"), flush=True)
+        if not args.quick and name in ("cornell_r4", "open_scene"):
+            vtp = os.path.join(cache, name + ".vtp")
+            write_vtp(pd, vtp)
+            for label, strategy, subdivision, allocation in configs:
+                memory.append(dict(scene=name, strategy=label, patches=len(area),
+                                   peak_mib=peak_memory(vtp, strategy, subdivision, allocation,
+                                                        budgets[-1])))
+                print("  %-30s peak memory %+.1f MiB" % (label, memory[-1]["peak_mib"]), flush=True)
     with open(os.path.join(args.out, "strategies.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    plot(rows, args.out)
-    table(rows, args.out, budgets, seeds, ref_rays)
+    if memory:
+        with open(os.path.join(args.out, "memory.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(memory[0]))
+            w.writeheader()
+            w.writerows(memory)
+    plot(rows, args.out, configs)
+    table(rows, memory, args.out, budgets, seeds, ref_rays, configs)
 
 
-def plot(rows, out):
+def analytic_reference(pd, exact):
+    """The furnace: B = exact on every patch, no reference error."""
+    from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
+    f = vtkCellSizeFilter()
+    f.SetInputData(pd)
+    f.ComputeAreaOn()
+    f.Update()
+    area = vtk_to_numpy(f.GetOutput().GetCellData().GetArray("Area")).astype(float)
+    return np.full((pd.GetNumberOfCells(), 3), exact), area, 0.0
+
+
+def plot(rows, out, configs):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     for scene in sorted({r["scene"] for r in rows}):
         fig, ax = plt.subplots(figsize=(7, 5))
-        for label, _, _ in CONFIGS:
+        for label, _, _, _ in configs:
             pts = [(r["seconds"], r["rmse"]) for r in rows if r["scene"] == scene and r["strategy"] == label]
             if pts:
-                ax.loglog(*zip(*pts), marker="o", label=label)
+                ax.loglog(*zip(*pts), marker="o", label=label,
+                          linestyle="--" if "PerLeaf" in label else "-",
+                          linewidth=2.5 if label == "Uniform" else 1.2)
+        for level in TARGETS:
+            ax.axhline(level, color="grey", linewidth=0.5)
         ax.set_xlabel("solve time (s)")
         ax.set_ylabel("relative RMSE of radiosity (area-weighted)")
         ax.set_title(scene)
@@ -220,23 +228,68 @@ def plot(rows, out):
         plt.close(fig)
 
 
-def table(rows, out, budgets, seeds, ref_rays):
-    lines = ["Median over seeds %s; reference: %d stratified rays per patch." % (seeds, ref_rays),
+TARGETS = (0.05, 0.02, 0.01)
+
+
+def table(rows, memory, out, budgets, seeds, ref_rays, configs):
+    lines = ["Median over seeds %s; reference: %d stratified rays per patch (furnace: analytic)."
+             % (seeds, ref_rays),
              "Efficiency = 1 / (RMSE^2 x seconds), shown relative to Uniform at the same budget "
              "(> 1: better than Uniform). * marks an RMSE below 10x the reference's own error.", ""]
-    for scene in sorted({r["scene"] for r in rows}):
-        ref_se = next(r["reference_se"] for r in rows if r["scene"] == scene)
-        lines += ["### %s (reference relative RMS SE %.2g)" % (scene, ref_se), "",
-                  "| strategy | " + " | ".join("%g rays: RMSE, s, eff." % b for b in budgets) + " |",
-                  "|---|" + "---|" * len(budgets)]
-        for label, _, _ in CONFIGS:
+    speedups = []
+    for scene in [s for s in dict.fromkeys(r["scene"] for r in rows)]:
+        srows = [r for r in rows if r["scene"] == scene]
+        ref_se = srows[0]["reference_se"]
+        lines += ["### %s (%d patches, reference relative RMS SE %.2g)" % (scene, srows[0]["patches"], ref_se), "",
+                  "| strategy | " + " | ".join("%g rays: RMSE, s, eff." % b for b in budgets) +
+                  " | at %g rays: p95, bias, RMSE R/G/B | time to 5%% / 2%% / 1%% (Uniform's / its) |" % budgets[-1],
+                  "|---|" + "---|" * (len(budgets) + 2)]
+        uni = [r for r in srows if r["strategy"] == "Uniform"]
+        for label, _, _, _ in configs:
+            mine = [r for r in srows if r["strategy"] == label]
             cells = []
             for b in budgets:
-                r = next(x for x in rows if x["scene"] == scene and x["strategy"] == label and x["rays"] == b)
-                u = next(x for x in rows if x["scene"] == scene and x["strategy"] == "Uniform" and x["rays"] == b)
+                r = next(x for x in mine if x["rays"] == b)
+                u = next(x for x in uni if x["rays"] == b)
                 cells.append("%.4f%s, %.2f, %.2f" % (r["rmse"], "" if r["judged"] else "*", r["seconds"],
                                                      r["efficiency"] / u["efficiency"]))
+            last = mine[-1]
+            cells.append("%.3f, %+.4f, %.3f/%.3f/%.3f" % (last["p95"], last["bias"], last["rmse_r"],
+                                                          last["rmse_g"], last["rmse_b"]))
+            ratios = []
+            for level in TARGETS:
+                tu, tm = time_to(uni, level), time_to(mine, level)
+                ratios.append("%.2f" % (tu / tm) if tu and tm else "-")
+                if tu and tm:
+                    speedups.append((scene, label, level, tu / tm))
+            cells.append(" / ".join(ratios))
             lines.append("| %s | %s |" % (label, " | ".join(cells)))
+        lines.append("")
+    lines += ["Time-to-error ratios: '-' where the budgets do not bracket the level for both "
+              "(interpolated log-log between the two budgets around it).", ""]
+    best = {}
+    for scene, label, level, ratio in speedups:
+        if label != "Uniform" and level == 0.02 and ratio > best.get(scene, ("", 0))[1]:
+            best[scene] = (label, ratio)
+    if best:
+        lines += ["Best strategy to 2% RMSE, as a speed-up over Uniform (> 1: sooner):", ""]
+        lines += ["- %s: %s, %.2fx" % (scene, lab, ratio) for scene, (lab, ratio) in best.items()]
+        lines.append("")
+    autos = [(scene, level, ratio) for scene, label, level, ratio in speedups
+             if label == "Auto" and (scene.startswith("furnace") or scene.startswith("cornell"))]
+    if autos:
+        worst = min(autos, key=lambda x: x[2])
+        lines += ["Auto against Uniform on the furnace and the Cornell box: worst time-to-error "
+                  "ratio %.2f (%s, %g RMSE); the target is at least 0.91 (no more than 10%% slower)."
+                  % (worst[2], worst[0], worst[1]), ""]
+    if memory:
+        lines += ["Peak memory of one solve at %g rays (resident, MiB above the same process "
+                  "without the solve):" % budgets[-1], "",
+                  "| scene | patches | " + " | ".join(m["strategy"] for m in memory if m["scene"] == memory[0]["scene"]) + " |",
+                  "|---|---|" + "---|" * sum(1 for m in memory if m["scene"] == memory[0]["scene"])]
+        for scene in dict.fromkeys(m["scene"] for m in memory):
+            ms = [m for m in memory if m["scene"] == scene]
+            lines.append("| %s | %d | %s |" % (scene, ms[0]["patches"], " | ".join("%.1f" % m["peak_mib"] for m in ms)))
         lines.append("")
     with open(os.path.join(out, "strategies.md"), "w") as f:
         f.write("\n".join(lines))
