@@ -4,9 +4,11 @@ vtk_module_add_module(HemiRad::Filters
     vtkCornellBoxSource
     vtkHemisphereRadiosity
   SOURCES
+    HemiRadDistributed.cxx
     HemiRadGlyphs.cxx
     HemiRadSceneBuilder.cxx
   PRIVATE_HEADERS
+    HemiRadDistributed.h
     HemiRadGlyphs.h
     HemiRadSceneBuilder.h)
 vtk_module_link(HemiRad::Filters PRIVATE hemirad_core)

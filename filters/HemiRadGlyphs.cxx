@@ -60,6 +60,10 @@ std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
       if (static_cast<int>(chosen.size()) < request.count && sampler.complexity(p) > 0)
         chosen.push_back(p);
   }
+  if (!request.owned.empty())
+    chosen.erase(std::remove_if(chosen.begin(), chosen.end(),
+                                [&](uint32_t p) { return !request.owned[p]; }),
+                 chosen.end());
 
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();

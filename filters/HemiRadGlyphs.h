@@ -20,6 +20,9 @@ struct GlyphRequest {
   std::vector<vtkIdType> cellIds;  ///< input cell ids; empty: the `count` most complex patches
   int count = 4;
   double scale = 0.5;  ///< radius = scale * sqrt(patch area)
+  /// Per patch: drawn by this process (a parallel run draws each selected
+  /// patch on the process that shoots from it). Empty: every patch.
+  std::vector<char> owned;
 };
 
 /// Fills `out` with the leaves of the selected patches' hemispheres, each

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "HemiRadDistributed.h"
 #include "HemiRadGlyphs.h"
 #include "HemiRadSceneBuilder.h"
 #include "hemirad/criteria.h"
@@ -16,6 +17,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -100,39 +102,80 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     return 0;
   }
   glyphs->Initialize();
-  if (input->GetNumberOfCells() == 0) {
+  // A parallel run (pvbatch/pvserver under MPI): every process gathers the
+  // whole scene, shoots from its own cells and outputs them.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() < 2) controller = nullptr;
+  const bool lead = !controller || controller->GetLocalProcessId() == 0;
+  if (!controller && input->GetNumberOfCells() == 0) {
     output->Initialize();
     return 1;
   }
 
-  // 1. Geometry and materials.
+  // 1. Geometry and materials: this process's piece, then every piece in the
+  // canonical patch order (see HemiRadDistributed.h).
   hemirad::adapter::MaterialArrays names;
   names.reflectance = this->ReflectanceArrayName;
   names.emission = this->EmissionArrayName;
   names.surfaceId = this->SurfaceIdArrayName;
   names.defaultReflectance = this->DefaultReflectance;
-  hemirad::adapter::BuiltScene built;
-  std::unique_ptr<hemirad::Scene> scene;
+  hemirad::SceneOptions so;
+  so.twoSided = this->TwoSided;
+  hemirad::adapter::BuiltScene local;
+  std::string error;
   try {
-    built = hemirad::adapter::buildScene(input, names);
-    hemirad::SceneOptions so;
-    so.twoSided = this->TwoSided;
-    scene = std::make_unique<hemirad::Scene>(built.description, so);
+    local = hemirad::adapter::buildScene(input, names);
   } catch (const std::exception& e) {
-    vtkErrorMacro("Invalid input: " << e.what());
+    error = e.what();
+  }
+  error = hemirad::adapter::firstError(controller, error);
+  if (!error.empty()) {
+    vtkErrorMacro("Invalid input: " << error);
     return 0;
   }
-  if (built.droppedCells > 0)
-    vtkWarningMacro("Ignored " << built.droppedCells
+  hemirad::adapter::PieceArrays arrays;
+  vtkCellData* icd = input->GetCellData();
+  arrays.reflectance = !names.reflectance.empty() && icd->GetAbstractArray(names.reflectance.c_str());
+  arrays.emission = !names.emission.empty() && icd->GetAbstractArray(names.emission.c_str());
+  hemirad::adapter::GatheredScene gathered;
+  std::unique_ptr<hemirad::Scene> scene;
+  try {
+    // Both are functions of the gathered data alone: they fail on every
+    // process alike.
+    gathered = hemirad::adapter::gatherScene(controller, input, local, arrays);
+    scene = std::make_unique<hemirad::Scene>(gathered.scene.description, so);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!error.empty() && controller) {
+    // Name the process and the cell of its own piece when the piece alone fails.
+    std::string mine;
+    try {
+      hemirad::Scene piece(local.description, so);
+    } catch (const std::exception& e) {
+      mine = e.what();
+    }
+    const std::string first = hemirad::adapter::firstError(controller, mine);
+    if (!first.empty()) error = first;
+  }
+  if (!error.empty()) {
+    vtkErrorMacro("Invalid input: " << error);
+    return 0;
+  }
+  const auto& labels = gathered.scene.patchCell;
+  if (local.droppedCells > 0)
+    vtkWarningMacro("Ignored " << local.droppedCells
                                << " vertex and line cells: only polygons and triangle strips "
                                   "take part in radiosity; the output has no such cells.");
-  if (scene->degeneratePatchCount() > 0) {
+  if (gathered.unmatchedGhosts > 0)
+    vtkWarningMacro(<< gathered.unmatchedGhosts
+                    << " ghost cells match no cell of any process; they get Radiosity = Emission "
+                       "and no other result.");
+  if (lead && scene->degeneratePatchCount() > 0) {
+    // The lowest cell id: patches are in canonical order, not in cell order.
     vtkIdType first = -1;
     for (uint32_t i = 0; i < scene->patchCount(); ++i)
-      if (scene->patch(i).triangleCount == 0) {
-        first = built.patchCell[i];
-        break;
-      }
+      if (scene->patch(i).triangleCount == 0 && (first < 0 || labels[i] < first)) first = labels[i];
     vtkWarningMacro(<< scene->degeneratePatchCount() << " cells have zero area (the first is cell "
                     << first << "); they take no part in the transport (Radiosity = Emission).");
   }
@@ -157,6 +200,10 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     this->UpdateProgress(fraction);
     return !this->GetAbortExecute();
   };
+  if (controller) {
+    opt.distribution.owned = gathered.owned;
+    opt.distribution.sumOverProcesses = hemirad::adapter::sumOverProcesses(controller);
+  }
   hemirad::SolverResult r;
   try {
     r = hemirad::solve(*scene, *sampler, opt);
@@ -165,11 +212,13 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     return 0;
   }
   this->SetProgressText(nullptr);
-  for (const auto& w : r.warnings) vtkWarningMacro(<< w << ".");
+  if (lead)
+    for (const auto& w : r.warnings) vtkWarningMacro(<< w << ".");
 
-  // 3. Output: the polygons and strips of the input with the result arrays.
-  const vtkIdType nPatches = static_cast<vtkIdType>(scene->patchCount());
-  if (built.droppedCells == 0) {
+  // 3. Output: this process's polygons and strips with the result arrays
+  // (output cell i is local patch i, canonical patch outputPatch[i]).
+  const vtkIdType nOut = static_cast<vtkIdType>(local.patchCell.size());
+  if (local.droppedCells == 0) {
     output->ShallowCopy(input);
   } else {
     output->SetPoints(input->GetPoints());
@@ -178,35 +227,58 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     output->SetPolys(input->GetPolys());
     output->SetStrips(input->GetStrips());
     vtkCellData* out = output->GetCellData();
-    out->CopyAllocate(input->GetCellData(), nPatches);
-    for (vtkIdType i = 0; i < nPatches; ++i)
-      out->CopyData(input->GetCellData(), built.patchCell[i], i);
+    out->CopyAllocate(input->GetCellData(), nOut);
+    for (vtkIdType i = 0; i < nOut; ++i)
+      out->CopyData(input->GetCellData(), local.patchCell[i], i);
   }
   vtkCellData* cd = output->GetCellData();
   const auto& P = scene->patches();
-  addRgb(cd, "Radiosity", nPatches, [&](vtkIdType i) { return r.radiosity[i]; });
-  addRgb(cd, "Irradiance", nPatches, [&](vtkIdType i) { return r.irradiance[i]; });
-  addRgb(cd, "Emission", nPatches, [&](vtkIdType i) { return P[i].emission; });
-  addRgb(cd, "Reflectance", nPatches, [&](vtkIdType i) { return P[i].reflectance; });
-  addRgb(cd, "RadiosityStdError", nPatches, [&](vtkIdType i) { return r.radiosityStdError[i]; });
+  const auto& which = gathered.outputPatch;
+  const glm::dvec3 zero(0.0);
+  // An unmatched ghost cell (see above) keeps its own materials and no result.
+  auto patchOr = [&](vtkIdType i, auto get, auto fallback) {
+    const uint32_t k = which[i];
+    return k == hemirad::kNoPatch ? fallback(i) : get(k);
+  };
+  const auto& ld = local.description;
+  addRgb(cd, "Radiosity", nOut, [&](vtkIdType i) {
+    return patchOr(i, [&](uint32_t k) { return r.radiosity[k]; },
+                   [&](vtkIdType j) { return ld.emission[j]; });
+  });
+  addRgb(cd, "Irradiance", nOut, [&](vtkIdType i) {
+    return patchOr(i, [&](uint32_t k) { return r.irradiance[k]; }, [&](vtkIdType) { return zero; });
+  });
+  addRgb(cd, "Emission", nOut, [&](vtkIdType i) {
+    return patchOr(i, [&](uint32_t k) { return P[k].emission; },
+                   [&](vtkIdType j) { return ld.emission[j]; });
+  });
+  addRgb(cd, "Reflectance", nOut, [&](vtkIdType i) {
+    return patchOr(i, [&](uint32_t k) { return P[k].reflectance; },
+                   [&](vtkIdType j) { return ld.reflectance[j]; });
+  });
+  addRgb(cd, "RadiosityStdError", nOut, [&](vtkIdType i) {
+    return patchOr(i, [&](uint32_t k) { return r.radiosityStdError[k]; },
+                   [&](vtkIdType) { return zero; });
+  });
   vtkNew<vtkTypeInt64Array> surface, transport, subdivision;
   vtkNew<vtkDoubleArray> complexity;
   surface->SetName("SurfaceId");
   transport->SetName("TransportRays");
   subdivision->SetName("SubdivisionRays");
   complexity->SetName("VisualComplexity");
-  surface->SetNumberOfValues(nPatches);
-  transport->SetNumberOfValues(nPatches);
-  subdivision->SetNumberOfValues(nPatches);
-  complexity->SetNumberOfValues(nPatches);
+  surface->SetNumberOfValues(nOut);
+  transport->SetNumberOfValues(nOut);
+  subdivision->SetNumberOfValues(nOut);
+  complexity->SetNumberOfValues(nOut);
   const auto* hemi = dynamic_cast<const hemirad::HemisphereSampler*>(sampler.get());
-  for (vtkIdType i = 0; i < nPatches; ++i) {
-    surface->SetValue(i, P[i].surfaceId);
-    transport->SetValue(i, static_cast<vtkTypeInt64>(r.transportRays[i]));
+  for (vtkIdType i = 0; i < nOut; ++i) {
+    const uint32_t k = which[i];
+    const bool known = k != hemirad::kNoPatch;
+    surface->SetValue(i, known ? P[k].surfaceId : -1);
+    transport->SetValue(i, known ? static_cast<vtkTypeInt64>(r.transportRays[k]) : 0);
     subdivision->SetValue(
-        i,
-        hemi ? static_cast<vtkTypeInt64>(hemi->hemisphere(static_cast<uint32_t>(i)).probeRays) : 0);
-    complexity->SetValue(i, r.complexity[i]);
+        i, known && hemi ? static_cast<vtkTypeInt64>(hemi->hemisphere(k).probeRays) : 0);
+    complexity->SetValue(i, known ? r.complexity[k] : 0.0);
   }
   cd->AddArray(surface);
   cd->AddArray(transport);
@@ -219,9 +291,10 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     request.cellIds = this->GlyphPatchIds;
     request.count = this->GlyphCount;
     request.scale = this->GlyphScale;
+    if (controller) request.owned = gathered.owned;
     const std::string warning =
-        hemirad::adapter::buildGlyphs(*scene, *hemi, built.patchCell, request, glyphs);
-    if (!warning.empty()) vtkWarningMacro(<< warning << ".");
+        hemirad::adapter::buildGlyphs(*scene, *hemi, labels, request, glyphs);
+    if (lead && !warning.empty()) vtkWarningMacro(<< warning << ".");
   }
 
   vtkFieldData* fd = output->GetFieldData();
