@@ -12,7 +12,10 @@ def parser():
                     "Cornell box and writes out/cornell_box.vtu and out/cornell_box.png.")
     p.add_argument("scene", nargs="?",
                    help="mesh file: .vtp .vtu .vtk .stl .ply .obj (non-polygonal data: its surface)")
-    p.add_argument("-o", "--output", help="result VTU (default out/<scene name>.vtu)")
+    p.add_argument("-o", "--output",
+                   help="result .vtu (default out/<scene name>.vtu); in a parallel run (pvbatch "
+                        "--symmetric pvbatch_main.py) gathered on process 0, or .pvtu: one "
+                        "piece per process")
     p.add_argument("--png", help="also render the result to this PNG (needs a display: "
                                  "./run.sh uses xvfb-run); default for the Cornell box: "
                                  "out/cornell_box.png")

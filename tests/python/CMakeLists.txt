@@ -26,6 +26,20 @@ hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
 hemirad_python_test(python.glyphs test_glyphs.py)
 
+# Parallel runs under MPI against the serial run, and client/server on
+# loopback. Each starts several processes (every child has a timeout): run
+# them alone.
+find_program(HEMIRAD_MPIEXEC mpiexec)
+find_program(HEMIRAD_PVSERVER pvserver)
+if(HEMIRAD_MPIEXEC)
+  hemirad_python_test(python.mpi test_mpi.py)
+  set_tests_properties(python.mpi PROPERTIES RUN_SERIAL TRUE)
+  if(HEMIRAD_PVSERVER)
+    hemirad_python_test(python.pvserver test_pvserver.py)
+    set_tests_properties(python.pvserver PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endif()
+
 # The GUI loads the plugin from PV_PLUGIN_PATH and runs the filter.
 find_program(HEMIRAD_PARAVIEW paraview)
 if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
