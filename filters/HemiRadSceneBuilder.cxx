@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <sstream>
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -63,6 +64,24 @@ glm::dvec3 rgb(vtkDataArray* a, vtkIdType cell, double fallback) {
   if (!a) return glm::dvec3(fallback);
   if (a->GetNumberOfComponents() == 1) return glm::dvec3(a->GetComponent(cell, 0));
   return {a->GetComponent(cell, 0), a->GetComponent(cell, 1), a->GetComponent(cell, 2)};
+}
+
+// Every point id of a cell must exist before anything reads the points (a
+// quad's triangulation does): an id past the end would read out of bounds, and
+// one of 2^32 or more would wrap around when narrowed to the engine's ids.
+void checkPointIds(vtkIdType cell, vtkIdType n, const vtkIdType* ids, vtkIdType nPoints) {
+  for (vtkIdType k = 0; k < n; ++k)
+    if (ids[k] < 0 || ids[k] >= nPoints)
+      throw InputError("cell " + std::to_string(cell) + " refers to point " +
+                       std::to_string(ids[k]) + " but the input has " + std::to_string(nPoints) +
+                       " points; point ids must be in [0, " + std::to_string(nPoints) + ")");
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
 }
 
 glm::dvec3 point(vtkPoints* pts, vtkIdType id) {
@@ -181,7 +200,8 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
     if (surface) {
       const double s = surface->GetComponent(cell, 0);
       if (!std::isfinite(s) || s != std::floor(s) || std::abs(s) > 9.0e18)
-        throw InputError("cell " + std::to_string(cell) + ": SurfaceId is " + std::to_string(s) +
+        throw InputError("cell " + std::to_string(cell) + ": SurfaceId array '" + names.surfaceId +
+                         "' is " + formatNumber(s) +
                          "; it must be an integer of at most 9e18 in magnitude");
       d.surfaceId.push_back(static_cast<int64_t>(s));
     }
@@ -193,11 +213,13 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   auto polys = ::vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
   for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell(), ++cell) {
     polys->GetCurrentCell(n, ids);
+    checkPointIds(cell, n, ids, nPoints);
     tri.polygon(n, ids, addPatch(cell));
   }
   auto strips = ::vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
   for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell(), ++cell) {
     strips->GetCurrentCell(n, ids);
+    checkPointIds(cell, n, ids, nPoints);
     tri.strip(n, ids, addPatch(cell));
   }
   if (!surface) d.surfaceId.clear();

@@ -175,7 +175,9 @@ void Scene::validate(const SceneDescription& d) const {
     if (!d.patchLabel.empty()) return "cell " + std::to_string(d.patchLabel[p]);
     return "patch " + std::to_string(p);
   };
-  std::vector<char> used(d.points.size(), 0);
+  // The first triangle using each point, to name a cell in messages.
+  constexpr size_t kUnused = std::numeric_limits<size_t>::max();
+  std::vector<size_t> firstUse(d.points.size(), kUnused);
   for (size_t t = 0; t < d.triangles.size(); ++t) {
     if (d.trianglePatch[t] >= nPatches)
       throw InputError("triangle " + std::to_string(t) + " belongs to patch " +
@@ -186,12 +188,13 @@ void Scene::validate(const SceneDescription& d) const {
         throw InputError("triangle " + std::to_string(t) + " of " + label(d.trianglePatch[t]) +
                          " refers to point " + std::to_string(v) + " but there are " +
                          std::to_string(d.points.size()) + " points");
-      used[v] = 1;
+      if (firstUse[v] == kUnused) firstUse[v] = t;
     }
   }
   for (size_t v = 0; v < d.points.size(); ++v)
-    if (used[v] && !finite(d.points[v]))
-      throw InputError("point " + std::to_string(v) + " has a non-finite coordinate " +
+    if (firstUse[v] != kUnused && !finite(d.points[v]))
+      throw InputError("point " + std::to_string(v) + " (of " +
+                       label(d.trianglePatch[firstUse[v]]) + ") has a non-finite coordinate " +
                        formatVec(d.points[v]) + "; every coordinate must be finite");
   for (size_t p = 0; p < nPatches; ++p) {
     for (int c = 0; c < 3; ++c) {

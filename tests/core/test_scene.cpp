@@ -45,7 +45,8 @@ TEST(SceneInput, RejectsBadEmission) {
 TEST(SceneInput, RejectsNonFinitePoints) {
   SceneDescription d = hemirad::test::parallelSquares(1);
   d.points[5].y = std::nan("");
-  EXPECT_NE(errorOf(d).find("point 5 has a non-finite coordinate"), std::string::npos)
+  EXPECT_NE(errorOf(d).find("point 5 (of patch 1) has a non-finite coordinate (0, nan, "),
+            std::string::npos)
       << errorOf(d);
 }
 

@@ -52,3 +52,6 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI cells=304 radiosity-max=positive glyphs=shown screenshot=saved"
     LABELS python TIMEOUT 300)
 endif()
+
+# The stress corpus (tests/stress/), label stress.
+add_subdirectory(${CMAKE_SOURCE_DIR}/tests/stress ${CMAKE_BINARY_DIR}/tests/stress)

@@ -55,6 +55,50 @@ bad = parallel_squares()
 bad.GetPoints().SetPoint(6, 1.0, float("nan"), 1.0)
 rejected(bad, "point 6", "non-finite", what="NaN point")
 
+# Every rejection names the array, the cell, the value and what is accepted
+# (issue #5 part 6); the cases above check most of the values, these the rest.
+def rejected_with(data, needles, what, **props):
+    out, msgs = run(data, **props)
+    text = " ".join(msgs.errors)
+    check(len(msgs.errors) == 1 and all(n in text for n in needles),
+          "%s: one error with %s (got: %s)" % (what, " | ".join(needles),
+                                                text.strip().splitlines()[-1:]))
+    check(out.GetNumberOfCells() == 0, "%s: no output cells" % what)
+
+
+rejected_with(set_material(parallel_squares(), "Reflectance", [[0.5] * 3, [0.2, 0.2, float("nan")]]),
+              ["cell 1: Reflectance array 'Reflectance' channel 2 is nan", "must be in [0, 1)"],
+              "NaN reflectance")
+rejected_with(set_material(parallel_squares(), "Reflectance", [float("inf"), 0.5]),
+              ["cell 0: Reflectance array 'Reflectance' channel 0 is inf", "[0, 1)"],
+              "infinite reflectance")
+rejected_with(set_material(parallel_squares(), "Reflectance", [0.5, 1.5]),
+              ["cell 1: Reflectance array 'Reflectance' channel 0 is 1.5", "[0, 1)",
+               "would create energy"], "reflectance above 1")
+rejected_with(set_material(parallel_squares(), "E", [[1, 1, 1], [0, float("-inf"), 0]]),
+              ["cell 1: Emission array 'E' channel 1 is -inf", "must be finite and >= 0"],
+              "-inf emission in a renamed RGB array", EmissionArrayName="E")
+rejected_with(set_material(parallel_squares(), "Emission", [1e300, 0.0]),
+              ["cell 0: Emission array 'Emission' channel 0 is 1e+300", "at most 1e100"],
+              "huge emission")
+rejected_with(set_material(parallel_squares(), "Emission", [-1.0, 0.0]),
+              ["cell 0: Emission array 'Emission' channel 0 is -1", "must be finite and >= 0"],
+              "negative emission: what is accepted")
+bad = parallel_squares()
+bad.GetPoints().SetPoint(6, 1.0, float("inf"), 1.0)
+rejected_with(bad, ["point 6 (of cell 1) has a non-finite coordinate (1, inf, 1)",
+                    "every coordinate must be finite"], "infinite point, with its cell")
+bad = parallel_squares()
+bad.GetPoints().SetPoint(2, float("nan"), 1.0, 0.0)
+rejected_with(bad, ["point 2 (of cell 0) has a non-finite coordinate (nan, 1, 0)"],
+              "NaN point, with its cell")
+rejected_with(set_material(parallel_squares(), "SurfaceId", [0.0, 2.5]),
+              ["cell 1: SurfaceId array 'SurfaceId' is 2.5", "must be an integer"],
+              "fractional SurfaceId")
+rejected_with(set_material(parallel_squares(), "sid", [float("nan"), 1.0]),
+              ["cell 0: SurfaceId array 'sid' is nan", "must be an integer"],
+              "NaN SurfaceId in a renamed array", SurfaceIdArrayName="sid")
+
 # Zero-area cells: a warning naming the first one, the rest is solved.
 pts = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (0, 1, 1), (1, 1, 1), (1, 0, 1),
        (0, 0, 0.5), (0.5, 0, 0.5), (1, 0, 0.5)]

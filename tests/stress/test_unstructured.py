@@ -1,0 +1,114 @@
+"""Non-polydata input: an unstructured grid of hexahedra, a 3 x 3 x 3 block
+of unit cells with the centre cell removed, so its boundary surface is 54
+outward quads plus the 6 walls of a closed cubic cavity facing into it.
+
+vtkHemisphereRadiosity is a vtkPolyDataAlgorithm: its input port requires
+vtkPolyData, so the pipeline refuses a grid with an error (checked here:
+an error, no crash, no output). Its surface is used through
+vtkDataSetSurfaceFilter, in Python directly and through hemirad.pipeline
+(read_surface of a .vtu file), for every strategy:
+- outer faces: their light leaves the block, B = E exactly;
+- cavity: a closed furnace, B = E/(1-rho) within 7 standard errors
+  (32 batches: P(|t_31| > 7) ~ 7e-8 per patch), nothing else enters it;
+- emitted = 60 m^2 x E, escaped = 54 m^2 x E to rounding.
+"""
+import os
+import tempfile
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, vtkUnstructuredGrid
+from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+
+import corpus
+from hemirad import pipeline, vtkHemisphereRadiosity
+from stress import CONFIGS, check_balance, check_finite, check_messages, config_label, solve
+from testing import Messages, cell_array, check, field, finish
+
+E, RHO = corpus.E0, corpus.RHO0
+
+grid = vtkUnstructuredGrid()
+pts = vtkPoints()
+pts.SetDataTypeToDouble()
+index = {}
+for x in range(4):
+    for y in range(4):
+        for z in range(4):
+            index[x, y, z] = pts.InsertNextPoint(x, y, z)
+grid.SetPoints(pts)
+for x in range(3):
+    for y in range(3):
+        for z in range(3):
+            if (x, y, z) == (1, 1, 1):
+                continue
+            c = [(x, y, z), (x + 1, y, z), (x + 1, y + 1, z), (x, y + 1, z),
+                 (x, y, z + 1), (x + 1, y, z + 1), (x + 1, y + 1, z + 1), (x, y + 1, z + 1)]
+            grid.InsertNextCell(VTK_HEXAHEDRON, 8, [index[p] for p in c])
+for name, value in (("Emission", E), ("Reflectance", RHO)):
+    arr = numpy_to_vtk(np.full(grid.GetNumberOfCells(), value), deep=1)
+    arr.SetName(name)
+    grid.GetCellData().AddArray(arr)
+
+# The filter itself refuses the grid cleanly.
+f = vtkHemisphereRadiosity()
+f.SetInputData(grid)
+f.SetRays(1000)
+msgs = Messages(f.GetExecutive())  # the executive, not the filter, reports it
+f.Update()
+check(msgs.errors and "but a vtkPolyData is required" in " ".join(msgs.errors)
+      and f.GetOutput().GetNumberOfCells() == 0,
+      "an unstructured grid straight into the filter: an error asking for vtkPolyData (%s)"
+      % " ".join(msgs.errors).strip().splitlines()[-1:])
+
+
+def surface_of(data):
+    s = vtkDataSetSurfaceFilter()
+    s.SetInputData(data)
+    s.Update()
+    return s.GetOutput()
+
+
+def check_solution(out, label):
+    B, se = cell_array(out, "Radiosity")[:, 0], cell_array(out, "RadiosityStdError")[:, 0]
+    centres = np.array([np.mean([out.GetPoint(out.GetCell(i).GetPointId(k)) for k in range(4)], 0)
+                        for i in range(out.GetNumberOfCells())])
+    cavity = np.all((centres >= 1.0) & (centres <= 2.0), axis=1)
+    unshot = sum(field(out, "UnshotPower"))
+    bias = RHO * unshot / (1 - RHO)  # areas are 1 (see test_corpus.py)
+    check(cavity.sum() == 6 and np.all(B[~cavity] == E),
+          label + ": 6 cavity walls; the 54 outer faces have B = E")
+    dev = np.abs(B[cavity] - E / (1 - RHO))
+    check(np.all(dev <= corpus.FURNACE_K * se[cavity] + bias),
+          label + ": cavity furnace B = %.3g within 7 SE (worst %.2f SE)"
+          % (E / (1 - RHO), (dev / se[cavity]).max()))
+    check(abs(field(out, "TotalEmittedPower")[0] - 60 * E) < 1e-12
+          and abs(field(out, "EscapedPower")[0] - 54 * E) < 1e-9,
+          label + ": emitted 60 W, escaped 54 W")
+
+
+surface = surface_of(grid)
+check(surface.GetNumberOfCells() == 60, "the grid's surface: 60 quads")
+for cfg in CONFIGS:
+    label = "grid surface [%s]" % config_label(cfg)
+    out, glyphs, msgs = solve(surface, cfg, Rays=64000, Batches=32)
+    check_messages(msgs, label)
+    check_finite(out, glyphs, label)
+    check_balance(out, label)
+    check_solution(out, label)
+
+# The command-line path: a .vtu file read by hemirad.pipeline.read_surface.
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "block.vtu")
+    w = vtkXMLUnstructuredGridWriter()
+    w.SetFileName(path)
+    w.SetInputData(grid)
+    w.SetDataModeToBinary()
+    w.Write()
+    read = pipeline.read_surface(path)
+    out, warnings = pipeline.solve(read, rays=64000, batches=32, seed=1)
+    check(read.GetNumberOfCells() == 60 and not warnings,
+          "pipeline.read_surface(.vtu): 60 surface quads, solved without warnings %s" % warnings)
+    check_solution(out, "pipeline .vtu")
+finish()
