@@ -1,7 +1,9 @@
 """Every case of the stress corpus (corpus.py) through vtkHemisphereRadiosity
 with every strategy: no crash, no hang (ctest TIMEOUT), no NaN or Inf on
 either output port, energy balance to 1e-9, no leak from closed scenes, the
-furnace answer where it is exact, and messages said once.
+furnace answer where it is exact (also at 1e-6 and 1e6 times the size and
+1e6 from the origin), and messages said once; then again two-sided (generic
+invariants only).
 
     pvpython tests/stress/test_corpus.py [case-name ...]
 
@@ -117,12 +119,27 @@ def check_furnace(case, out, label):
           % (label, expected, corpus.FURNACE_K, keep.sum(), worst))
 
 
+def run_two_sided(case):
+    """TwoSided: every face emits and receives, so the one-sided answers do
+    not apply; the generic invariants do."""
+    props = dict(case.props, TwoSided=True)
+    for cfg in CONFIGS:
+        label = "%s two-sided [%s]" % (case.name, config_label(cfg))
+        out, glyphs, msgs = solve(case.data, cfg, **props)
+        check_messages(msgs, label)
+        check_finite(out, glyphs, label)
+        if out.GetNumberOfCells():
+            check_balance(out, label)
+
+
 names = sys.argv[1:]
 for make in corpus.CASES:
     case = make()
     if names and case.name not in names:
         continue
     run_case(case)
+    if case.reject is None:
+        run_two_sided(case)
     # The closed furnaces again at 1e-6 and 1e6 times the size and 1e6 away
     # from the origin: still closed, still B = E/(1-rho) (an exitance, W/m^2,
     # does not change with the unit of length), emitted power times scale^2.
