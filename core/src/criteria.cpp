@@ -74,6 +74,21 @@ void equalAllocation(std::vector<HemisphereRegion>& leaves) {
   for (auto& r : leaves) r.allocation = 1.0 / static_cast<double>(leaves.size());
 }
 
+// Visible-surface criteria: equal rays per leaf, except that a leaf whose
+// probes all escaped (it sees only the sky, as far as the probes tell) has no
+// visual complexity and keeps only the UniformFraction share: rays that
+// leave the scene carry power to no patch, so they inform no estimate. (An
+// object the probes missed is still sampled, through that share and through
+// the stratum merging of HemisphereSampler: the estimate stays unbiased.)
+// Nothing but sky: cosine shares.
+void surfaceAllocation(std::vector<HemisphereRegion>& leaves) {
+  size_t seen = 0;
+  for (const auto& r : leaves) seen += r.density > 0.0;
+  for (auto& r : leaves)
+    r.allocation = seen == 0 ? r.projected / kPi
+                             : (r.density > 0.0 ? 1.0 / static_cast<double>(seen) : 0.0);
+}
+
 // Regular: rays in proportion to density (a hemisphere that sees nothing
 // keeps the cosine share); adaptive: equal rays per leaf.
 void densityAllocation(std::vector<HemisphereRegion>& leaves, bool regular) {
@@ -115,7 +130,11 @@ class LocalDensity final : public Criterion {
         probe, o_.maxLevel,
         [&](const std::array<double, 3>& v) { return regular || mean(v) > threshold; },
         [&](const std::array<double, 3>& v, HemisphereRegion& r) { r.density = mean(v); });
-    densityAllocation(h.leaves, regular);
+    // Adaptive: equal rays per leaf, bar leaves whose probes crossed nothing.
+    if (regular)
+      densityAllocation(h.leaves, true);
+    else
+      surfaceAllocation(h.leaves);
     h.probeRays = probe.rays();
     return h;
   }
@@ -177,14 +196,17 @@ class VisibleSurface final : public Criterion {
     auto distinct = [](const std::array<int64_t, 3>& v) {
       return 1 + (v[1] != v[0]) + (v[2] != v[0] && v[2] != v[1]);
     };
+    auto skyOnly = [](const std::array<int64_t, 3>& v) {
+      return v[0] == kSkySurface && v[1] == kSkySurface && v[2] == kSkySurface;
+    };
     PatchHemisphere h;
     h.leaves = subdivide(
         probe, o_.maxLevel, [&](const std::array<int64_t, 3>& v) { return distinct(v) > 1; },
         [&](const std::array<int64_t, 3>& v, HemisphereRegion& r) {
-          r.density = distinct(v);
+          r.density = skyOnly(v) ? 0.0 : distinct(v);
           r.visibleSurface = v[0];
         });
-    equalAllocation(h.leaves);
+    surfaceAllocation(h.leaves);
     h.probeRays = probe.rays();
     return h;
   }
@@ -241,11 +263,13 @@ class VisibleSurfaceNeighbours final : public Criterion {
       std::vector<int64_t> seen{zones[i].surface};
       for (const auto& n : nb[i]) seen.push_back(zones[n.leaf].surface);
       std::sort(seen.begin(), seen.end());
-      r.density = static_cast<double>(std::unique(seen.begin(), seen.end()) - seen.begin());
+      const auto distinct = std::unique(seen.begin(), seen.end()) - seen.begin();
+      const bool skyOnly = distinct == 1 && seen[0] == kSkySurface;
+      r.density = skyOnly ? 0.0 : static_cast<double>(distinct);
       r.visibleSurface = zones[i].surface;
       h.leaves.push_back(r);
     }
-    equalAllocation(h.leaves);
+    surfaceAllocation(h.leaves);
     h.probeRays = probe.rays();
     return h;
   }
@@ -264,11 +288,10 @@ class Auto final : public Criterion {
     auto surface = [&](const glm::dvec3& local) {
       return surfaceSeen(scene, origin, glm::normalize(frame.toWorld(local)), p);
     };
-    const int64_t first = surface(glm::dvec3(0, 0, 1));
-    bool simple = true;
+    bool escapes = surface(glm::dvec3(0, 0, 1)) == kSkySurface;
     for (const auto& t : initialHemisphere())
-      simple = simple && surface(t.centroidDirection()) == first;
-    if (simple) {
+      escapes = surface(t.centroidDirection()) == kSkySurface || escapes;
+    if (!escapes) {
       PatchHemisphere h;  // no leaves: plain cosine sampling
       h.probeRays = 5;
       return h;

@@ -167,6 +167,11 @@ TEST(Strategies, SubdivisionIsDeterministicAndCounted) {
     for (uint32_t p = 0; p < scene.patchCount(); ++p) {
       ASSERT_EQ(hemi(a).hemisphere(p).leaves.size(), hemi(b).hemisphere(p).leaves.size());
       EXPECT_EQ(a->complexity(p), static_cast<double>(hemi(a).hemisphere(p).leaves.size()));
+      // Leaves tile the hemisphere (Auto keeps the closed furnace unsubdivided).
+      if (std::string(c.strategy) == "Auto") {
+        EXPECT_TRUE(hemi(a).hemisphere(p).leaves.empty());
+        continue;
+      }
       double phi = 0.0;
       for (const auto& l : hemi(a).hemisphere(p).leaves) phi += l.projected;
       EXPECT_NEAR(phi, kPi, 1e-9) << c.name;
@@ -343,12 +348,30 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, 200000 - 5 * scene.patchCount(), 3, 1e-3);
   EXPECT_EQ(ra.radiosity, ru.radiosity);
-  // In the furnace (six surfaces) the pilot sees several and subdivides.
+  // The furnace is closed too (six surfaces, but no pilot ray escapes):
+  // plain cosine sampling again.
   const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
   Scene furnaceScene(f);
   auto again = makeStrategySampler("Auto", co, ho);
   const SolverResult rf = run(furnaceScene, *again, 200000, 3, 1e-3);
-  EXPECT_GT(rf.subdivisionRayCount, 5 * furnaceScene.patchCount());
+  EXPECT_EQ(rf.subdivisionRayCount, 5 * furnaceScene.patchCount());
+  // Two facing squares: most pilot rays escape, so both are subdivided, and
+  // the leaves that see only the sky keep only the UniformFraction share.
+  const SceneDescription sq = hemirad::test::parallelSquares(1.0);
+  Scene open(sq);
+  auto open1 = makeStrategySampler("Auto", co, ho);
+  const SolverResult ro = run(open, *open1, 200000, 3, 1e-3);
+  EXPECT_GT(ro.subdivisionRayCount, 5 * open.patchCount());
+  const auto& leaves = hemi(open1).hemisphere(0).leaves;
+  ASSERT_FALSE(leaves.empty());
+  double skyShare = 0.0, skyF = 0.0;
+  for (const auto& l : leaves)
+    if (l.density == 0.0) {
+      skyShare += l.allocation;
+      skyF += l.projected / kPi;
+    }
+  EXPECT_GT(skyF, 0.3);         // the other square fills under 0.2 of the cosine measure
+  EXPECT_EQ(skyShare, 0.0);     // complexity-driven rays go only where something is seen
 }
 
 TEST(Strategies, SphereInteriorIsUnbiased) {

@@ -24,7 +24,9 @@ struct CriterionOptions {
 
 /// Section 2.2: the local density of a direction is the number of distinct
 /// patches the probe ray crosses (every hit, not only the first); a
-/// triangle's density is the mean over its three vertices.
+/// triangle's density is the mean over its three vertices. Adaptive: equal
+/// rays per leaf, but a leaf whose probes crossed nothing (sky) keeps only
+/// the UniformFraction share.
 std::unique_ptr<Criterion> makeLocalDensityCriterion(const CriterionOptions& options);
 
 /// Section 2.3: the global density of a spherical triangle is the number of
@@ -37,8 +39,10 @@ std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& op
 
 /// Section 3.2: split a triangle while its three vertex probes see different
 /// first-hit surfaces (SurfaceId; the sky is a surface of its own), down to
-/// maxLevel; equal rays per leaf. Its density is the number of distinct
-/// surfaces at its vertices.
+/// maxLevel; equal rays per leaf, except that a leaf whose three probes all
+/// escaped keeps only the UniformFraction share (rays into the sky inform no
+/// estimate). Its density is the number of distinct surfaces at its
+/// vertices (0 for sky only).
 std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& options);
 
 /// Section 3.1 in 3D: a probe ray to the centre of every zone (spherical
@@ -46,13 +50,18 @@ std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& o
 /// neighbour (findEdgeNeighbours: across levels and across the four initial
 /// triangles) is split, level by level, down to maxLevel; equal rays per
 /// leaf. Its density is the number of distinct surfaces among the leaf and
-/// its neighbours.
+/// its neighbours (0 when all of them are the sky, which then keeps only the
+/// UniformFraction share).
 std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const CriterionOptions& options);
 
 /// Auto: a pilot of five probe rays per patch (the pole and the centres of
-/// the four initial triangles) decides. When they all see one surface the
-/// patch keeps plain cosine sampling (no further probes: a simple scene costs
-/// Uniform plus five rays a patch); otherwise VisibleSurface subdivides it.
+/// the four initial triangles) decides. When none escapes, the patch keeps
+/// plain cosine sampling, with no further probes: in a closed surrounding
+/// every direction reaches some patch, and the benchmarks (bench/RESULTS.md)
+/// find no allocation that beats cosine sampling there by more than its
+/// probes cost; a closed scene costs Uniform plus five rays a patch. When
+/// some escape, VisibleSurface subdivides the hemisphere and sends the rays
+/// that would have left the scene towards what it sees.
 std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
 
 /// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
