@@ -49,24 +49,37 @@ HemisphereRegion region(const SphericalTriangle& t, int level) {
   return r;
 }
 
+// Probes of the four initial triangles' vertices (the pole and four
+// equator points): a patch whose probe limit is below this keeps plain
+// cosine sampling.
+constexpr uint64_t kInitialProbes = 5;
+
 // Depth-first subdivision of the four initial triangles: `split` decides
-// from a triangle's vertex values, `score` gives a leaf its density.
+// from a triangle's vertex values, `score` gives a leaf its density. A split
+// traces at most three new probes (the edge midpoints); none is made that
+// could pass `limit`.
 template <class Value, class Split, class Score>
-std::vector<HemisphereRegion> subdivide(ProbeCache<Value>& probe, int maxLevel, Split split,
-                                        Score score) {
+std::vector<HemisphereRegion> subdivide(ProbeCache<Value>& probe, int maxLevel, uint64_t limit,
+                                        Split split, Score score) {
   std::vector<HemisphereRegion> leaves;
   std::function<void(const SphericalTriangle&, int)> visit = [&](const SphericalTriangle& t,
                                                                  int level) {
     const std::array<Value, 3> v{probe(t.a), probe(t.b), probe(t.c)};
-    if (level < maxLevel && split(v)) {
-      for (const auto& c : t.children()) visit(c, level + 1);
+    if (level < maxLevel && probe.rays() + 3 <= limit && split(v)) {
+      const auto children = t.children();
+      // Trace the three midpoints now, so that the limit seen by the first
+      // child already counts what its siblings need.
+      for (const auto& c : children) probe(c.a), probe(c.b), probe(c.c);
+      for (const auto& c : children) visit(c, level + 1);
       return;
     }
     HemisphereRegion r = region(t, level);
     score(v, r);
     leaves.push_back(r);
   };
-  for (const auto& t : initialHemisphere()) visit(t, 0);
+  const auto initial = initialHemisphere();
+  for (const auto& t : initial) probe(t.a), probe(t.b), probe(t.c);  // kInitialProbes
+  for (const auto& t : initial) visit(t, 0);
   return leaves;
 }
 
@@ -118,6 +131,7 @@ class LocalDensity final : public Criterion {
   explicit LocalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
   std::string name() const override { return "LocalDensity"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<double> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
       return static_cast<double>(scene.countPatchesAlong(origin, dir, p));
@@ -127,7 +141,7 @@ class LocalDensity final : public Criterion {
     const double threshold = o_.densityThreshold;
     PatchHemisphere h;
     h.leaves = subdivide(
-        probe, o_.maxLevel,
+        probe, o_.maxLevel, probeLimit(),
         [&](const std::array<double, 3>& v) { return regular || mean(v) > threshold; },
         [&](const std::array<double, 3>& v, HemisphereRegion& r) { r.density = mean(v); });
     // Adaptive: equal rays per leaf, bar leaves whose probes crossed nothing.
@@ -189,6 +203,7 @@ class VisibleSurface final : public Criterion {
   explicit VisibleSurface(const CriterionOptions& o) : o_(o) { checkOptions(o); }
   std::string name() const override { return "VisibleSurface"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
       return surfaceSeen(scene, origin, dir, p);
@@ -201,7 +216,8 @@ class VisibleSurface final : public Criterion {
     };
     PatchHemisphere h;
     h.leaves = subdivide(
-        probe, o_.maxLevel, [&](const std::array<int64_t, 3>& v) { return distinct(v) > 1; },
+        probe, o_.maxLevel, probeLimit(),
+        [&](const std::array<int64_t, 3>& v) { return distinct(v) > 1; },
         [&](const std::array<int64_t, 3>& v, HemisphereRegion& r) {
           r.density = skyOnly(v) ? 0.0 : distinct(v);
           r.visibleSurface = v[0];
@@ -220,6 +236,7 @@ class VisibleSurfaceNeighbours final : public Criterion {
   explicit VisibleSurfaceNeighbours(const CriterionOptions& o) : o_(o) { checkOptions(o); }
   std::string name() const override { return "VisibleSurfaceNeighbours"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    if (probeLimit() < 4) return {};  // the four initial zones' centres
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
       return surfaceSeen(scene, origin, dir, p);
@@ -241,7 +258,8 @@ class VisibleSurfaceNeighbours final : public Criterion {
       std::vector<Zone> next;
       bool split = false;
       for (size_t i = 0; i < zones.size(); ++i) {
-        const bool differs = zones[i].level == level &&
+        // A split probes its four children's centres; none may pass the limit.
+        const bool differs = zones[i].level == level && probe.rays() + 4 <= probeLimit() &&
                              std::any_of(nb[i].begin(), nb[i].end(), [&](const Neighbour& n) {
                                return zones[n.leaf].surface != zones[i].surface;
                              });
@@ -282,7 +300,12 @@ class Auto final : public Criterion {
  public:
   explicit Auto(const CriterionOptions& o) : detailed_(o) {}
   std::string name() const override { return "Auto"; }
+  void setProbeLimit(uint64_t perPatch) override {
+    Criterion::setProbeLimit(perPatch);
+    detailed_.setProbeLimit(perPatch > kPilot ? perPatch - kPilot : 0);
+  }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32& gen) const override {
+    if (probeLimit() < kPilot) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
     auto surface = [&](const glm::dvec3& local) {
@@ -293,15 +316,16 @@ class Auto final : public Criterion {
       escapes = surface(t.centroidDirection()) == kSkySurface || escapes;
     if (!escapes) {
       PatchHemisphere h;  // no leaves: plain cosine sampling
-      h.probeRays = 5;
+      h.probeRays = kPilot;
       return h;
     }
     PatchHemisphere h = detailed_.build(scene, p, gen);
-    h.probeRays += 5;
+    h.probeRays += kPilot;
     return h;
   }
 
  private:
+  static constexpr uint64_t kPilot = 5;
   VisibleSurface detailed_;
 };
 

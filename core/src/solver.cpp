@@ -489,6 +489,8 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
       res.aborted = true;
       return;
     }
+    // Preprocessing may use at most half of the budget (Sampler::setProbeBudget).
+    sampler.setProbeBudget(opt.rays / 2);
     res.subdivisionRayCount = sampler.prepare(scene, gen);
     for (uint32_t i = 0; i < n; ++i) res.complexity[i] = sampler.complexity(i);
     // Subdivision rays come out of the same budget as transport rays.

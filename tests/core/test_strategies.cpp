@@ -391,6 +391,37 @@ TEST(Strategies, SphereInteriorIsUnbiased) {
   }
 }
 
+TEST(Strategies, ProbesStayWithinHalfTheBudget) {
+  // 384 patches and 20000 rays: 26 probes a patch at most. Subdivision stops
+  // where the next split would pass a patch's share, so probes never take
+  // more than half of Rays and transport always gets the rest; the estimate
+  // stays the furnace's (B = 2, within the noise of 10000 rays: 1.5x the
+  // verification.md RMSE bound, see FurnaceIsUnbiasedAndNotNoisierThanUniform).
+  const SceneDescription d = hemirad::test::furnace(8, 0.5, 1.0);
+  Scene scene(d);
+  const uint64_t rays = 20000;
+  for (const auto& c : kConfigs) {
+    auto sampler = makeSampler(c, 3);
+    const SolverResult r = run(scene, *sampler, rays, 5, 1e-3);
+    EXPECT_LE(r.subdivisionRayCount, rays / 2) << c.name;
+    EXPECT_LE(r.transportRayCount + r.subdivisionRayCount, rays) << c.name;
+    EXPECT_GE(r.transportRayCount, rays / 2 - 1) << c.name;
+    double e2 = 0.0;
+    for (const auto& b : r.radiosity) e2 += std::pow(b.x / 2.0 - 1.0, 2) / r.radiosity.size();
+    EXPECT_LT(std::sqrt(e2), 1.5 * 0.5 * std::sqrt(384.0 / r.transportRayCount)) << c.name;
+  }
+  // Below the initial five probes a patch keeps plain cosine sampling: with
+  // 3000 rays (3 probes a patch) nothing is subdivided and nothing probed
+  // (GlobalDensity traces no probes and still subdivides).
+  for (const auto& c : kConfigs) {
+    if (std::string(c.strategy).find("Global") != std::string::npos) continue;
+    auto sampler = makeSampler(c, 3);
+    const SolverResult r = run(scene, *sampler, 3000, 5, 1e-3);
+    EXPECT_EQ(r.subdivisionRayCount, 0u) << c.name;
+    for (uint32_t p = 0; p < scene.patchCount(); ++p) EXPECT_EQ(sampler->complexity(p), 0.0);
+  }
+}
+
 TEST(Strategies, LeafLimitGivesAClearError) {
   const SceneDescription d = hemirad::test::furnace(4, 0.5, 1.0);
   Scene scene(d);

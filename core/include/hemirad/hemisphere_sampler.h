@@ -41,8 +41,16 @@ class Criterion {
   virtual std::string name() const = 0;
   /// Once per solve, before the patches are built (e.g. a spatial index).
   virtual void prepare(const Scene& scene) { (void)scene; }
+  /// The most probe rays build() may trace for one patch; when the next
+  /// split would pass it, subdivision stops there (below the initial probes
+  /// the patch keeps plain cosine sampling). Set before the builds.
+  virtual void setProbeLimit(uint64_t perPatch) { probeLimit_ = perPatch; }
+  uint64_t probeLimit() const { return probeLimit_; }
   virtual PatchHemisphere build(const Scene& scene, uint32_t patch,
                                 const Philox4x32& gen) const = 0;
+
+ private:
+  uint64_t probeLimit_ = UINT64_MAX;
 };
 
 /// How the criterion's scores become ray shares (HemisphereOptions::allocation).
@@ -76,6 +84,9 @@ class HemisphereSampler : public Sampler {
   HemisphereSampler(std::unique_ptr<Criterion> criterion, HemisphereOptions options);
   std::string name() const override { return criterion_->name(); }
   uint64_t prepare(const Scene& scene, const Philox4x32& gen) override;
+  /// Shared equally by the patches that shoot (each patch's share is a
+  /// function of the scene alone, so results stay deterministic).
+  void setProbeBudget(uint64_t rays) override { probeBudget_ = rays; }
   void beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
                       const Philox4x32& gen) override;
   void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
@@ -106,6 +117,7 @@ class HemisphereSampler : public Sampler {
 
   std::unique_ptr<Criterion> criterion_;
   HemisphereOptions options_;
+  uint64_t probeBudget_ = UINT64_MAX;
   std::vector<PatchHemisphere> hemispheres_;
   std::vector<Strata> strata_;                          ///< per patch, for the current iteration
   std::vector<std::vector<TriangleSampler>> samplers_;  ///< per patch, per leaf

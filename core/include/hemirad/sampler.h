@@ -61,6 +61,10 @@ class Sampler {
     (void)gen;
     return 0;
   }
+  /// The most rays prepare() may trace (the solver passes half of Rays, so
+  /// that preprocessing never eats the transport budget). Called before
+  /// prepare(); samplers that trace nothing ignore it.
+  virtual void setProbeBudget(uint64_t rays) { (void)rays; }
   /// Called before each independent batch of iterations: adaptive state restarts.
   virtual void beginBatch() {}
   /// Called (serially) before the rays of an iteration are traced, with the
