@@ -311,10 +311,9 @@ class Auto final : public Criterion {
     auto surface = [&](const glm::dvec3& local) {
       return surfaceSeen(scene, origin, glm::normalize(frame.toWorld(local)), p);
     };
-    bool escapes = surface(glm::dvec3(0, 0, 1)) == kSkySurface;
-    for (const auto& t : initialHemisphere())
-      escapes = surface(t.centroidDirection()) == kSkySurface || escapes;
-    if (!escapes) {
+    uint64_t escaped = surface(glm::dvec3(0, 0, 1)) == kSkySurface;
+    for (const auto& t : initialHemisphere()) escaped += surface(t.centroidDirection()) == kSkySurface;
+    if (escaped < kMostlySky) {
       PatchHemisphere h;  // no leaves: plain cosine sampling
       h.probeRays = kPilot;
       return h;
@@ -326,6 +325,13 @@ class Auto final : public Criterion {
 
  private:
   static constexpr uint64_t kPilot = 5;
+  // Pilot rays that must escape before the patch is subdivided. Cosine
+  // sampling would then send about 3/5 of the patch's rays where they reach
+  // nothing; with UniformFraction 0.2, sending them to what the probes see
+  // gains up to 1 / (1 - 0.8 x 0.6) ~ 1.9x in rays, more than the ~1.4x a
+  // subdivided patch's sampling costs per ray (bench/RESULTS.md). With one
+  // or two escaping, the gain would not repay that cost.
+  static constexpr uint64_t kMostlySky = 3;
   VisibleSurface detailed_;
 };
 

@@ -55,13 +55,13 @@ std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& o
 std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const CriterionOptions& options);
 
 /// Auto: a pilot of five probe rays per patch (the pole and the centres of
-/// the four initial triangles) decides. When none escapes, the patch keeps
-/// plain cosine sampling, with no further probes: in a closed surrounding
-/// every direction reaches some patch, and the benchmarks (bench/RESULTS.md)
-/// find no allocation that beats cosine sampling there by more than its
-/// probes cost; a closed scene costs Uniform plus five rays a patch. When
-/// some escape, VisibleSurface subdivides the hemisphere and sends the rays
-/// that would have left the scene towards what it sees.
+/// the four initial triangles) decides. Unless at least three of them
+/// escape, the patch keeps plain cosine sampling, with no further probes:
+/// where every direction reaches some patch the benchmarks (bench/RESULTS.md)
+/// find no allocation that beats cosine sampling by more than the hemisphere
+/// sampling costs, so a closed scene costs Uniform plus five rays a patch.
+/// A patch that looks mostly at the sky is subdivided by VisibleSurface,
+/// which sends the rays that would have left the scene towards what it sees.
 std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
 
 /// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
