@@ -16,6 +16,7 @@ from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
 from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
 
+from . import materials
 from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity
 
 READERS = {
@@ -25,6 +26,8 @@ READERS = {
     ".stl": ("vtkmodules.vtkIOGeometry", "vtkSTLReader"),
     ".ply": ("vtkmodules.vtkIOPLY", "vtkPLYReader"),
     ".obj": ("vtkmodules.vtkIOGeometry", "vtkOBJReader"),
+    ".vtm": ("vtkmodules.vtkIOXML", "vtkXMLMultiBlockDataReader"),
+    ".vtpc": ("vtkmodules.vtkIOXML", "vtkXMLPartitionedDataSetCollectionReader"),
 }
 
 
@@ -32,8 +35,15 @@ class PipelineError(RuntimeError):
     """A problem with the user's input or options, reported without a traceback."""
 
 
-def read_surface(path):
-    """Reads a mesh file and returns its surface as vtkPolyData."""
+def read_surface(path, surface_array="SurfaceId"):
+    """Reads a mesh file and returns its surface as vtkPolyData.
+
+    Surfaces for materials (see :mod:`hemirad.materials`): an .obj file's
+    usemtl materials (or g groups) and a multiblock (.vtm) or partitioned
+    data set collection's (.vtpc) blocks become the integer cell array
+    `surface_array` with their names in the field array SurfaceNames; blocks
+    are merged into one vtkPolyData.
+    """
     ext = os.path.splitext(path)[1].lower()
     if ext not in READERS:
         raise PipelineError("cannot read '%s': the extension must be one of %s"
@@ -53,7 +63,14 @@ def read_surface(path):
                     " appended data do not parse; save the file with binary or ascii data mode)")
         raise PipelineError("cannot read '%s': %s%s" % (
             path, _strip_vtk_prefix(errors[-1]) if errors else "no data", hint))
+    if data.IsA("vtkCompositeDataSet"):
+        try:
+            return materials.merge_blocks(data, surface_array)
+        except materials.MaterialError as e:
+            raise PipelineError("'%s': %s" % (path, e)) from None
     if isinstance(data, vtkPolyData):
+        if ext == ".obj":
+            materials.obj_surfaces(data, path, surface_array)
         return data
     # Any other data set: radiosity lives on its boundary surface.
     surface = vtkDataSetSurfaceFilter()
@@ -97,12 +114,32 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
           threads=0, two_sided=False, reflectance_array="Reflectance",
           emission_array="Emission", surface_array="SurfaceId", default_reflectance=0.5,
           strategy="Uniform", subdivision="Adaptive", max_level=3, uniform_fraction=0.2,
-          progress=None, allocation="Projected"):
+          progress=None, allocation="Projected", density_threshold=1.0):
     """Runs vtkHemisphereRadiosity on a vtkPolyData.
 
     Returns (output polydata, warnings list). Raises PipelineError with the
-    filter's message when it rejects the input.
+    filter's message when it rejects the input. (hemirad.solve is the same
+    with the statistics as a dict and the Hemispheres port.)
     """
+    out, _, warnings = solve_with_glyphs(
+        surface, rays=rays, seed=seed, threshold=threshold, max_iterations=max_iterations,
+        batches=batches, threads=threads, two_sided=two_sided,
+        reflectance_array=reflectance_array, emission_array=emission_array,
+        surface_array=surface_array, default_reflectance=default_reflectance,
+        strategy=strategy, subdivision=subdivision, max_level=max_level,
+        uniform_fraction=uniform_fraction, progress=progress, allocation=allocation,
+        density_threshold=density_threshold)
+    return out, warnings
+
+
+def solve_with_glyphs(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000,
+                      batches=8, threads=0, two_sided=False, reflectance_array="Reflectance",
+                      emission_array="Emission", surface_array="SurfaceId",
+                      default_reflectance=0.5, strategy="Uniform", subdivision="Adaptive",
+                      max_level=3, uniform_fraction=0.2, progress=None, allocation="Projected",
+                      density_threshold=1.0, glyph_count=4, glyph_patch_ids=None,
+                      glyph_scale=0.5):
+    """solve() that also returns the Hemispheres port: (output, hemispheres, warnings)."""
     f = vtkHemisphereRadiosity()
     f.SetInputData(surface)
     f.SetRays(int(rays))
@@ -127,6 +164,13 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
     f.SetAllocation(ALLOCATIONS[allocation])
     f.SetMaxLevel(int(max_level))
     f.SetUniformFraction(uniform_fraction)
+    f.SetDensityThreshold(density_threshold)
+    f.SetGlyphCount(int(glyph_count))
+    f.SetGlyphScale(glyph_scale)
+    ids = list(glyph_patch_ids or [])
+    f.SetNumberOfGlyphPatchIds(len(ids))
+    for i, v in enumerate(ids):
+        f.SetGlyphPatchId(i, int(v))
     errors = _collect(f, vtkCommand.ErrorEvent)
     warnings = _collect(f, vtkCommand.WarningEvent)
     if progress:
@@ -136,8 +180,10 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
     if errors:
         raise PipelineError(_strip_vtk_prefix(errors[0]))
     out = vtkPolyData()
-    out.ShallowCopy(f.GetOutput())
-    return out, [_strip_vtk_prefix(w) for w in warnings]
+    out.ShallowCopy(f.GetOutput(0))
+    glyphs = vtkPolyData()
+    glyphs.ShallowCopy(f.GetOutput(1))
+    return out, glyphs, [_strip_vtk_prefix(w) for w in warnings]
 
 
 def _strip_vtk_prefix(message):
@@ -325,6 +371,34 @@ def field_value(data, name, component=None):
     return a.GetComponent(0, component or 0)
 
 
+def field_values(data):
+    """Every field-data array of `data` as {name: value}: a string, an int
+    (integer arrays), a float, a tuple (one tuple of several components), or
+    a numpy array (arrays of several tuples, e.g. a per-iteration history)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    out = {}
+    fd = data.GetFieldData()
+    for i in range(fd.GetNumberOfArrays()):
+        a = fd.GetAbstractArray(i)
+        name = a.GetName()
+        if name is None:
+            continue
+        if a.IsA("vtkStringArray"):
+            values = [a.GetValue(j) for j in range(a.GetNumberOfValues())]
+            out[name] = values[0] if len(values) == 1 else values
+            continue
+        if not a.IsA("vtkDataArray") or a.GetNumberOfTuples() == 0:
+            continue
+        v = vtk_to_numpy(a)
+        if a.GetNumberOfTuples() > 1:
+            out[name] = v.copy()
+            continue
+        cast = int if v.dtype.kind in "iub" else float
+        row = [cast(x) for x in v.reshape(-1)]
+        out[name] = row[0] if len(row) == 1 else tuple(row)
+    return out
+
+
 def summary(data, seconds=None):
     """One line: patches, rays, iterations, seconds, energy balance."""
     emitted = sum(field_value(data, "TotalEmittedPower") or (0, 0, 0))
@@ -368,11 +442,13 @@ def tone_map(polydata, exposure=None):
     return colors
 
 
-def render_png(polydata, path, size=(800, 800), camera=None, exposure=None):
+def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyphs=None):
     """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
 
     camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
-    a camera that frames the whole surface.
+    a camera that frames the whole surface from 30 degrees to the side and
+    20 degrees above its +z view. glyphs: the Hemispheres port, drawn on top
+    coloured by Density (blue = sparse, red = dense), or None.
     """
     from vtkmodules.vtkIOImage import vtkPNGWriter
     from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
@@ -393,6 +469,8 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None):
     actor.GetProperty().LightingOff()
     ren = vtkRenderer()
     ren.AddActor(actor)
+    if glyphs is not None and glyphs.GetNumberOfCells() > 0:
+        ren.AddActor(_glyph_actor(glyphs))
     ren.SetBackground(0.0, 0.0, 0.0)
     win = vtkRenderWindow()
     win.SetOffScreenRendering(1)
@@ -407,6 +485,10 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None):
         ren.ResetCameraClippingRange()
     else:
         ren.ResetCamera()
+        cam.Azimuth(30.0)
+        cam.Elevation(20.0)
+        cam.OrthogonalizeViewUp()
+        ren.ResetCamera()
     win.Render()
     grab = vtkWindowToImageFilter()
     grab.SetInput(win)
@@ -417,6 +499,84 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None):
     writer.SetFileName(path)
     writer.SetInputConnection(grab.GetOutputPort())
     writer.Write()
+
+
+def _glyph_actor(glyphs):
+    """The hemisphere glyphs coloured by Density, lit, with their edges."""
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+    mapper = vtkPolyDataMapper()
+    mapper.SetInputData(glyphs)
+    dens = glyphs.GetCellData().GetArray("Density")
+    if dens is not None:
+        mapper.SetScalarModeToUseCellFieldData()
+        mapper.SelectColorArray("Density")
+        lo, hi = dens.GetRange()
+        mapper.SetScalarRange(lo, hi if hi > lo else lo + 1.0)
+        lut = mapper.GetLookupTable()
+        lut.SetHueRange(0.667, 0.0)
+        lut.Build()
+        mapper.ScalarVisibilityOn()
+    actor = vtkActor()
+    actor.SetMapper(mapper)
+    actor.GetProperty().EdgeVisibilityOn()
+    actor.GetProperty().SetEdgeColor(0.1, 0.1, 0.1)
+    return actor
+
+
+HISTORY = "ConvergenceHistory"
+BATCH_HISTORY = "BatchHistory"
+
+
+def plot_convergence(result, path):
+    """Plots unshot power and the estimated error against iterations and time.
+
+    Needs the filter's per-iteration history in the field data (see README,
+    "Convergence plot"): `ConvergenceHistory`, one tuple per iteration of
+    every batch in order, components (batch, iteration, transport rays so
+    far, seconds since the solve started, unshot / emitted power), and
+    `BatchHistory`, one tuple per batch, components (batch, transport rays
+    so far, seconds, estimated relative error of Radiosity over the batches
+    done so far, NaN for the first). Raises PipelineError when they are absent.
+    """
+    import numpy as np
+    fd = result.GetFieldData()
+    hist = fd.GetArray(HISTORY)
+    if hist is None or hist.GetNumberOfComponents() < 5 or hist.GetNumberOfTuples() == 0:
+        raise PipelineError(
+            "no convergence plot: the filter's output has no %s field array (per-iteration "
+            "unshot power and time); this build of vtkHemisphereRadiosity does not record one"
+            % HISTORY)
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = vtk_to_numpy(hist).reshape(hist.GetNumberOfTuples(), -1)
+    if not np.isfinite(h[:, :4]).all():
+        raise PipelineError("%s has non-finite values" % HISTORY)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    for b in np.unique(h[:, 0]):
+        m = h[:, 0] == b
+        ax1.semilogy(h[m, 1], np.maximum(h[m, 4], 1e-16), lw=1,
+                     label="batch %d" % (b + 1) if b < 3 else None)
+    ax1.set_xlabel("iteration")
+    ax1.set_ylabel("unshot / emitted power")
+    ax1.set_title("Unshot power per batch")
+    ax1.grid(True, which="both", alpha=0.3)
+    ax1.legend(fontsize=8)
+    ax2.semilogy(h[:, 3], np.maximum(h[:, 4], 1e-16), ".", ms=2, label="unshot / emitted")
+    bh = fd.GetArray(BATCH_HISTORY)
+    if bh is not None and bh.GetNumberOfComponents() >= 4 and bh.GetNumberOfTuples() > 0:
+        b = vtk_to_numpy(bh).reshape(bh.GetNumberOfTuples(), -1)
+        ok = np.isfinite(b[:, 3]) & (b[:, 3] > 0)
+        ax2.semilogy(b[ok, 2], b[ok, 3], "o-", label="estimated relative error")
+    ax2.set_xlabel("time (s)")
+    ax2.set_title("Against time")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
 
 
 # The Cornell data set's camera (metres), field of view about 39.3 degrees.
@@ -456,25 +616,38 @@ def run(args):
     piece per process.
     """
     start = time.time()
+    opt = lambda name, default=None: getattr(args, name, default)  # noqa: E731
     controller, rank, size = parallel_context()
     if args.scene:
-        surface = read_surface(args.scene)
+        surface = read_surface(args.scene, args.surface_array)
         camera = None
     else:
         surface = cornell_box(args.resolution)
         camera = CORNELL_CAMERA
+    if opt("materials"):
+        try:
+            counts = materials.apply(surface, args.materials, surface_array=args.surface_array,
+                                     reflectance_array=args.reflectance_array,
+                                     emission_array=args.emission_array,
+                                     default_reflectance=args.default_reflectance)
+        except materials.MaterialError as e:
+            raise PipelineError(str(e)) from None
+        if rank == 0:
+            print("materials: " + ", ".join("%s (%d cells)" % kv for kv in counts.items()))
     whole = surface
     if controller:
         surface = piece_of(whole, rank, size)
     bar = ProgressBar() if rank == 0 else None
-    result, warnings = solve(
+    result, glyphs, warnings = solve_with_glyphs(
         surface, rays=args.rays, seed=args.seed, threshold=args.threshold,
         max_iterations=args.max_iterations, batches=args.batches, threads=args.threads,
         two_sided=args.two_sided, reflectance_array=args.reflectance_array,
         emission_array=args.emission_array, surface_array=args.surface_array,
         default_reflectance=args.default_reflectance, strategy=args.strategy,
         subdivision=args.subdivision, max_level=args.max_level,
-        uniform_fraction=args.uniform_fraction, progress=bar, allocation=args.allocation)
+        uniform_fraction=args.uniform_fraction, progress=bar, allocation=args.allocation,
+        density_threshold=opt("density_threshold", 1.0), glyph_count=opt("glyph_count", 4),
+        glyph_patch_ids=opt("glyph_patches"), glyph_scale=opt("glyph_scale", 0.5))
     if bar:
         bar.done()
     if rank == 0:
@@ -490,12 +663,32 @@ def run(args):
         write_vtu(result, args.output)
     if rank != 0:
         return 0
+    status = 0
     print("wrote " + args.output)
-    if args.png and not controller:
-        render_png(result, args.png, camera=camera, exposure=args.exposure)
-        print("wrote " + args.png)
-    elif args.png:
+    render = opt("render") or opt("png")
+    if opt("glyphs"):
+        if controller:
+            print("warning: no glyph file in a parallel run (run serially for the hemispheres)",
+                  file=sys.stderr)
+        else:
+            if glyphs.GetNumberOfCells() == 0:
+                print("warning: the glyph file is empty: the %s strategy subdivides no hemisphere"
+                      % args.strategy, file=sys.stderr)
+            write_vtu(glyphs, args.glyphs)
+            print("wrote %s (%d hemispheres)" % (args.glyphs, _count_patches(glyphs)))
+    if render and not controller:
+        render_png(result, render, camera=camera, exposure=args.exposure,
+                   glyphs=glyphs if opt("render_glyphs") else None)
+        print("wrote " + render)
+    elif render:
         print("warning: no PNG in a parallel run (render the written file)", file=sys.stderr)
+    if opt("plot"):
+        try:
+            plot_convergence(result, args.plot)
+            print("wrote " + args.plot)
+        except PipelineError as e:
+            print("error: %s" % e, file=sys.stderr)
+            status = 2
     print(summary(result, time.time() - start) +
           (" (%d processes)" % size if controller else ""))
     # GetRange skips NaN: look at every value.
@@ -509,4 +702,13 @@ def run(args):
     if bad:
         print("error: non-finite values in " + ", ".join(bad), file=sys.stderr)
         return 1
-    return 0
+    return status
+
+
+def _count_patches(glyphs):
+    ids = glyphs.GetCellData().GetArray("PatchId")
+    if ids is None or ids.GetNumberOfTuples() == 0:
+        return 0
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
+    return len(numpy.unique(vtk_to_numpy(ids)))

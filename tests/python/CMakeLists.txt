@@ -8,12 +8,12 @@ set(pyenv "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "HEMIRAD_PLUGIN=${plugin}"
   "HEMIRAD_SOURCE=${CMAKE_SOURCE_DIR}" "HEMIRAD_BUILD=${CMAKE_BINARY_DIR}")
 
 function(hemirad_python_test name script)
-  cmake_parse_arguments(arg "" "RUNNER" "" ${ARGN})
+  cmake_parse_arguments(arg "" "RUNNER" "ARGS" ${ARGN})
   if(NOT arg_RUNNER)
     set(arg_RUNNER ${HEMIRAD_PVPYTHON})
   endif()
   add_test(NAME ${name}
-    COMMAND ${arg_RUNNER} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+    COMMAND ${arg_RUNNER} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${arg_ARGS}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${pyenv}" LABELS python TIMEOUT 600)
 endfunction()
@@ -25,6 +25,13 @@ hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATC
 hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
 hemirad_python_test(python.glyphs test_glyphs.py)
+hemirad_python_test(python.progress test_progress.py)
+hemirad_python_test(python.materials test_materials.py)
+hemirad_python_test(python.api test_api.py)
+# python/examples/, each a smoke test with few rays (cornell_box renders under xvfb-run).
+foreach(example cornell_box user_mesh_with_materials strategy_sweep)
+  hemirad_python_test(python.example.${example} test_examples.py ARGS ${example})
+endforeach()
 
 # Parallel runs under MPI against the serial run, and client/server on
 # loopback. Each starts several processes (every child has a timeout): run

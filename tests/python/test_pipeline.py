@@ -45,7 +45,7 @@ w.SetDataModeToBinary()  # appended XML does not parse with Debian 12's expat (s
 w.Write()
 
 # --- A .vtp through the CLI equals the filter run in-process, bit for bit. ---
-code, out, err = cli(vtp, "-o", "res.vtu", "--rays", 100000, "--seed", 3)
+code, out, err = cli(vtp, "-o", "res.vtu", "--rays", 100000, "--seed", 3, "--strategy", "Uniform")
 check(code == 0 and "wrote res.vtu" in out, "CLI on a .vtp exits 0 (%s)" % err.strip()[-200:])
 check("304 patches" in out and "energy balance error" in out and "iterations" in out,
       "CLI prints the summary line: %s" % out.strip().splitlines()[-1:])
@@ -107,7 +107,7 @@ w.Write()
 code, out, err = cli(empty, "-o", "empty_out.vtu")
 check(code == 0 and read_vtu(os.path.join(work, "empty_out.vtu")).GetNumberOfCells() == 0,
       "only vertex cells: exit 0 and an empty VTU (%s)" % err.strip()[-200:])
-check("2 vertex and line cells" in err, "only vertex cells: the warning says they were ignored")
+check("Ignored 2 vertex cells: " in err, "only vertex cells: the warning says they were ignored")
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5" in err and ">= 0" in err, "a negative seed is refused, not clamped")
 code, out, err = cli(vtp, "-o", "x.vtu", "--batches", "1")
@@ -118,11 +118,107 @@ check(code == 0 and "strategy VisibleSurface" in out, "CLI runs --strategy Visib
       % (out.strip().splitlines() or [""])[-1])
 code, out, err = cli("--help")
 check(code == 0 and "--rays" in out and "--seed" in out, "--help lists the options")
+from hemirad.__main__ import parser  # noqa: E402
+for action in parser()._actions:
+    if not action.option_strings or action.dest == "help":
+        continue
+    flag = action.option_strings[-1] if action.dest in ("render", "no_render") else \
+        action.option_strings[0]
+    check(all(o in out for o in action.option_strings) and "default" in (action.help or ""),
+          "--help lists %s with its default" % "/".join(action.option_strings))
+    if action.default not in (None, False) and not isinstance(action.default, bool):
+        shown = "%g" % action.default if isinstance(action.default, float) else str(action.default)
+        check(("default %s" % shown) in action.help,
+              "%s: the help's default (%s) is the real default %r" % (flag, action.help[-40:],
+                                                                     action.default))
+for option, unit in (("--emission-array", "W/m^2"), ("--exposure", "m^2/W"),
+                     ("--glyph-scale", "sqrt(patch area)"), ("--materials", "W/m^2")):
+    action = [a for a in parser()._actions if option in a.option_strings][0]
+    check(unit in action.help, "%s gives its unit (%s)" % (option, unit))
+
+# --- The Hemispheres port as a .vtu; --plot; the progress bar. ---
+code, out, err = cli(vtp, "-o", "g.vtu", "--rays", 50000, "--strategy", "VisibleSurface",
+                     "--glyphs", "glyphs.vtu", "--glyph-patches", "5,100")
+gl = read_vtu(os.path.join(work, "glyphs.vtu")) if code == 0 else None
+check(gl is not None and gl.GetNumberOfCells() > 0 and
+      set(cell_array(gl, "PatchId").tolist()) == {5, 100} and cell_array(gl, "Density") is not None,
+      "--glyphs writes the hemispheres of patches 5 and 100 with Density (%s)" % err.strip()[-200:])
+check("wrote glyphs.vtu (2 hemispheres)" in out, "--glyphs says what it wrote")
+code, out, err = cli(vtp, "-o", "u.vtu", "--rays", 20000, "--strategy", "Uniform",
+                     "--glyphs", "uglyphs.vtu")
+check(code == 0 and "glyph file is empty" in err and
+      read_vtu(os.path.join(work, "uglyphs.vtu")).GetNumberOfCells() == 0,
+      "--glyphs with Uniform: an empty file and a warning saying why")
+code, out, err = cli(vtp, "-o", "x.vtu", "--glyphs", "g.vtp")
+check(code == 2 and "must be a .vtu" in err, "--glyphs needs a .vtu name")
+code, out, err = cli(vtp, "-o", "p.vtu", "--rays", 20000, "--plot", "plot.png")
+has_history = field(read_vtu(os.path.join(work, "p.vtu")), "ConvergenceHistory") is not None
+if has_history:
+    check(code == 0 and os.path.isfile(os.path.join(work, "plot.png")), "--plot writes the plot")
+else:
+    check(code == 2 and "no ConvergenceHistory field array" in err and
+          os.path.isfile(os.path.join(work, "p.vtu")) and "patches" in out,
+          "--plot without the filter's history: exit 2, a message saying what is missing, "
+          "the VTU and the summary still written (%s)" % err.strip()[-200:])
+# The plot itself, from a history of the documented form (pipeline.plot_convergence).
+hist = polydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(0, 1, 2)])
+rows = [(b, k, 1000.0 * (8 * b + k), 0.01 * (8 * b + k), 0.5 ** k) for b in range(2) for k in range(8)]
+from vtkmodules.util.numpy_support import numpy_to_vtk  # noqa: E402
+for name, data in (("ConvergenceHistory", rows), ("BatchHistory", [(0, 8000, 0.08, np.nan),
+                                                                   (1, 16000, 0.16, 0.01)])):
+    arr = numpy_to_vtk(np.array(data, dtype=float), deep=1)
+    arr.SetName(name)
+    hist.GetFieldData().AddArray(arr)
+plot = os.path.join(work, "synthetic_plot.png")
+pipeline.plot_convergence(hist, plot)
+if os.path.isfile(plot):
+    r = vtkPNGReader()
+    r.SetFileName(plot)
+    r.Update()
+    px = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(float)
+    check(px.std() > 10, "plot_convergence draws a history of the documented form")
+else:
+    check(False, "plot_convergence wrote no file")
+try:
+    pipeline.plot_convergence(scene, plot)
+    check(False, "plot_convergence without a history raises")
+except pipeline.PipelineError as e:
+    check("ConvergenceHistory" in str(e), "plot_convergence without a history says so")
+
+
+class Tty:
+    def __init__(self):
+        self.text = ""
+
+    def isatty(self):
+        return True
+
+    def write(self, t):
+        self.text += t
+
+    def flush(self):
+        pass
+
+
+tty = Tty()
+bar = pipeline.ProgressBar(tty)
+for k in range(0, 101, 10):
+    bar(k / 100.0, "Shooting, batch 1 of 8")
+bar.done()
+check(tty.text.count("\r[") == 11 and "[#########################] 100% Shooting" in tty.text
+      and tty.text.endswith("\n"), "the progress bar draws 0..100% on a terminal")
+quiet = Tty()
+quiet.isatty = lambda: False
+bar = pipeline.ProgressBar(quiet)
+bar(0.5, "x")
+bar.done()
+check(quiet.text == "", "no progress bar when stderr is not a terminal")
 
 # --- The Cornell box demo with its PNG (under xvfb-run). ---
 check(XVFB is not None, "xvfb-run is installed")
 p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad",
-                    "--rays", "300000"], cwd=work, capture_output=True, text=True, timeout=300)
+                    "--rays", "300000", "--strategy", "Uniform"], cwd=work, capture_output=True,
+                   text=True, timeout=300)
 png = os.path.join(work, "out", "cornell_box.png")
 check(p.returncode == 0 and os.path.isfile(png) and os.path.isfile(os.path.join(work, "out", "cornell_box.vtu")),
       "the demo writes out/cornell_box.vtu and out/cornell_box.png (%s)" % p.stderr.strip()[-200:])
@@ -141,6 +237,36 @@ if os.path.isfile(png):
     check(left[0] > 1.5 * left[1] and left[0] > 1.5 * left[2], "left wall reddish %s" % left.round())
     check(right[1] > 1.2 * right[0] and right[1] > 1.5 * right[2], "right wall greenish %s" % right.round())
     check(top.mean() > 0.8 * px.mean() + 20, "ceiling near the light bright %s vs mean %.0f" % (top.round(), px.mean()))
+
+
+# --render (and the old --png) on a user mesh, with the hemispheres drawn.
+def png_pixels(path):
+    r = vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    img = r.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    return vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[:, :, :3].astype(float)
+
+
+p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+                    "-o", "r.vtu", "--rays", "50000", "--strategy", "VisibleSurface",
+                    "--render", "r.png", "--glyphs", "rg.vtu", "--render-glyphs"],
+                   cwd=work, capture_output=True, text=True, timeout=300)
+rpng = os.path.join(work, "r.png")
+check(p.returncode == 0 and os.path.isfile(rpng) and "wrote r.png" in p.stdout,
+      "--render PNG with --render-glyphs (%s)" % p.stderr.strip()[-200:])
+if os.path.isfile(rpng):
+    px = png_pixels(rpng)
+    check(px.std() > 20 and (px.sum(axis=2) > 30).mean() > 0.05,
+          "the rendered user mesh is not blank (std %.1f)" % px.std())
+p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+                    "-o", "old.vtu", "--rays", "20000", "--png", "old.png"],
+                   cwd=work, capture_output=True, text=True, timeout=300)
+check(p.returncode == 0 and os.path.isfile(os.path.join(work, "old.png")),
+      "the old --png flag still renders")
+code, out, err = cli(vtp, "-o", "x.vtu", "--render-glyphs")
+check(code == 2 and "--render PNG" in err, "--render-glyphs without --render is refused")
 
 shutil.rmtree(work, ignore_errors=True)
 finish()

@@ -1,0 +1,38 @@
+"""The Cornell box with hemirad.solve: solve, write a VTU, optionally render a PNG.
+
+    PYTHONPATH=build/python pvpython python/examples/cornell_box.py --rays 2000000 --out out/
+    (add --render; without a display: xvfb-run -a pvpython ...)
+"""
+import argparse
+import os
+
+import hemirad
+from hemirad import pipeline
+
+p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+p.add_argument("--rays", type=int, default=2000000, help="transport rays (default 2000000)")
+p.add_argument("--resolution", type=int, default=8, help="patches per face edge (default 8)")
+p.add_argument("--strategy", default="Auto", help="sampling strategy (default Auto)")
+p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+p.add_argument("--out", default="out", help="output directory (default out)")
+p.add_argument("--render", action="store_true", help="also write cornell_box.png (needs a display)")
+args = p.parse_args()
+
+box = hemirad.vtkCornellBoxSource()
+box.SetResolution(args.resolution)
+box.Update()
+
+out, stats = hemirad.solve(box.GetOutput(), strategy=args.strategy, rays=args.rays,
+                           seed=args.seed)
+vtu = os.path.join(args.out, "cornell_box.vtu")
+pipeline.write_vtu(out, vtu)
+print("wrote " + vtu)
+if args.render:
+    png = os.path.join(args.out, "cornell_box.png")
+    pipeline.render_png(out, png, camera=pipeline.CORNELL_CAMERA)
+    print("wrote " + png)
+# Every field-data value is in stats.
+unshot = sum(stats["UnshotPower"]) / sum(stats["TotalEmittedPower"])
+print("%d patches, %d iterations, %.2f s, unshot %.1e of emitted, energy balance error %.1e"
+      % (out.GetNumberOfCells(), stats["Iterations"], stats["SolveSeconds"], unshot,
+         stats["EnergyBalanceError"]))
