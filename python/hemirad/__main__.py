@@ -45,6 +45,8 @@ def parser():
                         "Cornell box, none otherwise)")
     g.add_argument("--no-render", "--no-png", dest="no_render", action="store_true",
                    help="do not render the Cornell box PNG (default: render it)")
+    g.add_argument("--render-size", type=int, default=800, metavar="PIXELS",
+                   help="width and height of the --render PNG in pixels (default 800)")
     g.add_argument("--exposure", type=float, default=None,
                    help="PNG brightness: colour = radiosity (W/m^2) x exposure (m^2/W) before "
                         "sRGB encoding (default: automatic, the 90th percentile of the "
@@ -128,6 +130,7 @@ CHECKS = [
     ("max_level", lambda v: 0 <= v <= 8, "an integer in [0, 8]"),
     ("uniform_fraction", lambda v: 0 <= v <= 1, "a number in [0, 1]"),
     ("exposure", lambda v: v is None or v > 0, "a number > 0"),
+    ("render_size", lambda v: 16 <= v <= 8192, "an integer in [16, 8192]"),
     ("density_threshold", lambda v: 0 <= v <= 1e9, "a number in [0, 1e9]"),
     ("glyph_count", lambda v: 0 <= v <= 100000, "an integer in [0, 100000]"),
     ("glyph_scale", lambda v: 0 <= v <= 1e6, "a number in [0, 1e6]"),

@@ -677,7 +677,8 @@ def run(args):
             write_vtu(glyphs, args.glyphs)
             print("wrote %s (%d hemispheres)" % (args.glyphs, _count_patches(glyphs)))
     if render and not controller:
-        render_png(result, render, camera=camera, exposure=args.exposure,
+        n = opt("render_size", 800)
+        render_png(result, render, size=(n, n), camera=camera, exposure=args.exposure,
                    glyphs=glyphs if opt("render_glyphs") else None)
         print("wrote " + render)
     elif render:
