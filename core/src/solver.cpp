@@ -73,12 +73,16 @@ class BatchRunner {
     EnergyTotals energy;
     uint32_t iterations = 0;
     bool converged = false;
-    bool budgetSpent = false;
+    bool budgetSpent = false;        // stopped because no ray was left
+    bool iterationsReached = false;  // stopped because MaxIterations was reached
     bool aborted = false;
+    double unshotFraction = 0.0;  // unshot / emitted power when the batch stopped
   };
 
-  /// `progress(raysDoneInBatch)` returns false to abort.
-  Output run(uint32_t batch, uint64_t budget, const std::function<bool(uint64_t)>& progress);
+  /// `progress(raysDoneInBatch, iteration)` returns false to abort; it is
+  /// called after every block of kBlockRays rays (and at least once per iteration).
+  Output run(uint32_t batch, uint64_t budget,
+             const std::function<bool(uint64_t, uint32_t)>& progress);
 
  private:
   void traceBlock(uint32_t stream, const std::vector<uint64_t>& counts,
@@ -139,7 +143,7 @@ void BatchRunner::traceBlock(uint32_t stream, const std::vector<uint64_t>& count
 }
 
 BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
-                                     const std::function<bool(uint64_t)>& progress) {
+                                     const std::function<bool(uint64_t, uint32_t)>& progress) {
   const size_t n = scene_.patchCount();
   const auto& patches = scene_.patches();
   const Distribution& dist = opt_.distribution;
@@ -256,7 +260,7 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
       const uint64_t estimate =
           globalBefore + static_cast<uint64_t>(static_cast<double>(rays) *
                                                 static_cast<double>(end) / local);
-      if (progress && !progress(distributed ? estimate : done)) stopped = true;
+      if (progress && !progress(distributed ? estimate : done, it)) stopped = true;
     }
     out.aborted = stopped;
     if (distributed) {
@@ -338,11 +342,15 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     ratio = std::clamp(nextSum / unshotSum, 0.0, 0.9999);
     if (out.aborted) break;
   }
+  double unshotSum = 0.0;
+  for (const auto& u : unshot) unshotSum += sum3(u);
+  out.unshotFraction = unshotSum / emittedSum;
   if (!out.converged && !out.aborted) {
-    double unshotSum = 0.0;
-    for (const auto& u : unshot) unshotSum += sum3(u);
     out.converged = unshotSum <= opt_.convergenceThreshold * emittedSum;
-    if (!out.converged && remaining == 0) out.budgetSpent = true;
+    // The loop ran through MaxIterations without a break: whatever is left of
+    // the budget, the iteration bound stopped it (the plan gives the last
+    // allowed iteration every remaining ray, so `remaining` is 0 then).
+    if (!out.converged && !out.budgetSpent) out.iterationsReached = true;
   }
   for (const auto& u : unshot) out.energy.unshot += u;
   if (distributed) {
@@ -481,9 +489,17 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
 
   std::vector<glm::dvec3> m2(n, glm::dvec3(0.0));  // Welford over batches
   uint32_t done = 0;
-  bool budgetSpent = false, notConverged = false;
+  bool budgetSpent = false, iterationsReached = false;
+  uint32_t notConverged = 0;   // finished batches above the threshold
+  double worstUnshot = 0.0;    // the largest unshot fraction of a finished batch
+  uint64_t tracedRays = 0;     // transport rays traced, those of an aborted batch included
+  const bool subdivides = sampler.name() != "Uniform";
   arena.execute([&] {
-    bool stop = opt.progress && !opt.progress(0.0, "Preparing the sampler");
+    // Progress is the fraction of Rays traced: subdivision rays first, then
+    // transport rays, polled every kBlockRays rays (see BatchRunner::run).
+    const std::string preparing =
+        subdivides ? "Subdividing hemispheres (" + sampler.name() + ")" : "Preparing the solve";
+    bool stop = opt.progress && !opt.progress(0.0, preparing);
     if (opt.distribution.active()) stop = checkDistribution(scene, sampler, opt, stop);
     if (stop) {
       res.aborted = true;
@@ -493,6 +509,14 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     sampler.setProbeBudget(opt.rays / 2);
     res.subdivisionRayCount = sampler.prepare(scene, gen);
     for (uint32_t i = 0; i < n; ++i) res.complexity[i] = sampler.complexity(i);
+    const double rayBudget = static_cast<double>(opt.rays);
+    if (subdivides && opt.progress &&
+        !opt.progress(std::min(1.0, res.subdivisionRayCount / rayBudget),
+                      "Subdivided hemispheres (" + std::to_string(res.subdivisionRayCount) +
+                          " probe rays)")) {
+      res.aborted = true;
+      return;
+    }
     // Subdivision rays come out of the same budget as transport rays.
     if (res.subdivisionRayCount >= opt.rays) {
       res.warnings.push_back("the hemisphere subdivision used " +
@@ -508,19 +532,24 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     for (uint32_t b = 0; b < batches && !res.aborted; ++b) {
       const uint64_t budget = transport / batches + (b < transport % batches ? 1 : 0);
       const std::string phase =
-          "Shooting, batch " + std::to_string(b + 1) + " of " + std::to_string(batches);
-      auto report = [&](uint64_t raysDone) {
+          "Shooting rays: batch " + std::to_string(b + 1) + " of " + std::to_string(batches) +
+          ", iteration ";
+      auto report = [&](uint64_t raysDone, uint32_t iteration) {
+        const double traced = static_cast<double>(res.subdivisionRayCount + before + raysDone);
         return !opt.progress ||
-               opt.progress(static_cast<double>(before + raysDone) / transport, phase);
+               opt.progress(std::min(1.0, traced / rayBudget), phase + std::to_string(iteration + 1));
       };
       const BatchRunner::Output o = runner.run(b, budget, report);
       before += budget;
+      for (const uint64_t r : o.rays) tracedRays += r;
       res.aborted = o.aborted;
       // An aborted batch stopped part-way through an iteration, so it is
       // biased low; it is used only when no batch finished (marked partial).
       if (o.aborted && done > 0) break;
       budgetSpent |= o.budgetSpent;
-      notConverged |= !o.converged;
+      iterationsReached |= o.iterationsReached;
+      notConverged += o.converged ? 0 : 1;
+      worstUnshot = std::max(worstUnshot, o.unshotFraction);
       res.iterations = std::max(res.iterations, o.iterations);
       ++done;
       const double k = done;
@@ -563,24 +592,36 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
                                          : glm::abs(res.radiosity[i] - patches[i].emission);
     res.transportRayCount += res.transportRays[i];
   }
-  res.converged = !notConverged && !res.aborted;
+  res.converged = done > 0 && notConverged == 0 && !res.aborted;
+  res.worstUnshotFraction = worstUnshot;
+  res.tracedRayCount = res.subdivisionRayCount + tracedRays;
 
   if (!(scene.totalEmittedPowerSum() > 0.0))
     res.warnings.push_back("no patch emits light: every radiosity is zero");
   if (res.aborted)
-    res.warnings.push_back("the solve was aborted: the result is partial (" + std::to_string(done) +
-                           " of " + std::to_string(batches) + " batches" +
+    res.warnings.push_back("the solve was aborted after " + std::to_string(res.tracedRayCount) +
+                           " of " + std::to_string(opt.rays) +
+                           " rays: the result is partial (" + std::to_string(done) + " of " +
+                           std::to_string(batches) + " batches" +
                            (done <= 1 ? ", the error estimate is unreliable" : "") + ")");
   // With threshold 0 the budget is meant to end the solve: no warning then.
-  if (!res.converged && !res.aborted && opt.convergenceThreshold > 0.0) {
+  if (notConverged > 0 && !res.aborted && opt.convergenceThreshold > 0.0) {
+    // Convergence is judged per batch: state the worst batch, the one that
+    // failed the threshold, and only then the mean (which may be below it).
+    const std::string iterationBound = "MaxIterations (" + std::to_string(opt.maxIterations) + ")";
     std::ostringstream s;
-    s << "unshot power is "
-      << formatNumber(res.energy.unshot.x + res.energy.unshot.y + res.energy.unshot.z) << " W ("
+    s << "unshot power is above ConvergenceThreshold " << opt.convergenceThreshold << " in "
+      << notConverged << " of " << done << " batches (the worst stopped with "
+      << formatNumber(worstUnshot) << " of its emitted power unshot; mean over batches "
       << formatNumber(sum3(res.energy.unshot) / std::max(1e-300, sum3(res.energy.emitted)))
-      << " of the emitted power), above ConvergenceThreshold " << opt.convergenceThreshold
-      << ": stopped because "
-      << (budgetSpent ? "the ray budget (Rays) was spent" : "MaxIterations was reached")
-      << "; radiosity misses that power";
+      << ", " << formatNumber(sum3(res.energy.unshot)) << " W): stopped because ";
+    if (budgetSpent && iterationsReached)
+      s << "the ray budget (Rays) was spent in some batches and " << iterationBound
+        << " was reached in others; radiosity misses that power (raise Rays and MaxIterations)";
+    else if (iterationsReached)
+      s << iterationBound << " was reached; radiosity misses that power (raise MaxIterations)";
+    else
+      s << "the ray budget (Rays) was spent; radiosity misses that power (raise Rays)";
     res.warnings.push_back(s.str());
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -345,3 +345,99 @@ TEST(Geometry, BackToBackFacesActAsOneWall) {
   EXPECT_EQ(r.energy.backFace.x, 0.0);
   EXPECT_LT(r.energy.balanceError(), 1e-9);
 }
+
+namespace {
+// Emitter (rho 0) under a receiver of reflectance 0.9, one iteration per
+// batch: what each batch leaves unshot is 0.9 x what its few rays brought to
+// the receiver, so it varies from batch to batch.
+SolverResult oneBounce(double threshold) {
+  SceneDescription d = hemirad::test::parallelSquares(1.0);
+  d.reflectance[1] = glm::dvec3(0.9);
+  Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = 8 * 200;
+  o.seed = 4;
+  o.maxIterations = 1;  // the plan then gives iteration 1 every ray, whatever the threshold
+  o.convergenceThreshold = threshold;
+  return solve(scene, sampler, o);
+}
+}  // namespace
+
+TEST(Convergence, WarningStatesTheWorstBatch) {
+  // Convergence is judged per batch. With the threshold between the mean
+  // unshot fraction and the worst batch's, the solve has not converged and
+  // the warning must give a value above the threshold (the worst batch's),
+  // not the mean, which is below it.
+  const SolverResult first = oneBounce(1e-9);
+  const double mean = first.energy.unshot.x / first.energy.emitted.x;
+  const double worst = first.worstUnshotFraction;
+  ASSERT_GT(worst, 1.02 * mean);
+  const double threshold = 0.5 * (mean + worst);
+  const SolverResult r = oneBounce(threshold);
+  EXPECT_FALSE(r.converged);
+  ASSERT_FALSE(r.warnings.empty());
+  const std::string& w = r.warnings.back();
+  const std::string key = "the worst stopped with ";
+  const size_t at = w.find(key);
+  ASSERT_NE(at, std::string::npos) << w;
+  EXPECT_GT(std::stod(w.substr(at + key.size())), threshold) << w;
+  EXPECT_EQ(w.find(" of 8 batches"), w.find("in ") + 4) << w;  // "in k of 8 batches", k < 8
+  EXPECT_EQ(w.find("in 8 of 8"), std::string::npos) << w;
+}
+
+TEST(Convergence, MaxIterationsIsNamedWhenItStopsTheSolve) {
+  // Reflectance 0.999: 30 iterations leave 97% unshot with rays to spare in
+  // the plan; the plan gives the last allowed iteration all remaining rays, so
+  // the budget is also empty then, but MaxIterations is what stopped it.
+  const SceneDescription d = furnace(2, 0.999, 1.0);
+  Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = 200000;
+  o.seed = 2;
+  o.convergenceThreshold = 1e-3;
+  o.maxIterations = 30;
+  const SolverResult r = solve(scene, sampler, o);
+  EXPECT_EQ(r.iterations, 30u);
+  ASSERT_FALSE(r.warnings.empty());
+  const std::string& w = r.warnings.back();
+  EXPECT_NE(w.find("stopped because MaxIterations (30) was reached"), std::string::npos) << w;
+  EXPECT_EQ(w.find("(Rays) was spent"), std::string::npos) << w;
+}
+
+TEST(Abort, PolledEveryBlockOfRaysAndStopsAtTheRequest) {
+  // Progress comes at most 65536 rays apart while shooting, and an abort
+  // request stops the solve at that call: no ray is traced after it.
+  // (Threshold 0: every batch spends its whole budget, so the fraction
+  // reported is exactly the rays traced; a batch that converges early makes
+  // the fraction jump to the next batch's start.)
+  const SceneDescription d = furnace(8, 0.5, 1.0);
+  Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = 4000000;
+  o.seed = 12;
+  o.convergenceThreshold = 0.0;
+  double last = 0.0, widest = 0.0, requestedAt = -1.0;
+  bool shootingText = true;
+  o.progress = [&](double f, const std::string& phase) {
+    widest = std::max(widest, f - last);
+    last = f;
+    if (f > 0.0) shootingText &= phase.rfind("Shooting rays: batch ", 0) == 0;
+    if (f >= 0.45) {
+      requestedAt = f;
+      return false;
+    }
+    return true;
+  };
+  const SolverResult r = solve(scene, sampler, o);
+  EXPECT_TRUE(r.aborted);
+  EXPECT_TRUE(shootingText);
+  EXPECT_LE(widest * o.rays, 65536.0 + 1.0);
+  EXPECT_NEAR(static_cast<double>(r.tracedRayCount), requestedAt * o.rays, 1.0);
+  EXPECT_NE(r.warnings.back().find("aborted after " + std::to_string(r.tracedRayCount) + " of "),
+            std::string::npos)
+      << r.warnings.back();
+  EXPECT_LT(r.energy.balanceError(), 1e-9);
+}

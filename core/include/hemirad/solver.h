@@ -63,9 +63,14 @@ struct SolverOptions {
   uint64_t seed = 0;
   uint32_t batches = 8;  ///< independent solves for the standard error, 2..64
   int threads = 0;       ///< 0: all cores
-  /// Called from the calling thread a few times per iteration with the
-  /// fraction of the ray budget done and the phase; return false to abort
-  /// (the result is then partial and marked so).
+  /// Called from the calling thread with the fraction of Rays traced so far
+  /// (subdivision rays, then transport rays) and the phase ("Subdividing
+  /// hemispheres (...)", "Shooting rays: batch b of B, iteration i"): before
+  /// and after the subdivision and after every 65536 transport rays (at
+  /// least once per iteration). Return false to abort: the solve stops at
+  /// that call, so the rays traced after an abort request are those of one
+  /// poll interval at most; the result is then partial and marked so. The
+  /// subdivision itself (Sampler::prepare) is not interrupted.
   std::function<bool(double fraction, const std::string& phase)> progress;
   /// Empty: serial. Otherwise see Distribution; the sampler then sees only
   /// the rays of owned patches (beginIteration gets 0 for the others) and
@@ -93,10 +98,15 @@ struct SolverResult {
 
   EnergyTotals energy;      ///< mean over batches
   uint32_t iterations = 0;  ///< most iterations of any batch
-  uint64_t transportRayCount = 0;
+  uint64_t transportRayCount = 0;  ///< rays that went into the result
+  /// Rays traced, subdivision rays and the discarded rays of an aborted batch included.
+  uint64_t tracedRayCount = 0;
+  /// Unshot / emitted power of the worst finished batch when it stopped
+  /// (convergence is judged per batch against convergenceThreshold).
+  double worstUnshotFraction = 0.0;
   uint64_t subdivisionRayCount = 0;
   double seconds = 0.0;
-  bool converged = false;  ///< every batch reached the threshold
+  bool converged = false;  ///< every batch (at least one) reached the threshold
   bool aborted = false;    ///< stopped by the progress callback: partial result
   std::vector<std::string> warnings;
 };
