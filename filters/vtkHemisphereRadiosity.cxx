@@ -1,5 +1,6 @@
 #include "vtkHemisphereRadiosity.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "HemiRadDistributed.h"
@@ -12,6 +13,7 @@
 #include "hemirad/solver.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkDataSetSurfaceFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
@@ -22,8 +24,10 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 #include "vtkTypeInt64Array.h"
+#include "vtksys/SystemInformation.hxx"
 
 vtkStandardNewMacro(vtkHemisphereRadiosity);
 
@@ -86,19 +90,76 @@ void addField(vtkFieldData* fd, const char* name, vtkTypeInt64 v) {
   fd->AddArray(a);
 }
 
+std::string formatSetting(double v) {
+  std::ostringstream s;
+  if (v == std::floor(v) && std::abs(v) < 1e15)
+    s << static_cast<long long>(v);
+  else if (v >= 9.2e18)
+    s << "2^63-1";
+  else
+    s << v;
+  return s.str();
+}
+
+std::string mib(double bytes) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(bytes < 1024.0 * (1 << 20) ? 1 : 0);
+  s << bytes / (1 << 20) << " MiB";
+  return s.str();
+}
+
 }  // namespace
 
 vtkHemisphereRadiosity::vtkHemisphereRadiosity() { this->SetNumberOfOutputPorts(2); }
+
+int vtkHemisphereRadiosity::FillInputPortInformation(int, vtkInformation* info) {
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+void vtkHemisphereRadiosity::NoteClamp(const char* name, double requested, double used,
+                                       double min, double max) {
+  if (requested == used || std::isnan(requested))
+    this->Clamped.erase(name);
+  else
+    this->Clamped[name] = Clamp{requested, used, min, max};
+}
+
+std::string vtkHemisphereRadiosity::ClampReport() const {
+  if (this->Clamped.empty()) return {};
+  std::ostringstream s;
+  s << "Settings outside their ranges were clamped (requested -> used, accepted range): ";
+  const char* sep = "";
+  for (const auto& [name, c] : this->Clamped) {
+    s << sep << name << " " << formatSetting(c.requested) << " -> " << formatSetting(c.used)
+      << " [" << formatSetting(c.min) << ", " << formatSetting(c.max) << "]";
+    sep = "; ";
+  }
+  return s.str();
+}
+
+bool vtkHemisphereRadiosity::AbortRequested() {
+  vtkAlgorithm* container = this->GetContainerAlgorithm();
+  return this->GetAbortExecute() || (container && container->GetAbortExecute());
+}
+
+vtkIdType vtkHemisphereRadiosity::GetEffectiveMemoryLimit() const {
+  if (this->MemoryLimit > 0) return this->MemoryLimit;
+  vtksys::SystemInformation info;
+  const long long kib = info.GetHostMemoryTotal();
+  return kib > 0 ? static_cast<vtkIdType>(kib / 1024 * 3 / 4) : 0;
+}
 
 vtkHemisphereRadiosity::~vtkHemisphereRadiosity() = default;
 
 int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** inputVector,
                                         vtkInformationVector* outputVector) {
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkDataSet* given = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* glyphs = vtkPolyData::GetData(outputVector, 1);
-  if (!input || !output || !glyphs) {
-    vtkErrorMacro("Input and output must be vtkPolyData.");
+  if (!given || !output || !glyphs) {
+    vtkErrorMacro("The input must be a vtkDataSet and the outputs vtkPolyData.");
     return 0;
   }
   glyphs->Initialize();
@@ -107,6 +168,20 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   if (controller && controller->GetNumberOfProcesses() < 2) controller = nullptr;
   const bool lead = !controller || controller->GetLocalProcessId() == 0;
+  const std::string clamped = this->ClampReport();
+  if (lead && !clamped.empty()) vtkWarningMacro(<< clamped << ".");
+  this->SetProgressText("Building the scene");
+  this->UpdateProgress(0.0);
+  // Other data than polydata: its outer surface, with the cell data of the
+  // cells each polygon bounds.
+  vtkSmartPointer<vtkPolyData> input = vtkPolyData::SafeDownCast(given);
+  if (!input) {
+    vtkNew<vtkDataSetSurfaceFilter> surface;
+    surface->SetInputData(given);
+    surface->SetContainerAlgorithm(this);
+    surface->Update();
+    input = surface->GetOutput();
+  }
   if (!controller && input->GetNumberOfCells() == 0) {
     output->Initialize();
     return 1;
@@ -143,9 +218,49 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     // Both are functions of the gathered data alone: they fail on every
     // process alike.
     gathered = hemirad::adapter::gatherScene(controller, input, local, arrays);
-    scene = std::make_unique<hemirad::Scene>(gathered.scene.description, so);
   } catch (const std::exception& e) {
     error = e.what();
+  }
+  // The memory check comes before the ray-tracing index, the first big
+  // allocation; it is a function of the gathered scene and the settings, so
+  // every process decides alike (the automatic limit aside: firstError).
+  hemirad::adapter::MemoryEstimate memory;
+  if (error.empty()) {
+    hemirad::adapter::MemoryPlan plan;
+    plan.hemispheres = this->Strategy != UNIFORM;
+    plan.dynamic =
+        this->Strategy == GLOBAL_DENSITY_DYNAMIC || this->Strategy == VISIBLE_SURFACE_DYNAMIC;
+    plan.maxLevel = this->MaxLevel;
+    plan.raysPerBatch = static_cast<uint64_t>(this->Rays) / std::max(1, this->Batches) + 1;
+    memory = hemirad::adapter::estimateMemory(gathered.scene.description, plan);
+    const vtkIdType limit = this->GetEffectiveMemoryLimit();
+    std::string refusal;
+    if (limit > 0 && memory.total() > static_cast<double>(limit) * (1 << 20)) {
+      std::ostringstream m;
+      m << "the solve would need about " << mib(memory.total()) << " (estimate: scene and "
+        << "ray-tracing index " << mib(memory.scene) << ", solver " << mib(memory.solver);
+      if (memory.hemispheres > 0)
+        m << ", hemispheres " << mib(memory.hemispheres) << " for up to " << memory.leafBound
+          << " leaves at MaxLevel " << this->MaxLevel;
+      m << "), more than MemoryLimit " << limit << " MiB"
+        << (this->MemoryLimit > 0 ? "" : " (automatic: 3/4 of the physical memory)") << "; ";
+      if (memory.hemispheres > memory.scene + memory.solver)
+        m << "lower MaxLevel, use Adaptive subdivision or the Uniform strategy, or raise "
+             "MemoryLimit";
+      else
+        m << "use a coarser mesh (fewer triangles and patches) or raise MemoryLimit";
+      refusal = m.str();
+    }
+    error = hemirad::adapter::firstError(controller, refusal);
+    if (!error.empty()) {
+      vtkErrorMacro(<< "Refused: " << error << ".");
+      return 0;
+    }
+    try {
+      scene = std::make_unique<hemirad::Scene>(gathered.scene.description, so);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
   }
   if (!error.empty() && controller) {
     // Name the process and the cell of its own piece when the piece alone fails.
@@ -163,10 +278,9 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     return 0;
   }
   const auto& labels = gathered.scene.patchCell;
-  if (local.droppedCells > 0)
-    vtkWarningMacro("Ignored " << local.droppedCells
-                               << " vertex and line cells: only polygons and triangle strips "
-                                  "take part in radiosity; the output has no such cells.");
+  const std::string ignored = hemirad::adapter::ignoredCellsMessage(local.vertexCells,
+                                                                   local.lineCells);
+  if (!ignored.empty()) vtkWarningMacro(<< ignored << ".");
   if (gathered.unmatchedGhosts > 0)
     vtkWarningMacro(<< gathered.unmatchedGhosts
                     << " ghost cells match no cell of any process; they get Radiosity = Emission "
@@ -176,8 +290,13 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     vtkIdType first = -1;
     for (uint32_t i = 0; i < scene->patchCount(); ++i)
       if (scene->patch(i).triangleCount == 0 && (first < 0 || labels[i] < first)) first = labels[i];
-    vtkWarningMacro(<< scene->degeneratePatchCount() << " cells have zero area (the first is cell "
-                    << first << "); they take no part in the transport (Radiosity = Emission).");
+    if (scene->degeneratePatchCount() == 1)
+      vtkWarningMacro("1 cell has zero area (cell "
+                      << first << "); it takes no part in the transport (Radiosity = Emission).");
+    else
+      vtkWarningMacro(<< scene->degeneratePatchCount()
+                      << " cells have zero area (the first is cell " << first
+                      << "); they take no part in the transport (Radiosity = Emission).");
   }
 
   // 2. Solve.
@@ -198,7 +317,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   opt.progress = [this](double fraction, const std::string& phase) {
     this->SetProgressText(phase.c_str());
     this->UpdateProgress(fraction);
-    return !this->GetAbortExecute();
+    return !this->AbortRequested();
   };
   if (controller) {
     opt.distribution.owned = gathered.owned;
@@ -211,6 +330,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     vtkErrorMacro("Radiosity solve failed: " << e.what());
     return 0;
   }
+  this->SetProgressText("Writing the output");
+  this->UpdateProgress(1.0);
   this->SetProgressText(nullptr);
   if (lead)
     for (const auto& w : r.warnings) vtkWarningMacro(<< w << ".");
@@ -311,6 +432,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   addField(fd, "Seed", static_cast<vtkTypeInt64>(this->Seed));
   addField(fd, "Converged", static_cast<vtkTypeInt64>(r.converged ? 1 : 0));
   addField(fd, "Partial", static_cast<vtkTypeInt64>(r.aborted ? 1 : 0));
+  addField(fd, "MemoryEstimate", memory.total() / (1 << 20));
   vtkNew<vtkStringArray> strategy;
   strategy->SetName("Strategy");
   strategy->InsertNextValue(strategyName(this->Strategy));
@@ -381,5 +503,6 @@ void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
      << indent << "ReflectanceArrayName: " << this->ReflectanceArrayName << "\n"
      << indent << "EmissionArrayName: " << this->EmissionArrayName << "\n"
      << indent << "SurfaceIdArrayName: " << this->SurfaceIdArrayName << "\n"
-     << indent << "DefaultReflectance: " << this->DefaultReflectance << "\n";
+     << indent << "DefaultReflectance: " << this->DefaultReflectance << "\n"
+     << indent << "MemoryLimit: " << this->MemoryLimit << " MiB\n";
 }

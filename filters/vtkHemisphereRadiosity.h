@@ -40,19 +40,56 @@
  * cell data PatchId, Level, Density, Rays, SolidAngle, ProjectedSolidAngle,
  * VisibleSurfaceId. Empty for Uniform.
  *
- * Caveats: vertex and line cells are dropped (with one warning); cells of zero
- * area take no part in the transport (Radiosity = Emission, Irradiance 0).
- * Bad materials or non-finite points are errors naming the cell and value.
+ * Input: any vtkDataSet. Polydata is used as it is; other data (an
+ * unstructured grid, an image, ...) by its outer surface, from
+ * vtkDataSetSurfaceFilter, whose polygons carry the cell data of the cells
+ * they bound: the output is that surface.
+ *
+ * Progress: UpdateProgress reports the fraction of Rays traced, with a text
+ * naming the phase (building the scene, subdividing hemispheres, shooting
+ * rays: batch and iteration). Cancel: SetAbortExecute(1) (from a progress
+ * observer, or ParaView) is polled every 65536 rays; the filter then returns
+ * what it has, a valid partial result with field data Partial = 1 (see
+ * hemirad::SolverOptions::progress). The hemisphere subdivision itself is not
+ * interrupted. The partial output stays the filter's output until a property
+ * or the input changes.
+ *
+ * Caveats: vertex and line cells are dropped (with one warning counting
+ * each kind); cells of zero area take no part in the transport (Radiosity =
+ * Emission, Irradiance 0). Bad materials or non-finite points are errors
+ * naming the cell and value. Settings outside their ranges are clamped, with
+ * one warning listing each (requested, used, accepted range).
  */
 #ifndef vtkHemisphereRadiosity_h
 #define vtkHemisphereRadiosity_h
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "HemiRadFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
+
+/// vtkSetClampMacro that also remembers a request outside [min, max], so that
+/// RequestData can say which settings it clamped (one warning listing them:
+/// requested value, used value, accepted range). Get<name>MinValue() and
+/// Get<name>MaxValue() are generated as by vtkSetClampMacro. NaN is kept (and
+/// rejected with an error by the solve), not clamped.
+#define hemiradSetClampMacro(name, type, min, max)                                  \
+  virtual void Set##name(type _arg)                                                 \
+  {                                                                                 \
+    const type used = (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg));       \
+    this->NoteClamp(#name, static_cast<double>(_arg), static_cast<double>(used),    \
+                    static_cast<double>(min), static_cast<double>(max));            \
+    if (this->name != used)                                                         \
+    {                                                                               \
+      this->name = used;                                                            \
+      this->Modified();                                                             \
+    }                                                                               \
+  }                                                                                 \
+  virtual type Get##name##MinValue() { return (min); }                              \
+  virtual type Get##name##MaxValue() { return (max); }
 
 namespace hemirad {
 class Sampler;
@@ -97,7 +134,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// Regular: subdivide every spherical triangle to MaxLevel and spread rays
   /// by the criterion's score. Adaptive: subdivide only where the criterion
   /// asks, then equal rays per leaf. (VisibleSurface is always adaptive.)
-  vtkSetClampMacro(Subdivision, int, REGULAR, ADAPTIVE);
+  hemiradSetClampMacro(Subdivision, int, REGULAR, ADAPTIVE);
   vtkGetMacro(Subdivision, int);
   ///@}
 
@@ -107,64 +144,64 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// which carry little power, get rays in proportion. PerLeaf: the paper's
   /// rule as written (equal rays per leaf, or by score, whatever the cosine).
   /// Both are unbiased; they differ in variance (bench/RESULTS.md).
-  vtkSetClampMacro(Allocation, int, PROJECTED, PER_LEAF);
+  hemiradSetClampMacro(Allocation, int, PROJECTED, PER_LEAF);
   vtkGetMacro(Allocation, int);
   ///@}
 
   ///@{
   /// Deepest subdivision level (0: the four initial spherical triangles; a
   /// level multiplies the leaves by up to 4).
-  vtkSetClampMacro(MaxLevel, int, 0, 8);
+  hemiradSetClampMacro(MaxLevel, int, 0, 8);
   vtkGetMacro(MaxLevel, int);
   ///@}
 
   ///@{
   /// Fraction of each patch's rays spread by projected solid angle (as plain
   /// cosine sampling would), the rest by visual complexity.
-  vtkSetClampMacro(UniformFraction, double, 0.0, 1.0);
+  hemiradSetClampMacro(UniformFraction, double, 0.0, 1.0);
   vtkGetMacro(UniformFraction, double);
   ///@}
 
   ///@{
   /// LocalDensity, adaptive: split a spherical triangle whose mean density
   /// (patches crossed by its vertex probes) exceeds this.
-  vtkSetClampMacro(DensityThreshold, double, 0.0, 1e9);
+  hemiradSetClampMacro(DensityThreshold, double, 0.0, 1e9);
   vtkGetMacro(DensityThreshold, double);
   ///@}
 
   ///@{
   /// Total number of transport rays of the solve (>= 1).
-  vtkSetClampMacro(Rays, vtkIdType, 1, VTK_ID_MAX);
+  hemiradSetClampMacro(Rays, vtkIdType, 1, VTK_ID_MAX);
   vtkGetMacro(Rays, vtkIdType);
   ///@}
 
   ///@{
   /// Stop when the unshot power falls below this fraction of the emitted power.
-  vtkSetClampMacro(ConvergenceThreshold, double, 0.0, 0.999);
+  hemiradSetClampMacro(ConvergenceThreshold, double, 0.0, 0.999);
   vtkGetMacro(ConvergenceThreshold, double);
   ///@}
 
   ///@{
   /// Upper bound on shooting iterations (per batch).
-  vtkSetClampMacro(MaxIterations, int, 1, 16777215);
+  hemiradSetClampMacro(MaxIterations, int, 1, 16777215);
   vtkGetMacro(MaxIterations, int);
   ///@}
 
   ///@{
   /// Seed of the random streams; a seed gives bitwise-identical results.
-  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  hemiradSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(Seed, vtkIdType);
   ///@}
 
   ///@{
   /// Independent solves the ray budget is split into, for RadiosityStdError.
-  vtkSetClampMacro(Batches, int, 2, 64);
+  hemiradSetClampMacro(Batches, int, 2, 64);
   vtkGetMacro(Batches, int);
   ///@}
 
   ///@{
   /// Worker threads; 0 uses every core. Does not change the result.
-  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  hemiradSetClampMacro(NumberOfThreads, int, 0, 1024);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
@@ -187,7 +224,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   ///@{
   /// Reflectance of every patch when the input has no reflectance array.
-  vtkSetClampMacro(DefaultReflectance, double, 0.0, 0.999);
+  hemiradSetClampMacro(DefaultReflectance, double, 0.0, 0.999);
   vtkGetMacro(DefaultReflectance, double);
   ///@}
 
@@ -202,15 +239,31 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   ///@{
   /// Number of hemispheres drawn when GlyphPatchIds is empty.
-  vtkSetClampMacro(GlyphCount, int, 0, 100000);
+  hemiradSetClampMacro(GlyphCount, int, 0, 100000);
   vtkGetMacro(GlyphCount, int);
   ///@}
 
   ///@{
   /// Glyph radius as a multiple of the patch size (sqrt of its area).
-  vtkSetClampMacro(GlyphScale, double, 0.0, 1e6);
+  hemiradSetClampMacro(GlyphScale, double, 0.0, 1e6);
   vtkGetMacro(GlyphScale, double);
   ///@}
+
+  ///@{
+  /// Memory the solve may use, in MiB (2^20 bytes). Before building the
+  /// ray-tracing index the filter estimates, conservatively, what the solve
+  /// needs (hemirad::adapter::estimateMemory) and refuses, with an error naming the
+  /// estimate, the limit and what to change, when it would exceed this.
+  /// 0 (default): automatic, 3/4 of this machine's physical memory (no check
+  /// when that is unknown). The estimate is in the output's field data
+  /// (MemoryEstimate, MiB).
+  hemiradSetClampMacro(MemoryLimit, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MemoryLimit, vtkIdType);
+  ///@}
+
+  /// The memory limit in MiB that applies (MemoryLimit, or the automatic
+  /// one); 0 when none does.
+  vtkIdType GetEffectiveMemoryLimit() const;
 
   vtkHemisphereRadiosity(const vtkHemisphereRadiosity&) = delete;
   void operator=(const vtkHemisphereRadiosity&) = delete;
@@ -220,10 +273,26 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ~vtkHemisphereRadiosity() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Any vtkDataSet: polydata is used as it is, other data by its surface
+  /// (vtkDataSetSurfaceFilter).
+  int FillInputPortInformation(int port, vtkInformation* info) override;
 
  private:
   /// The engine's sampler for the current properties (throws for an unknown Strategy).
   std::unique_ptr<hemirad::Sampler> MakeSampler() const;
+  /// Records (or forgets, when in range) a clamped request; see hemiradSetClampMacro.
+  void NoteClamp(const char* name, double requested, double used, double min, double max);
+  /// One line listing every clamped setting, empty when none is.
+  std::string ClampReport() const;
+  /// Whether the user or ParaView asked to stop (AbortExecute, of this
+  /// filter or its container), without CheckAbort's AbortOutput, which would
+  /// make the executive discard the partial result.
+  bool AbortRequested();
+
+  struct Clamp {
+    double requested, used, min, max;
+  };
+  std::map<std::string, Clamp> Clamped;
 
   int Strategy{UNIFORM};
   int Subdivision{ADAPTIVE};
@@ -245,6 +314,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   std::vector<vtkIdType> GlyphPatchIds;
   int GlyphCount{4};
   double GlyphScale{0.5};
+  vtkIdType MemoryLimit{0};
 };
 
 #endif

@@ -13,8 +13,11 @@
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
-        <DataTypeDomain name="input_type"><DataType value="vtkPolyData"/></DataTypeDomain>
-        <Documentation>A polygonal surface (vtkPolyData). Apply Extract Surface first to other data.</Documentation>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <Documentation>A polygonal surface (vtkPolyData), or any other dataset (unstructured
+          grid, image, ...), whose outer surface is then used (as Extract Surface would give it,
+          each polygon with the cell data of the cell it bounds). Vertex and line cells are
+          ignored, with one warning.</Documentation>
       </InputProperty>
       <OutputPort name="Radiosity" index="0"/>
       <OutputPort name="Hemispheres" index="1"/>
@@ -148,6 +151,16 @@
           of the patch area, in input length units).</Documentation>
       </DoubleVectorProperty>
 
+      <IdTypeVectorProperty name="MemoryLimit" command="SetMemoryLimit" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Memory the solve may use, in MiB. Before the solve the filter estimates,
+          conservatively, what it needs (scene and ray-tracing index per triangle, solver state per
+          patch and, for every strategy but Uniform, up to 4^(MaxLevel+1) hemisphere leaves per
+          patch) and refuses with an error naming the estimate when it exceeds this; lower
+          MaxLevel, use Adaptive subdivision or Uniform, or raise the limit. 0: automatic, 3/4 of
+          the physical memory. The estimate is in the field data (MemoryEstimate, MiB).</Documentation>
+      </IdTypeVectorProperty>
+
       <PropertyGroup label="Glyphs">
         <Property name="GlyphPatchIds"/>
         <Property name="GlyphCount"/>
@@ -169,6 +182,7 @@
         <Property name="MaxIterations"/>
         <Property name="NumberOfThreads"/>
         <Property name="TwoSided"/>
+        <Property name="MemoryLimit"/>
       </PropertyGroup>
       <PropertyGroup label="Materials">
         <Property name="ReflectanceArrayName"/>

@@ -26,6 +26,7 @@ hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
 hemirad_python_test(python.glyphs test_glyphs.py)
 hemirad_python_test(python.progress test_progress.py)
+hemirad_python_test(python.limits test_limits.py)
 hemirad_python_test(python.materials test_materials.py)
 hemirad_python_test(python.api test_api.py)
 # python/examples/, each a smoke test with few rays (cornell_box renders under xvfb-run).

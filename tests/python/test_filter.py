@@ -110,7 +110,8 @@ data = polydata(pts, [(0, 1, 2, 3, 4)], strips=[(5, 6, 7, 8)], verts=[(0,)], lin
 out, msgs, _ = run(data, Rays=20000)
 check(out.GetNumberOfCells() == 2 and out.GetNumberOfVerts() == 0 and out.GetNumberOfLines() == 0,
       "vertex and line cells are dropped from the output")
-check(any("2 vertex and line cells" in w for w in msgs.warnings), "one warning counts the dropped cells")
+check(any("Ignored 1 vertex cell and 1 line cell: " in w for w in msgs.warnings),
+      "one warning counts the dropped cells of each kind")
 B = cell_array(out, "Radiosity")
 check(np.isfinite(B).all() and B[1, 0] > 0, "the strip (receiver) is lit by the concave polygon")
 # The concave pentagon's area is 2.5 m^2 (shoelace); a fan from its first

@@ -313,11 +313,18 @@ def high_reflectance_iterations():
                 warnings=["unshot power is"], check=_stopped_at_30)
 
 
+_BY_ITERATIONS = "stopped because MaxIterations (30) was reached"
+
+
 def _stopped_at_30(out, msgs, label, ok):
     from testing import field
     _not_converged(out, msgs, label, ok)
     ok(field(out, "Iterations") == 30, label + ": stopped at MaxIterations (%d)"
        % field(out, "Iterations"))
+    # The warning names the bound that stopped it (it used to blame Rays).
+    text = " ".join(msgs.warnings)
+    ok(_BY_ITERATIONS in text and "(Rays) was spent" not in text,
+       label + ": the warning says MaxIterations stopped it (%s)" % text.split("stopped because")[-1:])
 
 
 def _not_converged(out, msgs, label, ok):
@@ -363,7 +370,7 @@ def verts_and_lines_only():
     m.add("lines", [(0, 0, 0), (1, 0, 0), (1, 1, 0)])
     return Case("verts_and_lines_only", "only vertex and line cells: nothing to solve",
                 m.polydata(), output_cells=0, emitted=0.0,
-                warnings=["Ignored 3 vertex and line cells"])
+                warnings=["Ignored 1 vertex cell and 2 line cells: "])
 
 
 def all_zero_area():
@@ -438,7 +445,7 @@ def verts_lines_mixed():
            label + ": the output's cell data are the polygons' (verts and lines dropped)")
     return Case("verts_lines_mixed", "closed cube furnace with 13 vertex and 3 line cells mixed in",
                 pd, closed=True, furnace=(E0, RHO0), emitted=6.0 * E0, output_cells=24,
-                warnings=["Ignored 16 vertex and line cells"], check=check)
+                warnings=["Ignored 13 vertex cells and 3 line cells: "], check=check)
 
 
 def bad_point_id():
@@ -472,7 +479,19 @@ def many_ignored():
     return Case("many_ignored", "a closed cube with 1000 zero-area cells and 500 vertex cells",
                 m.polydata(), closed=True, furnace=(E0, RHO0),
                 exempt=range(500 + 6, 500 + 6 + 1000), output_cells=1006,
-                warnings=["Ignored 500 vertex and line cells", "1000 cells have zero area"])
+                warnings=["Ignored 500 vertex cells: ", "1000 cells have zero area"])
+
+
+def one_of_each():
+    # One line cell and one zero-area cell: the counts in the singular.
+    m = cube(1)
+    m.add("lines", [(0.2, 0.2, 0.2), (0.8, 0.8, 0.8)])
+    deg = m.add("polys", [(0.5, 0.5, 0.0)] * 3)
+    ids = [m.cell_id("polys", deg)]
+    return Case("one_of_each", "a closed cube with one line cell and one zero-area cell",
+                m.polydata(), closed=True, furnace=(E0, RHO0), exempt=ids, output_cells=7,
+                warnings=["Ignored 1 line cell: ",
+                          "1 cell has zero area (cell %d); it takes no part" % ids[0]])
 
 
 def transformed(pd, scale=1.0, shift=0.0):
@@ -500,7 +519,7 @@ CASES = [zero_area, duplicate_same, duplicate_same_full, duplicate_opposite, t_j
          non_manifold, slivers, inverted_normals, mixed_normals, open_box,
          high_reflectance_budget, high_reflectance_iterations, one_triangle, no_emitter, empty,
          points_only, verts_and_lines_only, all_zero_area, concave_and_nonplanar, strips,
-         verts_lines_mixed, bad_point_id, bad_triangle_point_id, many_ignored]
+         verts_lines_mixed, bad_point_id, bad_triangle_point_id, many_ignored, one_of_each]
 
 
 def cases():

@@ -2,11 +2,11 @@
 of unit cells with the centre cell removed, so its boundary surface is 54
 outward quads plus the 6 walls of a closed cubic cavity facing into it.
 
-vtkHemisphereRadiosity is a vtkPolyDataAlgorithm: its input port requires
-vtkPolyData, so the pipeline refuses a grid with an error (checked here:
-an error, no crash, no output). Its surface is used through
-vtkDataSetSurfaceFilter, in Python directly and through hemirad.pipeline
-(read_surface of a .vtu file), for every strategy:
+vtkHemisphereRadiosity accepts any vtkDataSet and uses the surface of data
+that is not polydata (vtkDataSetSurfaceFilter inside the filter). Checked
+with the grid straight into the filter (the same result, bitwise, as its
+surface extracted first), with vtkDataSetSurfaceFilter in Python and through
+hemirad.pipeline (read_surface of a .vtu file), for every strategy:
 - outer faces: their light leaves the block, B = E exactly;
 - cavity: a closed furnace, B = E/(1-rho) within 7 standard errors
   (32 batches: P(|t_31| > 7) ~ 7e-8 per patch), nothing else enters it;
@@ -23,9 +23,9 @@ from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
 
 import corpus
-from hemirad import pipeline, vtkHemisphereRadiosity
+from hemirad import pipeline
 from stress import CONFIGS, check_balance, check_finite, check_messages, config_label, solve
-from testing import Messages, cell_array, check, field, finish
+from testing import cell_array, check, field, finish
 
 E, RHO = corpus.E0, corpus.RHO0
 
@@ -50,17 +50,6 @@ for name, value in (("Emission", E), ("Reflectance", RHO)):
     arr = numpy_to_vtk(np.full(grid.GetNumberOfCells(), value), deep=1)
     arr.SetName(name)
     grid.GetCellData().AddArray(arr)
-
-# The filter itself refuses the grid cleanly.
-f = vtkHemisphereRadiosity()
-f.SetInputData(grid)
-f.SetRays(1000)
-msgs = Messages(f.GetExecutive())  # the executive, not the filter, reports it
-f.Update()
-check(msgs.errors and "but a vtkPolyData is required" in " ".join(msgs.errors)
-      and f.GetOutput().GetNumberOfCells() == 0,
-      "an unstructured grid straight into the filter: an error asking for vtkPolyData (%s)"
-      % " ".join(msgs.errors).strip().splitlines()[-1:])
 
 
 def surface_of(data):
@@ -97,6 +86,17 @@ for cfg in CONFIGS:
     check_finite(out, glyphs, label)
     check_balance(out, label)
     check_solution(out, label)
+    # The grid itself into the filter: its surface is used, with the same result.
+    label = "grid straight in [%s]" % config_label(cfg)
+    direct, glyphs, msgs = solve(grid, cfg, Rays=64000, Batches=32)
+    check_messages(msgs, label)
+    check(direct.GetNumberOfCells() == 60 and direct.IsA("vtkPolyData"),
+          label + ": accepted, the output is the 60-quad surface")
+    check_finite(direct, glyphs, label)
+    check_balance(direct, label)
+    check_solution(direct, label)
+    check(np.array_equal(cell_array(direct, "Radiosity"), cell_array(out, "Radiosity")),
+          label + ": bitwise the result of the surface extracted first")
 
 # The command-line path: a .vtu file read by hemirad.pipeline.read_surface.
 with tempfile.TemporaryDirectory() as tmp:

@@ -1,0 +1,113 @@
+"""MemoryLimit (the memory estimate before a solve) and clamped settings of
+vtkHemisphereRadiosity (issue #5 parts 5 and 6).
+
+Memory estimate (documented in HemiRadSceneBuilder.h and the plugin XML), in
+bytes: 292 per triangle + 24 per point + 710 per patch, plus for hemisphere
+strategies 400 per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
+(capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows that
+formula; a limit just above it runs, just below it refuses with one error
+naming the estimate, the limit and what to change; the automatic limit is
+3/4 of the physical memory.
+"""
+import math
+import re
+
+import numpy as np
+
+from hemirad import vtkCornellBoxSource, vtkHemisphereRadiosity
+from testing import Messages, cell_array, check, field, finish
+
+MIB = float(1 << 20)
+
+box = vtkCornellBoxSource()
+box.SetResolution(8)
+box.Update()
+cb = box.GetOutput()
+patches = cb.GetNumberOfCells()
+triangles = sum(cb.GetCell(i).GetNumberOfPoints() - 2 for i in range(patches))  # quads: 2 each
+
+
+def run(data=cb, **props):
+    f = vtkHemisphereRadiosity()
+    f.SetInputData(data)
+    settings = dict(Rays=20000, Seed=1)
+    settings.update(props)
+    for k, v in settings.items():
+        getattr(f, "Set" + k)(v)
+    msgs = Messages(f)
+    f.Update()
+    return f.GetOutput(), msgs, f
+
+
+# --- The estimate. -------------------------------------------------------------
+base = (292.0 * triangles + 24.0 * cb.GetNumberOfPoints() + 710.0 * patches) / MIB
+out, msgs, _ = run()
+check(not msgs.errors and abs(field(out, "MemoryEstimate") - base) < 1e-9,
+      "Uniform: MemoryEstimate %.4f MiB = 292 B/triangle + 24 B/point + 710 B/patch (%.4f)"
+      % (field(out, "MemoryEstimate"), base))
+leaves = 400.0 * patches * 4 ** 4 / MIB  # every Cornell box patch reflects: all shoot
+out, msgs, _ = run(Strategy=4, MaxLevel=3)
+vs3 = field(out, "MemoryEstimate")
+check(not msgs.errors and abs(vs3 - base - leaves) < 1e-9,
+      "VisibleSurface, MaxLevel 3: + 400 B x 4^4 leaves per patch (%.3f MiB)" % vs3)
+
+# --- The limit: just above runs, just below refuses. -----------------------------
+out, msgs, _ = run(Strategy=4, MaxLevel=3, MemoryLimit=math.ceil(vs3))
+check(not msgs.errors and out.GetNumberOfCells() == patches,
+      "MemoryLimit %d MiB (above the estimate): runs" % math.ceil(vs3))
+limit = math.floor(vs3)
+out, msgs, _ = run(Strategy=4, MaxLevel=3, MemoryLimit=limit)
+text = " ".join(msgs.errors)
+check(len(msgs.errors) == 1 and out.GetNumberOfCells() == 0,
+      "MemoryLimit %d MiB (below the estimate): one error, no output" % limit)
+check("about %.1f MiB" % vs3 in text and "MemoryLimit %d MiB" % limit in text
+      and "MaxLevel" in text and "raise MemoryLimit" in text,
+      "the refusal names the estimate, the limit and what to change: %s"
+      % text.strip().splitlines()[-1:])
+# MaxLevel 8 on every patch would pass the sampler's 20M-leaf cap: the
+# estimate stops there (8 GB of leaves), and is refused before any work.
+out, msgs, _ = run(Strategy=4, MaxLevel=8, MemoryLimit=1000)
+text = " ".join(msgs.errors)
+m = re.search(r"for up to (\d+) leaves at MaxLevel 8", text)
+check(m and int(m.group(1)) == 20000000 and out.GetNumberOfCells() == 0,
+      "MaxLevel 8: the leaf bound is the sampler's cap, 20000000 leaves; refused")
+out, msgs, _ = run(Strategy=0, MaxLevel=8, MemoryLimit=2)
+check(not msgs.errors and out.GetNumberOfCells() == patches,
+      "Uniform needs no hemispheres: MaxLevel does not count (runs within 2 MiB)")
+
+# --- The automatic limit: 3/4 of the physical memory. ----------------------------
+with open("/proc/meminfo") as mi:
+    total_kib = int(re.search(r"MemTotal:\s+(\d+) kB", mi.read()).group(1))
+f = vtkHemisphereRadiosity()
+check(f.GetMemoryLimit() == 0 and abs(f.GetEffectiveMemoryLimit() - total_kib / 1024 * 0.75) <= 1,
+      "MemoryLimit 0: the limit is 3/4 of MemTotal (%d MiB)" % f.GetEffectiveMemoryLimit())
+f.SetMemoryLimit(512)
+check(f.GetEffectiveMemoryLimit() == 512, "an explicit MemoryLimit is used as it is")
+
+# --- Clamped settings: one warning listing each. ---------------------------------
+requests = {"MaxLevel": (20, 8, "[0, 8]"), "Batches": (1, 2, "[2, 64]"),
+            "ConvergenceThreshold": (2, 0.999, "[0, 0.999]"),
+            "UniformFraction": (-1, 0, "[0, 1]"), "DefaultReflectance": (1.0, 0.999, "[0, 0.999]")}
+props = {k: v[0] for k, v in requests.items()}
+out, msgs, f = run(Strategy=4, **props)
+clamps = [w for w in msgs.warnings if "clamped" in w]
+check(len(clamps) == 1, "one warning for all clamped settings (%d)" % len(clamps))
+for name, (req, used, rng) in requests.items():
+    item = "%s %s -> %s %s" % (name, ("%g" % req), ("%g" % used), rng)
+    check(clamps and item in clamps[0], "the warning lists '%s'" % item)
+    check(getattr(f, "Get" + name)() == used, "%s is %g after the clamp" % (name, used))
+check(field(out, "MaxLevel") == 8 and np.all(cell_array(out, "VisualComplexity") <= 4 ** 9),
+      "the solve used the clamped MaxLevel (field MaxLevel 8)")
+check(f.GetMaxLevelMinValue() == 0 and f.GetMaxLevelMaxValue() == 8
+      and f.GetBatchesMinValue() == 2 and f.GetConvergenceThresholdMaxValue() == 0.999,
+      "Get<name>MinValue / MaxValue still give the ranges")
+for name, (req, used, rng) in requests.items():
+    getattr(f, "Set" + name)(used)  # in range now: forgotten
+msgs = Messages(f)
+f.Update()
+check(not [w for w in msgs.warnings if "clamped" in w], "in-range values again: no clamp warning")
+out, msgs, f = run(ConvergenceThreshold=float("nan"))
+check(msgs.errors and "ConvergenceThreshold is nan" in " ".join(msgs.errors)
+      and not [w for w in msgs.warnings if "clamped" in w],
+      "NaN is not clamped: an error naming the setting")
+finish()
