@@ -39,6 +39,11 @@ def parser():
                    help="JSON material file: surface names or ids -> reflectance and emission "
                         "(W/m^2), e.g. {\"floor\": {\"reflectance\": 0.7}, \"lamp\": "
                         "{\"emission\": [50, 40, 30]}} (default: none; see README)")
+    g.add_argument("--prepare", metavar="FILE.vtp",
+                   help="write the input mesh with its SurfaceId, SurfaceNames and (after "
+                        "--materials) Reflectance and Emission arrays to this .vtp and stop "
+                        "without solving: open it in ParaView and apply Hemisphere Radiosity "
+                        "(default: none)")
     g.add_argument("--render", "--png", dest="render", metavar="PNG",
                    help="render the result to this PNG, unlit, tone-mapped radiosity (needs a "
                         "display: ./run.sh uses xvfb-run) (default: out/cornell_box.png for the "
@@ -152,10 +157,10 @@ def main(argv=None):
         args.render = "out/cornell_box.png"
     if args.render_glyphs and not args.render:
         p.error("--render-glyphs draws into the --render PNG: give --render PNG")
-    for name in ("glyphs",):
+    for name, ext in (("glyphs", ".vtu"), ("prepare", ".vtp")):
         value = getattr(args, name)
-        if value and not value.lower().endswith(".vtu"):
-            p.error("--%s is '%s'; it must be a .vtu file" % (name, value))
+        if value and not value.lower().endswith(ext):
+            p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
     try:
         return pipeline.run(args)
     except pipeline.PipelineError as e:

@@ -225,6 +225,19 @@ def write_vtu(polydata, path):
         raise PipelineError("cannot write '%s'" % path)
 
 
+def write_vtp(polydata, path):
+    """Writes a vtkPolyData as .vtp, inline binary (see write_vtu)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    writer = vtkXMLPolyDataWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(polydata)
+    writer.SetDataModeToBinary()
+    writer.SetCompressorTypeToZLib()
+    if not writer.Write():
+        raise PipelineError("cannot write '%s'" % path)
+
+
 # --- Parallel runs (mpiexec -n K pvbatch --symmetric .../pvbatch_main.py) -----
 #
 # Every process reads the scene, keeps a contiguous share of its polygons and
@@ -634,6 +647,11 @@ def run(args):
             raise PipelineError(str(e)) from None
         if rank == 0:
             print("materials: " + ", ".join("%s (%d cells)" % kv for kv in counts.items()))
+    if opt("prepare"):
+        if rank == 0:
+            write_vtp(surface, args.prepare)
+            print("wrote %s (%d cells, not solved)" % (args.prepare, surface.GetNumberOfCells()))
+        return 0
     whole = surface
     if controller:
         surface = piece_of(whole, rank, size)

@@ -240,5 +240,23 @@ check(p.returncode == 2 and "unknown_name.json line 3, key \"flor\"" in p.stderr
       "Traceback" not in p.stderr, "CLI: a bad material file is exit 2 with the line and key (%s)"
       % p.stderr.strip()[-300:])
 
+# --prepare: the mesh with its material arrays as a .vtp, for the GUI; solving it
+# gives bitwise the result of solving the .obj with --materials.
+prep = os.path.join(work, "prepared.vtp")
+p = subprocess.run([PVPYTHON, "-m", "hemirad", obj, "--materials", mat, "--prepare", prep],
+                   capture_output=True, text=True, timeout=300)
+check(p.returncode == 0 and "wrote %s (2 cells, not solved)" % prep in p.stdout,
+      "--prepare writes the mesh without solving (%s)" % (p.stdout + p.stderr)[-200:])
+back = pipeline.read_surface(prep)
+check(materials.surface_names(back) == ["lamp", "floor"] and
+      np.array_equal(cell_array(back, "Emission"), [[10, 8, 6], [0, 0, 0]]) and
+      cell_array(back, "Radiosity") is None,
+      "the prepared .vtp has SurfaceNames, the materials and no result")
+a = hemirad.solve(back, strategy="Uniform", rays=50000, seed=5).output
+b = hemirad.solve(pipeline.read_surface(obj), strategy="Uniform", rays=50000, seed=5,
+                  materials=mat).output
+check(np.array_equal(cell_array(a, "Radiosity"), cell_array(b, "Radiosity")),
+      "solving the prepared .vtp = solving the .obj with the material file, bitwise")
+
 shutil.rmtree(work, ignore_errors=True)
 finish()
