@@ -296,43 +296,94 @@ class VisibleSurfaceNeighbours final : public Criterion {
   CriterionOptions o_;
 };
 
+// Auto's importance of a direction: how much a ray that way lowers the
+// area-weighted relative error of the radiosity. Patch i's rays reaching j
+// with density rho (relative to cosine sampling) add to j's relative
+// variance in proportion to P_ij / (A_j B_j^2 rho), P_ij the form factor;
+// for a fixed number of rays the sum over j weighted by A_j is least for
+// rho_j proportional to 1 / (B_j sqrt(A_j)), whatever the shooter. Before
+// the solve B is unknown, so the importance is 1 / sqrt(A_j): small patches
+// need denser rays for the same relative error, large ones fewer; a ray that
+// escapes or meets a back face informs no radiosity (importance 0).
+struct Seen {
+  int64_t surface = kSkySurface;
+  double importance = 0.0;
+};
+
+Seen seenAlong(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir, uint32_t patch) {
+  const Hit hit = scene.trace(origin, dir, patch);
+  if (hit.patch == kNoPatch) return {};
+  const Patch& P = scene.patch(hit.patch);
+  return {P.surfaceId, hit.frontFace && P.area > 0.0 ? 1.0 / std::sqrt(P.area) : 0.0};
+}
+
 class Auto final : public Criterion {
  public:
-  explicit Auto(const CriterionOptions& o) : detailed_(o) {}
+  explicit Auto(const CriterionOptions& o) : o_(o) { checkOptions(o); }
   std::string name() const override { return "Auto"; }
-  void setProbeLimit(uint64_t perPatch) override {
-    Criterion::setProbeLimit(perPatch);
-    detailed_.setProbeLimit(perPatch > kPilot ? perPatch - kPilot : 0);
-  }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32& gen) const override {
-    if (probeLimit() < kPilot) return {};
+  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+    if (probeLimit() < kInitialProbes + kPilot) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
-    auto surface = [&](const glm::dvec3& local) {
-      return surfaceSeen(scene, origin, glm::normalize(frame.toWorld(local)), p);
-    };
-    uint64_t escaped = surface(glm::dvec3(0, 0, 1)) == kSkySurface;
-    for (const auto& t : initialHemisphere()) escaped += surface(t.centroidDirection()) == kSkySurface;
-    if (escaped < kMostlySky) {
+    ProbeCache<Seen> probe(frame, [&](const glm::dvec3& dir) { return seenAlong(scene, origin, dir, p); });
+    // The pilot: the pole and the centres of the four initial triangles.
+    std::array<Seen, kPilot> pilot;
+    pilot[0] = probe(glm::dvec3(0, 0, 1));
+    const auto initial = initialHemisphere();
+    for (size_t k = 0; k < initial.size(); ++k) pilot[k + 1] = probe(initial[k].centroidDirection());
+    if (!worthSubdividing(pilot)) {
       PatchHemisphere h;  // no leaves: plain cosine sampling
-      h.probeRays = kPilot;
+      h.probeRays = probe.rays();
       return h;
     }
-    PatchHemisphere h = detailed_.build(scene, p, gen);
-    h.probeRays += kPilot;
+    // VisibleSurface's subdivision (split where the vertices see different
+    // surfaces); each leaf's share is its mean importance at its vertices
+    // times its solid angle, which the Projected allocation turns into a ray
+    // density, relative to cosine sampling, proportional to the importance.
+    auto distinct = [](const std::array<Seen, 3>& v) {
+      return 1 + (v[1].surface != v[0].surface) +
+             (v[2].surface != v[0].surface && v[2].surface != v[1].surface);
+    };
+    PatchHemisphere h;
+    h.leaves = subdivide(
+        probe, o_.maxLevel, probeLimit(), [&](const std::array<Seen, 3>& v) { return distinct(v) > 1; },
+        [&](const std::array<Seen, 3>& v, HemisphereRegion& r) {
+          r.density = (v[0].importance + v[1].importance + v[2].importance) / 3.0;
+          r.visibleSurface = v[0].surface;
+        });
+    double sum = 0.0;
+    for (const auto& r : h.leaves) sum += r.density * r.solidAngle;
+    for (auto& r : h.leaves)
+      r.allocation = sum > 0.0 ? r.density * r.solidAngle / sum : r.projected / kPi;
+    h.probeRays = probe.rays();
     return h;
   }
 
  private:
-  static constexpr uint64_t kPilot = 5;
-  // Pilot rays that must escape before the patch is subdivided. Cosine
-  // sampling would then send about 3/5 of the patch's rays where they reach
-  // nothing; with UniformFraction 0.2, sending them to what the probes see
-  // gains up to 1 / (1 - 0.8 x 0.6) ~ 1.9x in rays, more than the ~1.4x a
-  // subdivided patch's sampling costs per ray (bench/RESULTS.md). With one
-  // or two escaping, the gain would not repay that cost.
-  static constexpr uint64_t kMostlySky = 3;
-  VisibleSurface detailed_;
+  static constexpr size_t kPilot = 5;
+  // Whether the pilot promises a saving that repays the hemisphere sampling
+  // (about 1.4x the cost of a cosine ray, bench/RESULTS.md): most of it
+  // escapes (cosine sampling would waste about 3/5 of the rays; with
+  // UniformFraction 0.2 the saving is up to 1 / (1 - 0.8 x 0.6) ~ 1.9x), or
+  // the patches it reaches differ in importance by 4x or more (in area by
+  // 16x or more). Measured, smaller contrasts gain under 10% in MSE at equal
+  // rays (the Cornell box's blocks against its walls, 11x in area), less
+  // than the sampling costs. Otherwise the patch keeps plain cosine
+  // sampling: it then costs Uniform plus the pilot.
+  static bool worthSubdividing(const std::array<Seen, kPilot>& pilot) {
+    size_t escaped = 0;
+    double lo = INFINITY, hi = 0.0;
+    for (const auto& s : pilot) {
+      if (s.importance <= 0.0) {
+        ++escaped;
+        continue;
+      }
+      lo = std::min(lo, s.importance);
+      hi = std::max(hi, s.importance);
+    }
+    return escaped >= 3 || (hi > 0.0 && hi >= 4.0 * lo);
+  }
+  CriterionOptions o_;
 };
 
 }  // namespace

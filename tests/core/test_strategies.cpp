@@ -332,13 +332,12 @@ TEST(Strategies, ProjectedAllocationIsThePapersTimesTheMeanCosine) {
 }
 
 TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
-  // Inside a sphere that is one surface, every pilot sees that surface: Auto
-  // samples exactly like Uniform (same random numbers) with the budget less
-  // its five pilot rays a patch, so the results are bitwise those of Uniform
-  // given that smaller budget.
-  SceneDescription d = hemirad::test::sphereInterior(8, 16, 0.5, 0.5, 1.0);
-  d.surfaceId.assign(d.reflectance.size(), 0);
-  Scene scene(d);
+  // In the furnace (closed, patches all alike) no pilot ray escapes and the
+  // patches they reach are alike: Auto samples exactly like Uniform (same
+  // random numbers) with the budget less its five pilot rays a patch, so the
+  // results are bitwise those of Uniform given that smaller budget.
+  const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
+  Scene scene(f);
   CriterionOptions co;
   HemisphereOptions ho;
   auto automatic = makeStrategySampler("Auto", co, ho);
@@ -348,13 +347,6 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, 200000 - 5 * scene.patchCount(), 3, 1e-3);
   EXPECT_EQ(ra.radiosity, ru.radiosity);
-  // The furnace is closed too (six surfaces, but no pilot ray escapes):
-  // plain cosine sampling again.
-  const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
-  Scene furnaceScene(f);
-  auto again = makeStrategySampler("Auto", co, ho);
-  const SolverResult rf = run(furnaceScene, *again, 200000, 3, 1e-3);
-  EXPECT_EQ(rf.subdivisionRayCount, 5 * furnaceScene.patchCount());
   // Two facing squares: most pilot rays escape, so both are subdivided, and
   // the leaves that see only the sky keep only the UniformFraction share.
   const SceneDescription sq = hemirad::test::parallelSquares(1.0);
@@ -370,8 +362,53 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
       skyShare += l.allocation;
       skyF += l.projected / kPi;
     }
-  EXPECT_GT(skyF, 0.3);         // the other square fills under 0.2 of the cosine measure
-  EXPECT_EQ(skyShare, 0.0);     // complexity-driven rays go only where something is seen
+  EXPECT_GT(skyF, 0.3);      // the other square fills under 0.2 of the cosine measure
+  EXPECT_EQ(skyShare, 0.0);  // complexity-driven rays go only where something is seen
+}
+
+TEST(Strategies, AutoSendsDenserRaysTowardsSmallPatches) {
+  // A closed room whose floor is one large patch and whose ceiling is split
+  // into 16 small ones (a 16x area ratio): seen from the floor the importance
+  // 1 / sqrt(A) differs by 4x, so Auto subdivides the floor's hemisphere,
+  // and per unit of cosine measure the leaves that see only the ceiling get
+  // 4x the complexity share of those that see only a wall.
+  using V = glm::dvec3;
+  SceneDescription d;
+  const V r(0.5), e(1.0);
+  hemirad::test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 0, 1), V(0, 0, 1), 1, r, e, 0);  // floor
+  hemirad::test::addQuad(d, V(0, 1, 0), V(0, 1, 1), V(1, 1, 1), V(1, 1, 0), 4, r, e, 1);  // ceiling
+  hemirad::test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), 1, r, e, 2);  // z = 0
+  hemirad::test::addQuad(d, V(0, 0, 1), V(1, 0, 1), V(1, 1, 1), V(0, 1, 1), 1, r, e, 3);
+  hemirad::test::addQuad(d, V(0, 0, 0), V(0, 0, 1), V(0, 1, 1), V(0, 1, 0), 1, r, e, 4);
+  hemirad::test::addQuad(d, V(1, 0, 0), V(1, 1, 0), V(1, 1, 1), V(1, 0, 1), 1, r, e, 5);
+  hemirad::test::orientTowards(d, V(0.5));
+  Scene scene(d);
+  ASSERT_EQ(scene.patchCount(), 21u);
+  auto automatic = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  // The furnace answer holds whatever the allocation (E = 1, rho = 0.5: B = 2).
+  const SolverResult res = run(scene, *automatic, 400000, 9, 1e-6);
+  double mean = 0.0, area = 0.0;
+  for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+    mean += res.radiosity[p].x * scene.patch(p).area;
+    area += scene.patch(p).area;
+  }
+  EXPECT_NEAR(mean / area, 2.0, 2e-4);
+  EXPECT_LT(res.energy.balanceError(), 1e-9);
+  // The floor: its pilot's pole meets the ceiling, the others the walls.
+  uint32_t floorPatch = 0;
+  while (scene.patch(floorPatch).surfaceId != 0) ++floorPatch;
+  const auto& leaves = hemi(automatic).hemisphere(floorPatch).leaves;
+  ASSERT_FALSE(leaves.empty());
+  // Leaves whose three vertices all see one side: exactly 4x.
+  double c4 = 0.0, f1 = 0.0;
+  for (const auto& l : leaves) {
+    const double x = l.allocation / l.projected;
+    if (std::abs(l.density - 4.0) < 1e-12) c4 = x;
+    if (std::abs(l.density - 1.0) < 1e-12) f1 = x;
+  }
+  ASSERT_GT(c4, 0.0);
+  ASSERT_GT(f1, 0.0);
+  EXPECT_NEAR(c4 / f1, 4.0, 1e-9);
 }
 
 TEST(Strategies, SphereInteriorIsUnbiased) {

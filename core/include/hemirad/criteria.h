@@ -54,14 +54,21 @@ std::unique_ptr<Criterion> makeVisibleSurfaceCriterion(const CriterionOptions& o
 /// UniformFraction share).
 std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const CriterionOptions& options);
 
-/// Auto: a pilot of five probe rays per patch (the pole and the centres of
-/// the four initial triangles) decides. Unless at least three of them
-/// escape, the patch keeps plain cosine sampling, with no further probes:
-/// where every direction reaches some patch the benchmarks (bench/RESULTS.md)
-/// find no allocation that beats cosine sampling by more than the hemisphere
-/// sampling costs, so a closed scene costs Uniform plus five rays a patch.
-/// A patch that looks mostly at the sky is subdivided by VisibleSurface,
-/// which sends the rays that would have left the scene towards what it sees.
+/// Auto: HemiRad's own choice, per patch. A pilot of five probe rays (the
+/// pole and the centres of the four initial triangles) decides whether
+/// subdividing can repay its cost: when at least three escape (the patch
+/// looks mostly at the sky), or when the patches they reach differ in area
+/// by 16x or more. Otherwise the patch keeps plain cosine sampling with no
+/// further probes, so a closed scene of like patches costs Uniform plus five
+/// rays a patch (in such scenes the benchmarks, bench/RESULTS.md, find no
+/// allocation that beats cosine sampling by more than it costs). A
+/// subdivided patch is split as by VisibleSurface, and its rays are spread by
+/// importance: the ray density, relative to cosine sampling, of a leaf is
+/// the mean of 1 / sqrt(A) over the patches its vertex probes meet (0 for
+/// the sky and back faces). For the area-weighted relative error of the
+/// radiosity the best density towards patch j is proportional to
+/// 1 / (B_j sqrt(A_j)) (derived in criteria.cpp); B is unknown before the
+/// solve.
 std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
 
 /// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
