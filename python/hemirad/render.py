@@ -1,0 +1,181 @@
+"""Pictures of a result: tone-mapped PNG renderings (with hemisphere glyphs)
+and the convergence plot. Re-exported by hemirad.pipeline."""
+import os
+
+from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+from vtkmodules.vtkCommonDataModel import vtkPolyData
+
+
+def _error(message):
+    from .pipeline import PipelineError
+    return PipelineError(message)
+
+
+def tone_map(polydata, exposure=None):
+    """sRGB colours (unsigned char, 3 components) of Radiosity.
+
+    exposure None: radiosity is scaled so that the 90th percentile of the
+    non-emitting patches' luminance maps to 0.8, then gamma-encoded.
+    """
+    rad = polydata.GetCellData().GetArray("Radiosity")
+    emi = polydata.GetCellData().GetArray("Emission")
+    n = rad.GetNumberOfTuples()
+    if exposure is None:
+        lum = sorted(sum(rad.GetTuple3(i)) / 3.0 for i in range(n)
+                     if emi is None or max(emi.GetTuple3(i)) == 0.0)
+        ref = lum[int(0.9 * (len(lum) - 1))] if lum else 0.0
+        exposure = 0.8 / ref if ref > 0 else 1.0
+    colors = vtkUnsignedCharArray()
+    colors.SetName("RadiosityColor")
+    colors.SetNumberOfComponents(3)
+    colors.SetNumberOfTuples(n)
+    for i in range(n):
+        rgb = []
+        for c in rad.GetTuple3(i):
+            v = min(1.0, max(0.0, c * exposure))
+            v = 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
+            rgb.append(int(round(255 * v)))
+        colors.SetTuple3(i, *rgb)
+    return colors
+
+
+def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyphs=None):
+    """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
+
+    camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
+    a camera that frames the whole surface from 30 degrees to the side and
+    20 degrees above its +z view. glyphs: the Hemispheres port, drawn on top
+    coloured by Density (blue = sparse, red = dense), or None.
+    """
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
+                                             vtkRenderWindow, vtkWindowToImageFilter)
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL backend)
+
+    shown = vtkPolyData()
+    shown.ShallowCopy(polydata)
+    shown.GetCellData().AddArray(tone_map(polydata, exposure))
+    shown.GetCellData().SetActiveScalars("RadiosityColor")
+    mapper = vtkPolyDataMapper()
+    mapper.SetInputData(shown)
+    mapper.SetScalarModeToUseCellData()
+    mapper.SetColorModeToDirectScalars()
+    actor = vtkActor()
+    actor.SetMapper(mapper)
+    # Radiosity is the exitance itself: show it unlit.
+    actor.GetProperty().LightingOff()
+    ren = vtkRenderer()
+    ren.AddActor(actor)
+    if glyphs is not None and glyphs.GetNumberOfCells() > 0:
+        ren.AddActor(_glyph_actor(glyphs))
+    ren.SetBackground(0.0, 0.0, 0.0)
+    win = vtkRenderWindow()
+    win.SetOffScreenRendering(1)
+    win.SetSize(*size)
+    win.AddRenderer(ren)
+    cam = ren.GetActiveCamera()
+    if camera:
+        cam.SetPosition(*camera["position"])
+        cam.SetFocalPoint(*camera["focal_point"])
+        cam.SetViewUp(*camera.get("view_up", (0, 1, 0)))
+        cam.SetViewAngle(camera.get("view_angle", 30.0))
+        ren.ResetCameraClippingRange()
+    else:
+        ren.ResetCamera()
+        cam.Azimuth(30.0)
+        cam.Elevation(20.0)
+        cam.OrthogonalizeViewUp()
+        ren.ResetCamera()
+    win.Render()
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(win)
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputConnection(grab.GetOutputPort())
+    writer.Write()
+
+
+def _glyph_actor(glyphs):
+    """The hemisphere glyphs coloured by Density, lit, with their edges."""
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+    mapper = vtkPolyDataMapper()
+    mapper.SetInputData(glyphs)
+    dens = glyphs.GetCellData().GetArray("Density")
+    if dens is not None:
+        mapper.SetScalarModeToUseCellFieldData()
+        mapper.SelectColorArray("Density")
+        lo, hi = dens.GetRange()
+        mapper.SetScalarRange(lo, hi if hi > lo else lo + 1.0)
+        lut = mapper.GetLookupTable()
+        lut.SetHueRange(0.667, 0.0)
+        lut.Build()
+        mapper.ScalarVisibilityOn()
+    actor = vtkActor()
+    actor.SetMapper(mapper)
+    actor.GetProperty().EdgeVisibilityOn()
+    actor.GetProperty().SetEdgeColor(0.1, 0.1, 0.1)
+    return actor
+
+
+HISTORY = "ConvergenceHistory"
+BATCH_HISTORY = "BatchHistory"
+
+
+def plot_convergence(result, path):
+    """Plots unshot power and the estimated error against iterations and time.
+
+    Needs the filter's per-iteration history in the field data (see README,
+    "Convergence plot"): `ConvergenceHistory`, one tuple per iteration of
+    every batch in order, components (batch, iteration, transport rays so
+    far, seconds since the solve started, unshot / emitted power), and
+    `BatchHistory`, one tuple per batch, components (batch, transport rays
+    so far, seconds, estimated relative error of Radiosity over the batches
+    done so far, NaN for the first). Raises PipelineError when they are absent.
+    """
+    import numpy as np
+    fd = result.GetFieldData()
+    hist = fd.GetArray(HISTORY)
+    if hist is None or hist.GetNumberOfComponents() < 5 or hist.GetNumberOfTuples() == 0:
+        raise _error(
+            "no convergence plot: the filter's output has no %s field array (per-iteration "
+            "unshot power and time); this build of vtkHemisphereRadiosity does not record one"
+            % HISTORY)
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = vtk_to_numpy(hist).reshape(hist.GetNumberOfTuples(), -1)
+    if not np.isfinite(h[:, :4]).all():
+        raise _error("%s has non-finite values" % HISTORY)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    for b in np.unique(h[:, 0]):
+        m = h[:, 0] == b
+        ax1.semilogy(h[m, 1], np.maximum(h[m, 4], 1e-16), lw=1,
+                     label="batch %d" % (b + 1) if b < 3 else None)
+    ax1.set_xlabel("iteration")
+    ax1.set_ylabel("unshot / emitted power")
+    ax1.set_title("Unshot power per batch")
+    ax1.grid(True, which="both", alpha=0.3)
+    ax1.legend(fontsize=8)
+    ax2.semilogy(h[:, 3], np.maximum(h[:, 4], 1e-16), ".", ms=2, label="unshot / emitted")
+    bh = fd.GetArray(BATCH_HISTORY)
+    if bh is not None and bh.GetNumberOfComponents() >= 4 and bh.GetNumberOfTuples() > 0:
+        b = vtk_to_numpy(bh).reshape(bh.GetNumberOfTuples(), -1)
+        ok = np.isfinite(b[:, 3]) & (b[:, 3] > 0)
+        ax2.semilogy(b[ok, 2], b[ok, 3], "o-", label="estimated relative error")
+    ax2.set_xlabel("time (s)")
+    ax2.set_title("Against time")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+# The Cornell data set's camera (metres), field of view about 39.3 degrees.
+CORNELL_CAMERA = dict(position=(0.278, 0.273, -0.800), focal_point=(0.278, 0.273, 0.0),
+                      view_up=(0, 1, 0), view_angle=39.3)
