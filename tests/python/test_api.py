@@ -53,6 +53,12 @@ unlit.GetCellData().RemoveArray("Emission")
 check(any("no patch emits" in w for w in hemirad.solve(unlit, rays=1000).warnings),
       "the filter's warnings are in Solution.warnings")
 
+seen = []
+hemirad.solve(scene, rays=20000, progress=lambda f, text: seen.append((f, text)))
+check(len(seen) > 0 and all(0.0 <= f <= 1.0 for f, _ in seen) and
+      any("batch" in (t or "").lower() for _, t in seen),
+      "progress=callable gets fractions in [0, 1] and the phase text (%d calls)" % len(seen))
+
 # --- Reproducible for a seed; a different seed differs. ---
 a = cell_array(hemirad.solve(scene, rays=50000, seed=9).output, "Radiosity")
 b = cell_array(hemirad.solve(scene, rays=50000, seed=9, threads=1).output, "Radiosity")

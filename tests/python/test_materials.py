@@ -113,6 +113,19 @@ msg = error_of(materials.apply, smesh, write("stl_id.json", '{\n  "0": {"reflect
 check(msg is not None and "stl_id.json line 2, key \"0\"" in msg and "no \"SurfaceId\" cell array"
       in msg, "an id for a mesh without surfaces: %s" % msg)
 
+# --- PLY: no surfaces either; "*" applies. ---
+from vtkmodules.vtkIOPLY import vtkPLYWriter  # noqa: E402
+ply = os.path.join(work, "sq.ply")
+w = vtkPLYWriter()
+w.SetFileName(ply)
+w.SetInputData(pipeline.read_surface(os.path.join(work, "sq.obj")))
+w.Write()
+pmesh = pipeline.read_surface(ply)
+materials.apply(pmesh, {"*": {"reflectance": [0.1, 0.2, 0.3]}})
+check(pmesh.GetNumberOfCells() == 2 and
+      np.array_equal(cell_array(pmesh, "Reflectance"), [[0.1, 0.2, 0.3]] * 2),
+      "a .ply's cells all get the \"*\" material")
+
 # --- Multiblock .vtm: every block a surface named by its block name. ---
 obj_lamp = pipeline.read_surface(write("lamp.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"))
 obj_floor = pipeline.read_surface(write("floor.obj", "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
