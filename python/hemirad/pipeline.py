@@ -397,7 +397,8 @@ def run(args):
     if render and not controller:
         n = opt("render_size", 800)
         render_png(result, render, size=(n, n), camera=camera, exposure=args.exposure,
-                   glyphs=glyphs if opt("render_glyphs") else None)
+                   glyphs=glyphs if opt("render_glyphs") else None,
+                   cull_back=not args.two_sided)
         print("wrote " + render)
     elif render:
         print("warning: no PNG in a parallel run (render the written file)", file=sys.stderr)

@@ -39,13 +39,17 @@ def tone_map(polydata, exposure=None):
     return colors
 
 
-def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyphs=None):
+def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyphs=None,
+               cull_back=True):
     """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
 
     camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
     a camera that frames the whole surface from 30 degrees to the side and
     20 degrees above its +z view. glyphs: the Hemispheres port, drawn on top
-    coloured by Density (blue = sparse, red = dense), or None.
+    coloured by Density (blue = sparse, red = dense), or None. cull_back:
+    draw each polygon only from its front (the side it emits and reflects
+    on), so a closed room seen from outside shows its inside, cut away; off
+    for two-sided scenes.
     """
     from vtkmodules.vtkIOImage import vtkPNGWriter
     from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
@@ -64,6 +68,8 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
     actor.SetMapper(mapper)
     # Radiosity is the exitance itself: show it unlit.
     actor.GetProperty().LightingOff()
+    if cull_back:
+        actor.GetProperty().BackfaceCullingOn()
     ren = vtkRenderer()
     ren.AddActor(actor)
     if glyphs is not None and glyphs.GetNumberOfCells() > 0:
