@@ -57,3 +57,18 @@ if(HEMIRAD_BUILD_PARAVIEW)
     set_tests_properties(bench.vtk_baseline.quick PROPERTIES LABELS bench TIMEOUT 300)
   endif()
 endif()
+
+# Scaling with the mesh (Cornell box resolutions) and with the threads: build
+# time, time per ray at 1 and 2 threads, peak memory per patch (bench/run.sh
+# runs one process per resolution).
+if(HEMIRAD_BUILD_PARAVIEW)
+  add_executable(hemirad_bench_scaling scaling.cpp ${CMAKE_SOURCE_DIR}/filters/HemiRadSceneBuilder.cxx)
+  target_include_directories(hemirad_bench_scaling PRIVATE ${CMAKE_SOURCE_DIR}/filters)
+  target_link_libraries(hemirad_bench_scaling PRIVATE hemirad_core TBB::tbb HemiRad::Filters
+                        VTK::CommonDataModel)
+  if(HEMIRAD_BUILD_TESTING)
+    # Checks the program works (and 1 and 2 threads agree bitwise), not a speed.
+    add_test(NAME bench.scaling.quick COMMAND hemirad_bench_scaling 3 20000 VisibleSurface)
+    set_tests_properties(bench.scaling.quick PROPERTIES LABELS bench TIMEOUT 300)
+  endif()
+endif()

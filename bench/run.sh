@@ -22,6 +22,12 @@ else
   "$root/build/bin/hemirad_bench_engine_overhead" 4000000 3 > "$out/engine_overhead.csv"
 fi
 pvpython "$root/bench/strategies.py" $quick --out "$out"
+pvpython "$root/bench/scaling.py" $quick --out "$out"
+if [ -z "$quick" ]; then
+  for scene in open_scene room_opening; do
+    pvpython "$root/bench/error_profile.py" "$scene" --cache "$out/cache" --out "$out/error_profile_$scene.md"
+  done
+fi
 
 {
   echo "# HemiRad benchmark results"
@@ -47,6 +53,19 @@ pvpython "$root/bench/strategies.py" $quick --out "$out"
   echo "UniformFraction 0.2, ConvergenceThreshold 1e-5. Plots: \`rmse_vs_time_<scene>.png\`."
   echo
   cat "$out/strategies.md"
+  echo
+  echo "## Scaling with the mesh and the threads; the matrix method as a peer"
+  echo
+  echo "Plot: \`scaling.png\`. Rerun: \`pvpython bench/scaling.py\` (with \`PYTHONPATH=build/python\`)."
+  echo
+  cat "$out/scaling.md"
+  if [ -z "$quick" ]; then
+    echo
+    echo "## Where the error is"
+    echo
+    echo "\`pvpython bench/error_profile.py SCENE\`: which patches carry the squared error."
+    for scene in open_scene room_opening; do echo; cat "$out/error_profile_$scene.md"; done
+  fi
 } > "$results"
 
 # The VTK-only baseline and the micro-kernels: their own files and sections
@@ -65,4 +84,7 @@ if [ -x "$bin/hemirad_bench_micro_kernels" ]; then
     --benchmark_out="$out/micro_kernels.json" --benchmark_out_format=json > /dev/null
 fi
 python3 "$root/bench/sections_extra.py" "$out" >> "$results"
+python3 "$root/bench/targets.py" "$out" >> "$results"
+# What the figures mean (written from a full run; bench/analysis.md).
+if [ -z "$quick" ]; then cat "$root/bench/analysis.md" >> "$results"; fi
 echo "wrote $results"

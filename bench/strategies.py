@@ -138,7 +138,7 @@ def main():
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     budgets = [100000, 400000] if args.quick else [100000, 400000, 1600000, 6400000]
-    seeds = [1, 2] if args.quick else [1, 2, 3]
+    seeds = [1, 2] if args.quick else [1, 2, 3, 4, 5]
     ref_rays = 200000 if args.quick else 2000000
     configs = [c for c in CONFIGS if not args.quick or c[0] in QUICK_CONFIGS]
     rows, memory = [], []
