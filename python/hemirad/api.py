@@ -74,8 +74,8 @@ def solve(polydata, strategy="Auto", rays=1000000, seed=0, materials=None, **opt
     """Solves the radiosity of a surface; returns Solution (output, stats).
 
     polydata: a vtkPolyData (other data sets: their outer surface; multiblock
-      or partitioned collections: merged, one surface per block). The input is
-      not modified.
+      or partitioned collections: merged, one surface per block; vtkOBJReader
+      output: its MaterialIds are the surfaces). The input is not modified.
     strategy: 'Uniform', 'LocalDensity', 'GlobalDensity',
       'GlobalDensityDynamic', 'VisibleSurface', 'VisibleSurfaceNeighbours',
       'VisibleSurfaceDynamic' or 'Auto' (default: Auto, which picks Uniform or
@@ -100,14 +100,23 @@ def solve(polydata, strategy="Auto", rays=1000000, seed=0, materials=None, **opt
     if unknown:
         raise TypeError("hemirad.solve() got unknown option(s) %s; the options are: %s"
                         % (", ".join(unknown), ", ".join(sorted(OPTIONS))))
-    surface = as_surface(polydata, options.get("surface_array", "SurfaceId"))
+    surface_array = options.get("surface_array", "SurfaceId")
+    surface = as_surface(polydata, surface_array)
+    # vtkOBJReader output (read without hemirad.pipeline.read_surface): its
+    # MaterialIds are the surfaces.
+    obj_materials = (surface.GetCellData().GetArray(surface_array) is None and
+                     surface.GetCellData().GetArray("MaterialIds") is not None and
+                     surface.GetFieldData().GetAbstractArray("MaterialNames") is not None)
+    if (materials is not None or obj_materials) and surface is polydata:
+        copy = vtkPolyData()
+        copy.ShallowCopy(polydata)
+        # New arrays must not appear on the caller's mesh.
+        copy.GetCellData().ShallowCopy(polydata.GetCellData())
+        copy.GetFieldData().ShallowCopy(polydata.GetFieldData())
+        surface = copy
+    if obj_materials:
+        _materials.obj_reader_surfaces(surface, surface_array)
     if materials is not None:
-        if surface is polydata:
-            copy = vtkPolyData()
-            copy.ShallowCopy(polydata)
-            # New arrays must not appear on the caller's mesh.
-            copy.GetCellData().ShallowCopy(polydata.GetCellData())
-            surface = copy
         _materials.apply(surface, materials,
                          surface_array=options.get("surface_array", "SurfaceId"),
                          reflectance_array=options.get("reflectance_array", "Reflectance"),

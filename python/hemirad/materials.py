@@ -131,6 +131,26 @@ def obj_surfaces(polydata, path, surface_array="SurfaceId"):
     return names
 
 
+def obj_reader_surfaces(polydata, surface_array="SurfaceId"):
+    """SurfaceId and SurfaceNames from vtkOBJReader's MaterialIds cell array
+    and MaterialNames field array, when the file itself is not at hand.
+
+    ParaView 5.11's reader misnames the first material when no face comes
+    before the first usemtl: its faces get id 1, whose name is NO_MATERIAL,
+    while the name is at index 0 (which later uses of it get). Ids 1 are
+    then renumbered 0. Returns the names ([] without those arrays)."""
+    ids = polydata.GetCellData().GetArray("MaterialIds")
+    names = polydata.GetFieldData().GetAbstractArray("MaterialNames")
+    if ids is None or names is None or not names.IsA("vtkStringArray"):
+        return []
+    names = [names.GetValue(i) for i in range(names.GetNumberOfValues())]
+    values = vtk_to_numpy(ids).reshape(-1).astype(np.int32)
+    if len(names) > 1 and names[1] == "NO_MATERIAL" and names[0] != "NO_MATERIAL":
+        values = np.where(values == 1, 0, values)
+    set_surfaces(polydata, values, names, surface_array)
+    return names
+
+
 def _leaves(data, name, out):
     """(name, data set) of every leaf of a composite data set, depth first."""
     it = data.NewIterator()

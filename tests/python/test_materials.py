@@ -16,7 +16,7 @@ import hemirad
 from hemirad import materials, pipeline
 from testing import cell_array, check, finish, polydata
 from vtkmodules.vtkCommonDataModel import (vtkCompositeDataSet, vtkMultiBlockDataSet,
-                                           vtkPartitionedDataSet,
+                                           vtkPartitionedDataSet, vtkPolyData,
                                            vtkPartitionedDataSetCollection)
 from vtkmodules.vtkIOGeometry import vtkSTLWriter
 from vtkmodules.vtkIOXML import vtkXMLMultiBlockDataWriter
@@ -64,6 +64,29 @@ check(cell_array(m3, "SurfaceId").tolist() == [0, 1, 2, 1] and
       materials.surface_names(m3) == ["NO_MATERIAL", "red", "white"],
       "faces before usemtl are NO_MATERIAL, a reused material keeps its id (%s %s)"
       % (cell_array(m3, "SurfaceId"), materials.surface_names(m3)))
+# Read by vtkOBJReader itself (MaterialIds, misnamed first material): hemirad.solve
+# corrects it and gives the result of read_surface's own parsing, bitwise.
+from vtkmodules.vtkIOGeometry import vtkOBJReader  # noqa: E402
+reused = write("reused.obj", SQUARES_V + "usemtl lamp\nf 1 2 3\nusemtl floor\nf 5 8 7\nf 5 7 6\n"
+               "usemtl lamp\nf 1 3 4\n")
+rd = vtkOBJReader()
+rd.SetFileName(reused)
+rd.Update()
+raw = rd.GetOutput()
+fixed = vtkPolyData()
+fixed.DeepCopy(raw)
+names = materials.obj_reader_surfaces(fixed)
+check([names[i] for i in cell_array(fixed, "SurfaceId")] == ["lamp", "floor", "floor", "lamp"],
+      "obj_reader_surfaces corrects the reader's misnamed first material (%s, %s)"
+      % (cell_array(fixed, "SurfaceId").tolist(), names))
+rmat = write("reused.json", '{"lamp": {"emission": 3, "reflectance": 0}, "floor": {"reflectance": 0.5}}')
+a = hemirad.solve(raw, strategy="Uniform", rays=20000, seed=1, materials=rmat).output
+b = hemirad.solve(pipeline.read_surface(reused), strategy="Uniform", rays=20000, seed=1,
+                  materials=rmat).output
+check(np.array_equal(cell_array(a, "Radiosity"), cell_array(b, "Radiosity")) and
+      cell_array(raw, "SurfaceId") is None,
+      "hemirad.solve(vtkOBJReader output) uses its materials as surfaces, input untouched")
+
 # Groups (g) when there is no usemtl.
 objg = write("groups.obj", SQUARES_V + "g top\nf 5 8 7 6\ng bottom\nf 1 2 3 4\n")
 mg = pipeline.read_surface(objg)
