@@ -1,5 +1,6 @@
 #include "vtkHemisphereRadiosity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -27,6 +28,7 @@
 #include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 #include "vtkTypeInt64Array.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtksys/SystemInformation.hxx"
 
 vtkStandardNewMacro(vtkHemisphereRadiosity);
@@ -107,6 +109,63 @@ std::string mib(double bytes) {
   s.precision(bytes < 1024.0 * (1 << 20) ? 1 : 0);
   s << bytes / (1 << 20) << " MiB";
   return s.str();
+}
+
+// RadiosityColor: B (W/m^2, linear RGB) -> display sRGB bytes.
+//   1. White balance (optional): divide by the emitters' mean emission colour
+//      (power weighted) scaled to luminance 1, so that light of the lamp's
+//      colour looks white; luminance is unchanged.
+//   2. Exposure: multiply by 2^Exposure / W, W the white point: WhitePoint,
+//      or (WhitePoint 0) the 90th percentile of the balanced luminance
+//      Y = 0.2126 R + 0.7152 G + 0.0722 B over the non-emitting patches of
+//      positive area (all patches of positive area when every one emits;
+//      linear interpolation between order statistics, as numpy.percentile).
+//   3. Clamp to [0, 1] (brighter than the white point saturates: the lamp is
+//      white) and encode with the sRGB transfer function, then round(255 c).
+struct ToneMap {
+  glm::dvec3 scale{0.0};  // per channel: balance x 2^Exposure / W
+  double whitePoint = 0.0;
+};
+
+double luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+ToneMap makeToneMap(const hemirad::Scene& scene, const std::vector<glm::dvec3>& radiosity,
+                    double exposure, double whitePoint, bool whiteBalance) {
+  const auto& P = scene.patches();
+  glm::dvec3 balance(1.0);
+  if (whiteBalance) {
+    glm::dvec3 power(0.0);
+    for (const auto& p : P) power += p.emission * p.area;
+    const double y = luminance(power);
+    // A light without some channel cannot be balanced to white: leave it.
+    if (y > 0.0 && power.x > 1e-9 * y && power.y > 1e-9 * y && power.z > 1e-9 * y)
+      balance = power / y;
+  }
+  ToneMap t;
+  t.whitePoint = whitePoint;
+  if (!(whitePoint > 0.0)) {
+    std::vector<double> ys;
+    for (int pass = 0; pass < 2 && ys.empty(); ++pass)
+      for (size_t k = 0; k < P.size(); ++k)
+        if (P[k].area > 0.0 && (pass == 1 || P[k].emission == glm::dvec3(0.0)))
+          ys.push_back(luminance(radiosity[k] / balance));
+    t.whitePoint = 0.0;
+    if (!ys.empty()) {
+      std::sort(ys.begin(), ys.end());
+      const double at = 0.9 * static_cast<double>(ys.size() - 1);
+      const size_t i = static_cast<size_t>(at);
+      const double next = i + 1 < ys.size() ? ys[i + 1] : ys[i];
+      t.whitePoint = ys[i] + (at - static_cast<double>(i)) * (next - ys[i]);
+    }
+  }
+  if (t.whitePoint > 0.0) t.scale = std::exp2(exposure) / (t.whitePoint * balance);
+  return t;
+}
+
+unsigned char srgbByte(double linear) {
+  const double c = std::clamp(std::isfinite(linear) ? linear : 0.0, 0.0, 1.0);
+  const double e = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+  return static_cast<unsigned char>(std::lround(255.0 * e));
 }
 
 }  // namespace
@@ -406,6 +465,18 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   cd->AddArray(subdivision);
   cd->AddArray(complexity);
   cd->SetActiveScalars("Radiosity");
+  // Display-ready colours of the Radiosity just written (see ToneMap).
+  const ToneMap tone =
+      makeToneMap(*scene, r.radiosity, this->Exposure, this->WhitePoint, this->WhiteBalance);
+  vtkDataArray* written = cd->GetArray("Radiosity");
+  vtkNew<vtkUnsignedCharArray> color;
+  color->SetName("RadiosityColor");
+  color->SetNumberOfComponents(3);
+  color->SetNumberOfTuples(nOut);
+  for (vtkIdType i = 0; i < nOut; ++i)
+    for (int c = 0; c < 3; ++c)
+      color->SetTypedComponent(i, c, srgbByte(written->GetComponent(i, c) * tone.scale[c]));
+  cd->AddArray(color);
 
   if (hemi) {
     hemirad::adapter::GlyphRequest request;
@@ -433,6 +504,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   addField(fd, "Converged", static_cast<vtkTypeInt64>(r.converged ? 1 : 0));
   addField(fd, "Partial", static_cast<vtkTypeInt64>(r.aborted ? 1 : 0));
   addField(fd, "MemoryEstimate", memory.total() / (1 << 20));
+  addField(fd, "RadiosityColorWhitePoint", tone.whitePoint);
   vtkNew<vtkStringArray> strategy;
   strategy->SetName("Strategy");
   strategy->InsertNextValue(strategyName(this->Strategy));
@@ -504,5 +576,8 @@ void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
      << indent << "EmissionArrayName: " << this->EmissionArrayName << "\n"
      << indent << "SurfaceIdArrayName: " << this->SurfaceIdArrayName << "\n"
      << indent << "DefaultReflectance: " << this->DefaultReflectance << "\n"
-     << indent << "MemoryLimit: " << this->MemoryLimit << " MiB\n";
+     << indent << "MemoryLimit: " << this->MemoryLimit << " MiB\n"
+     << indent << "Exposure: " << this->Exposure << " stops\n"
+     << indent << "WhitePoint: " << this->WhitePoint << " W/m^2\n"
+     << indent << "WhiteBalance: " << this->WhiteBalance << "\n";
 }

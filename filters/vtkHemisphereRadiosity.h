@@ -27,12 +27,15 @@
  * - `SurfaceId` (int): the surface of each patch
  * - `RadiosityStdError` (RGB, W/m^2): standard error of Radiosity, from the
  *   spread of Batches independent solves
+ * - `RadiosityColor` (RGB unsigned char): Radiosity tone-mapped to sRGB for
+ *   display with Map Scalars off (Exposure, WhitePoint, WhiteBalance)
  * - `TransportRays`: rays shot from the patch; `SubdivisionRays`: rays spent
  *   exploring its hemisphere; `VisualComplexity`: the strategy's estimate
  * and field data `TotalEmittedPower`, `AbsorbedPower`, `BackFacePower`,
  * `EscapedPower`, `UnshotPower` (RGB, W), `EnergyBalanceError` (relative),
  * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
- * `Seed`, `Converged`, `Partial`.
+ * `Seed`, `Converged`, `Partial`, `MemoryEstimate` (MiB),
+ * `RadiosityColorWhitePoint` (W/m^2, the white point RadiosityColor used).
  *
  * Output port 1 (`Hemispheres`): the leaf spherical triangles of the
  * hemispheres of the patches in GlyphPatchIds (or the GlyphCount patches with
@@ -261,6 +264,23 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkGetMacro(MemoryLimit, vtkIdType);
   ///@}
 
+  ///@{
+  /// RadiosityColor (display-ready sRGB bytes, shown as they are with Map
+  /// Scalars off): Radiosity times 2^Exposure / WhitePoint, clamped to
+  /// [0, 1], sRGB-encoded. Exposure in stops (+1: twice as bright).
+  /// WhitePoint in W/m^2: the radiosity (luminance) shown as white; 0
+  /// (default): the 90th percentile of the non-emitting patches' luminance.
+  /// WhiteBalance (default on): colours are divided by the emitters' mean
+  /// colour first, so the light's own colour looks white (luminance kept).
+  hemiradSetClampMacro(Exposure, double, -30.0, 30.0);
+  vtkGetMacro(Exposure, double);
+  hemiradSetClampMacro(WhitePoint, double, 0.0, 1e300);
+  vtkGetMacro(WhitePoint, double);
+  vtkSetMacro(WhiteBalance, bool);
+  vtkGetMacro(WhiteBalance, bool);
+  vtkBooleanMacro(WhiteBalance, bool);
+  ///@}
+
   /// The memory limit in MiB that applies (MemoryLimit, or the automatic
   /// one); 0 when none does.
   vtkIdType GetEffectiveMemoryLimit() const;
@@ -315,6 +335,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   int GlyphCount{4};
   double GlyphScale{0.5};
   vtkIdType MemoryLimit{0};
+  double Exposure{0.0};
+  double WhitePoint{0.0};
+  bool WhiteBalance{true};
 };
 
 #endif

@@ -161,6 +161,27 @@
           the physical memory. The estimate is in the field data (MemoryEstimate, MiB).</Documentation>
       </IdTypeVectorProperty>
 
+      <DoubleVectorProperty name="Exposure" command="SetExposure" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="-30" max="30"/>
+        <Documentation>Brightness of the RadiosityColor array, in stops (+1 doubles it, -1
+          halves it). RadiosityColor is Radiosity (W/m^2) times 2^Exposure / WhitePoint, clamped
+          to [0, 1] and sRGB-encoded into unsigned char RGB: colour the output by RadiosityColor
+          with Map Scalars off to see the lit scene as an image would show it.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="WhitePoint" command="SetWhitePoint" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Radiosity (luminance, W/m^2) shown as white in RadiosityColor; brighter
+          patches saturate. 0: automatic, the 90th percentile of the luminance of the patches
+          that do not emit. Set a value to compare runs with the same colour scale.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="WhiteBalance" command="SetWhiteBalance" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>On: RadiosityColor divides each channel by the emitters' mean colour
+          (scaled to luminance 1), so surfaces lit by a yellowish lamp look white, as in the
+          classic Cornell box pictures; luminance is unchanged. Off: the light's colour tints
+          everything.</Documentation>
+      </IntVectorProperty>
+
       <PropertyGroup label="Glyphs">
         <Property name="GlyphPatchIds"/>
         <Property name="GlyphCount"/>
@@ -183,6 +204,11 @@
         <Property name="NumberOfThreads"/>
         <Property name="TwoSided"/>
         <Property name="MemoryLimit"/>
+      </PropertyGroup>
+      <PropertyGroup label="Output">
+        <Property name="Exposure"/>
+        <Property name="WhitePoint"/>
+        <Property name="WhiteBalance"/>
       </PropertyGroup>
       <PropertyGroup label="Materials">
         <Property name="ReflectanceArrayName"/>

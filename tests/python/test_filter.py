@@ -164,4 +164,65 @@ out, msgs, _ = run(data, Rays=20000)
 H = cell_array(out, "Irradiance")[1, 0]
 check(H > 0.05, "a star polygon emits towards its normal side: receiver irradiance %.4f" % H)
 
+
+# --- RadiosityColor: Radiosity tone-mapped to sRGB bytes. --------------------
+def srgb_bytes(linear):
+    c = np.clip(linear, 0.0, 1.0)
+    e = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    return np.floor(255.0 * e + 0.5).astype(int)  # round half away from zero (c >= 0)
+
+
+# Two squares facing away from each other, reflectance 0: B = E exactly.
+pts = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, -1), (0, 1, -1), (1, 1, -1), (1, 0, -1)]
+grey = polydata(pts, [(0, 1, 2, 3), (4, 5, 6, 7)], reflectance=[0.0, 0.0], emission=[1.0, 0.5])
+out, msgs, _ = run(grey, Rays=1000, WhitePoint=1.0)
+col = cell_array(out, "RadiosityColor")
+check(out.GetCellData().GetArray("RadiosityColor").GetDataTypeAsString() == "unsigned char"
+      and col.shape == (2, 3), "RadiosityColor: unsigned char RGB per cell")
+# sRGB(1) = 1 -> 255; sRGB(0.5) = 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354 -> 188.
+check((col[0] == 255).all() and (col[1] == 188).all(),
+      "WhitePoint 1: B = 1 -> 255, B = 0.5 -> 188 (got %s)" % col.tolist())
+out, _, _ = run(grey, Rays=1000, WhitePoint=1.0, Exposure=-1.0)
+col = cell_array(out, "RadiosityColor")
+# Exposure -1 halves: 0.5 -> 188, 0.25 -> sRGB 0.5371 -> 137.
+check((col[0] == 188).all() and (col[1] == 137).all(),
+      "Exposure -1 stop: B = 1 -> 188, B = 0.5 -> 137 (got %s)" % col.tolist())
+out, _, _ = run(grey, Rays=1000)
+col = cell_array(out, "RadiosityColor")
+# Every patch emits: the white point is the 90th percentile over all of them,
+# 0.5 + 0.9 x (1 - 0.5) = 0.95; B = 1 saturates, 0.5 / 0.95 = 0.526 -> sRGB 0.752 -> 192.
+check(abs(field(out, "RadiosityColorWhitePoint") - 0.95) < 1e-12 and (col[0] == 255).all()
+      and (col[1] == srgb_bytes(0.5 / 0.95)).all() and srgb_bytes(0.5 / 0.95) == 192,
+      "automatic white point 0.95 (90th percentile): %s" % col.tolist())
+# White balance: a yellowish light looks white, a grey one is unchanged.
+warm = polydata(pts, [(0, 1, 2, 3), (4, 5, 6, 7)], reflectance=[0.0, 0.0],
+                emission=[[2.0, 1.0, 0.5], [0.0, 0.0, 0.0]])
+out, _, _ = run(warm, Rays=1000, WhitePoint=2.0)
+col = cell_array(out, "RadiosityColor")
+y = 0.2126 * 2 + 0.7152 * 1 + 0.0722 * 0.5
+check((col[0] == srgb_bytes(y / 2.0)).all(), "WhiteBalance: the light's own colour is grey "
+      "of its luminance (%s, expected %d)" % (col[0].tolist(), srgb_bytes(y / 2.0)))
+out, _, _ = run(warm, Rays=1000, WhitePoint=2.0, WhiteBalance=False)
+col = cell_array(out, "RadiosityColor")
+check(col[0].tolist() == srgb_bytes(np.array([2.0, 1.0, 0.5]) / 2.0).tolist() == [255, 188, 137],
+      "WhiteBalance off: (2, 1, 0.5) W/m^2 / 2 -> %s" % col[0].tolist())
+
+# The Cornell box: every byte follows the documented mapping; the look.
+out, msgs, _ = run(cb, Rays=1000000, Seed=1)
+B, E = cell_array(out, "Radiosity"), cell_array(out, "Emission")
+col = cell_array(out, "RadiosityColor")
+power = (E * 0.130 * 0.105 / 64).sum(axis=0)  # every light patch has the same area
+balance = power / (power @ [0.2126, 0.7152, 0.0722])
+Y = (B / balance) @ [0.2126, 0.7152, 0.0722]
+W = np.percentile(Y[E.sum(axis=1) == 0], 90)
+check(abs(field(out, "RadiosityColorWhitePoint") - W) < 1e-9 * W,
+      "Cornell box white point = 90th percentile of the balanced luminance (%.4f)" % W)
+check(np.array_equal(col, srgb_bytes(B / balance / W)),
+      "Cornell box: every RadiosityColor byte = sRGB(clamp(B / balance / W))")
+mean = {s: col[sid == s].mean(axis=0) for s in range(9)}
+check((col[sid == 8] == 255).all(), "the light is white")
+check(mean[7][0] > 2 * mean[7][1] and mean[6][1] > 1.5 * mean[6][0],
+      "the left wall is red %s, the right wall green %s" % (mean[7].round(), mean[6].round()))
+check(abs(mean[4][0] - mean[4][2]) < 0.2 * mean[4][1] and mean[4].min() > 100,
+      "the white walls look light grey, not yellow: back wall %s" % mean[4].round())
 finish()

@@ -48,4 +48,17 @@ f.UpdatePipeline()
 glyphs = servermanager.Fetch(f, idx=1)
 ids = set(cell_array(glyphs, "PatchId").tolist()) if glyphs.GetNumberOfCells() else set()
 check(ids == {3, 40}, "GlyphPatchIds through the proxy select the glyphs: %s" % sorted(ids))
+# Shown in a render view: the hemispheres are coloured by Density (their
+# active scalars); RadiosityColor is shown as it is with MapScalars off.
+from paraview.simple import CreateRenderView, OutputPort, Show  # noqa: E402
+view = CreateRenderView()
+hemispheres = Show(OutputPort(f, 1), view)
+check(list(hemispheres.ColorArrayName) == ["CELLS", "Density"],
+      "the Hemispheres port is coloured by Density when shown (%s)" % list(hemispheres.ColorArrayName))
+surface = Show(f, view)
+surface.ColorArrayName = ["CELLS", "RadiosityColor"]
+surface.MapScalars = 0
+check(cell_array(vs, "RadiosityColor") is not None
+      and cell_array(vs, "RadiosityColor").shape == (19 * 36, 3),
+      "RadiosityColor through the proxy: one RGB byte triple per patch")
 finish()
