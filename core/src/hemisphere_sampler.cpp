@@ -102,7 +102,7 @@ double HemisphereSampler::allocation(uint32_t patch, size_t leaf) const {
 // patch of the hemisphere; trailing ones join the last), so no part of the
 // hemisphere is left without rays, however few rays the patch has: with one
 // ray the single stratum is the whole hemisphere (plain cosine sampling).
-// Cost O(n log L) per patch and iteration, not O(L).
+// Cost O(n log(L / n)) per patch and iteration (at most O(n + L)).
 void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
                                        const Philox4x32& gen) {
   const double uf = options_.uniformFraction;
@@ -126,10 +126,17 @@ void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint
     st.firstLeaf.push_back(0);
     st.rayPrefix.push_back(0);
     size_t lastLeaf = leaves.size();  // leaf of the previous position
+    size_t next = 1;                  // first entry of mix above the current position
     for (uint64_t j = 0; j < n; ++j) {
       const double x = (static_cast<double>(j) + offset) / static_cast<double>(n) * total;
-      auto it = std::upper_bound(mix.begin() + 1, mix.end(), x);
-      const size_t k = std::min(static_cast<size_t>(it - mix.begin()) - 1, leaves.size() - 1);
+      // The positions increase: search for the upper bound of x forward from
+      // the previous one, galloping, so an iteration costs O(n log(L / n)).
+      size_t step = 1;
+      while (next + step < mix.size() && !(x < mix[next + step])) step *= 2;
+      next = static_cast<size_t>(
+          std::upper_bound(mix.begin() + next, mix.begin() + std::min(next + step + 1, mix.size()), x) -
+          mix.begin());
+      const size_t k = std::min(next - 1, leaves.size() - 1);
       if (k == lastLeaf) {
         ++st.rayPrefix.back();
       } else {
