@@ -235,6 +235,14 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   // cells each polygon bounds.
   vtkSmartPointer<vtkPolyData> input = vtkPolyData::SafeDownCast(given);
   if (!input) {
+    // Not tested under MPI: a piece's surface includes the faces it shares
+    // with other pieces; ghost cells should let vtkDataSetSurfaceFilter tell
+    // them apart (not verified here), so their absence is worth a warning.
+    if (controller && lead && !given->HasAnyGhostCells())
+      vtkWarningMacro("A parallel run with " << given->GetClassName()
+                      << " input and no ghost cells: each process uses the surface of its "
+                         "own piece, so faces between pieces become walls. Generate ghost "
+                         "cells first, or extract the surface of the whole dataset.");
     vtkNew<vtkDataSetSurfaceFilter> surface;
     surface->SetInputData(given);
     surface->SetContainerAlgorithm(this);

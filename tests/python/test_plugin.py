@@ -61,4 +61,15 @@ surface.MapScalars = 0
 check(cell_array(vs, "RadiosityColor") is not None
       and cell_array(vs, "RadiosityColor").shape == (19 * 36, 3),
       "RadiosityColor through the proxy: one RGB byte triple per patch")
+# Any dataset is accepted (the GUI enables the filter for it): an image's
+# surface, 6 faces of 20 x 20 quads.
+from paraview.simple import Wavelet  # noqa: E402
+image = Wavelet()
+domain = f.GetProperty("Input").FindDomain("vtkSMDataTypeDomain")
+check(domain is not None and domain.IsInDomain(image.SMProxy, 0) == 1,
+      "the Input domain accepts vtkImageData")
+g = HemisphereRadiosity(Input=image, Rays=1000)  # noqa: F821
+g.UpdatePipeline()
+check(g.GetDataInformation().GetNumberOfCells() == 6 * 20 * 20,
+      "an image through the filter: its surface, 2400 quads")
 finish()
