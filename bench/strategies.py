@@ -30,7 +30,8 @@ import scenes as scene_lib
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD = os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build"))
 
-# (label, Strategy, Subdivision, Allocation)
+# (label, Strategy, Subdivision, Allocation). The visible-surface criteria
+# and Auto are adaptive by definition (they ignore Subdivision).
 CONFIGS = [
     ("Uniform", "Uniform", "Adaptive", "Projected"),
     ("LocalDensity/Regular", "LocalDensity", "Regular", "Projected"),
@@ -38,6 +39,7 @@ CONFIGS = [
     ("GlobalDensity/Regular", "GlobalDensity", "Regular", "Projected"),
     ("GlobalDensity/Adaptive", "GlobalDensity", "Adaptive", "Projected"),
     ("GlobalDensityDynamic/Regular", "GlobalDensityDynamic", "Regular", "Projected"),
+    ("GlobalDensityDynamic/Adaptive", "GlobalDensityDynamic", "Adaptive", "Projected"),
     ("VisibleSurface", "VisibleSurface", "Adaptive", "Projected"),
     ("VisibleSurfaceNeighbours", "VisibleSurfaceNeighbours", "Adaptive", "Projected"),
     ("VisibleSurfaceDynamic", "VisibleSurfaceDynamic", "Adaptive", "Projected"),
