@@ -52,10 +52,16 @@ def parser():
                    help="do not render the Cornell box PNG (default: render it)")
     g.add_argument("--render-size", type=int, default=800, metavar="PIXELS",
                    help="width and height of the --render PNG in pixels (default 800)")
-    g.add_argument("--exposure", type=float, default=None,
-                   help="PNG brightness: colour = radiosity (W/m^2) x exposure (m^2/W) before "
-                        "sRGB encoding (default: automatic, the 90th percentile of the "
-                        "non-emitters at 0.8)")
+    g.add_argument("--exposure", type=float, default=0.0,
+                   help="brightness of RadiosityColor (and so of the PNG) in stops: colour = "
+                        "radiosity x 2^exposure / white point, sRGB-encoded; +1 is twice as "
+                        "bright, -30..30 (default 0)")
+    g.add_argument("--white-point", type=float, default=0.0,
+                   help="radiosity (luminance, W/m^2) shown as white; 0: the 90th percentile of "
+                        "the non-emitting patches (default 0)")
+    g.add_argument("--no-white-balance", dest="white_balance", action="store_false",
+                   help="keep the light's colour instead of dividing colours by the emitters' "
+                        "mean colour (default: white balance on)")
     g.add_argument("--glyphs", metavar="FILE.vtu",
                    help="write the hemisphere glyphs (the Hemispheres port: leaves coloured "
                         "by Density) to this .vtu (default: none; empty for Uniform)")
@@ -134,7 +140,8 @@ CHECKS = [
     ("resolution", lambda v: 1 <= v <= 1024, "an integer in [1, 1024]"),
     ("max_level", lambda v: 0 <= v <= 8, "an integer in [0, 8]"),
     ("uniform_fraction", lambda v: 0 <= v <= 1, "a number in [0, 1]"),
-    ("exposure", lambda v: v is None or v > 0, "a number > 0"),
+    ("exposure", lambda v: -30 <= v <= 30, "a number of stops in [-30, 30]"),
+    ("white_point", lambda v: 0 <= v <= 1e300, "a number >= 0 (0: automatic)"),
     ("render_size", lambda v: 16 <= v <= 8192, "an integer in [16, 8192]"),
     ("density_threshold", lambda v: 0 <= v <= 1e9, "a number in [0, 1e9]"),
     ("glyph_count", lambda v: 0 <= v <= 100000, "an integer in [0, 100000]"),

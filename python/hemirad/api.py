@@ -37,6 +37,9 @@ OPTIONS = {
     "glyph_count": "hemispheres drawn on .hemispheres when glyph_patch_ids is empty (default 4)",
     "glyph_patch_ids": "cell ids whose hemispheres are drawn (default: the most subdivided)",
     "glyph_scale": "glyph radius / sqrt(patch area) (default 0.5)",
+    "exposure": "RadiosityColor brightness in stops, -30..30 (default 0)",
+    "white_point": "radiosity shown as white in RadiosityColor, W/m^2; 0: automatic (default 0)",
+    "white_balance": "RadiosityColor divided by the emitters' mean colour (default True)",
     "progress": "callable(fraction, text) called as the solve advances (default None)",
 }
 
@@ -45,7 +48,8 @@ class Solution(tuple):
     """(output, stats) with the extra attributes hemispheres and warnings.
 
     output: vtkPolyData, the input's cells with Radiosity, Irradiance,
-    RadiosityStdError (RGB, W/m^2), Emission, Reflectance, SurfaceId,
+    RadiosityStdError (RGB, W/m^2), RadiosityColor (sRGB bytes), Emission,
+    Reflectance, SurfaceId,
     TransportRays, SubdivisionRays, VisualComplexity cell arrays.
     stats: {field-data name: value}, e.g. TotalEmittedPower, AbsorbedPower,
     EscapedPower, BackFacePower, UnshotPower (RGB tuples, W),
@@ -90,7 +94,8 @@ def solve(polydata, strategy="Auto", rays=1000000, seed=0, materials=None, **opt
       threads, two_sided, reflectance_array, emission_array, surface_array,
       default_reflectance, subdivision,
       max_level, uniform_fraction, density_threshold, allocation,
-      glyph_count, glyph_patch_ids, glyph_scale, progress).
+      glyph_count, glyph_patch_ids, glyph_scale, exposure, white_point,
+      white_balance, progress).
 
     Raises TypeError for an unknown option, pipeline.PipelineError when the
     filter rejects the input or an option, materials.MaterialError for a

@@ -114,7 +114,8 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
           threads=0, two_sided=False, reflectance_array="Reflectance",
           emission_array="Emission", surface_array="SurfaceId", default_reflectance=0.5,
           strategy="Uniform", subdivision="Adaptive", max_level=3, uniform_fraction=0.2,
-          progress=None, allocation="Projected", density_threshold=1.0):
+          progress=None, allocation="Projected", density_threshold=1.0, exposure=0.0,
+          white_point=0.0, white_balance=True):
     """Runs vtkHemisphereRadiosity on a vtkPolyData.
 
     Returns (output polydata, warnings list). Raises PipelineError with the
@@ -128,7 +129,8 @@ def solve(surface, rays=1000000, seed=0, threshold=1e-3, max_iterations=1000, ba
         surface_array=surface_array, default_reflectance=default_reflectance,
         strategy=strategy, subdivision=subdivision, max_level=max_level,
         uniform_fraction=uniform_fraction, progress=progress, allocation=allocation,
-        density_threshold=density_threshold)
+        density_threshold=density_threshold, exposure=exposure, white_point=white_point,
+        white_balance=white_balance)
     return out, warnings
 
 
@@ -138,7 +140,7 @@ def solve_with_glyphs(surface, rays=1000000, seed=0, threshold=1e-3, max_iterati
                       default_reflectance=0.5, strategy="Uniform", subdivision="Adaptive",
                       max_level=3, uniform_fraction=0.2, progress=None, allocation="Projected",
                       density_threshold=1.0, glyph_count=4, glyph_patch_ids=None,
-                      glyph_scale=0.5):
+                      glyph_scale=0.5, exposure=0.0, white_point=0.0, white_balance=True):
     """solve() that also returns the Hemispheres port: (output, hemispheres, warnings)."""
     f = vtkHemisphereRadiosity()
     f.SetInputData(surface)
@@ -167,6 +169,9 @@ def solve_with_glyphs(surface, rays=1000000, seed=0, threshold=1e-3, max_iterati
     f.SetDensityThreshold(density_threshold)
     f.SetGlyphCount(int(glyph_count))
     f.SetGlyphScale(glyph_scale)
+    f.SetExposure(exposure)
+    f.SetWhitePoint(white_point)
+    f.SetWhiteBalance(bool(white_balance))
     ids = list(glyph_patch_ids or [])
     f.SetNumberOfGlyphPatchIds(len(ids))
     for i, v in enumerate(ids):
@@ -365,7 +370,9 @@ def run(args):
         subdivision=args.subdivision, max_level=args.max_level,
         uniform_fraction=args.uniform_fraction, progress=bar, allocation=args.allocation,
         density_threshold=opt("density_threshold", 1.0), glyph_count=opt("glyph_count", 4),
-        glyph_patch_ids=opt("glyph_patches"), glyph_scale=opt("glyph_scale", 0.5))
+        glyph_patch_ids=opt("glyph_patches"), glyph_scale=opt("glyph_scale", 0.5),
+        exposure=opt("exposure", 0.0) or 0.0, white_point=opt("white_point", 0.0),
+        white_balance=opt("white_balance", True))
     if bar:
         bar.done()
     if rank == 0:
@@ -396,7 +403,7 @@ def run(args):
             print("wrote %s (%d hemispheres)" % (args.glyphs, _count_patches(glyphs)))
     if render and not controller:
         n = opt("render_size", 800)
-        render_png(result, render, size=(n, n), camera=camera, exposure=args.exposure,
+        render_png(result, render, size=(n, n), camera=camera,
                    glyphs=glyphs if opt("render_glyphs") else None,
                    cull_back=not args.two_sided)
         print("wrote " + render)

@@ -43,6 +43,10 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
                cull_back=True):
     """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
 
+    Colours: the filter's RadiosityColor (its Exposure, WhitePoint and
+    WhiteBalance), as the GUI shows it with Map Scalars off; without that
+    array, or with `exposure` (a multiplier of W/m^2), tone_map's.
+
     camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
     a camera that frames the whole surface from 30 degrees to the side and
     20 degrees above its +z view. glyphs: the Hemispheres port, drawn on top
@@ -58,7 +62,10 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
 
     shown = vtkPolyData()
     shown.ShallowCopy(polydata)
-    shown.GetCellData().AddArray(tone_map(polydata, exposure))
+    colors = polydata.GetCellData().GetArray("RadiosityColor")
+    if colors is None or exposure is not None:
+        shown.GetCellData().ShallowCopy(polydata.GetCellData())
+        shown.GetCellData().AddArray(tone_map(polydata, exposure))
     shown.GetCellData().SetActiveScalars("RadiosityColor")
     mapper = vtkPolyDataMapper()
     mapper.SetInputData(shown)

@@ -59,6 +59,13 @@ check(len(seen) > 0 and all(0.0 <= f <= 1.0 for f, _ in seen) and
       any("batch" in (t or "").lower() for _, t in seen),
       "progress=callable gets fractions in [0, 1] and the phase text (%d calls)" % len(seen))
 
+bright = hemirad.solve(scene, strategy="Uniform", rays=20000, seed=2)
+dim = hemirad.solve(scene, strategy="Uniform", rays=20000, seed=2, exposure=-1)
+cb, cd = cell_array(bright.output, "RadiosityColor"), cell_array(dim.output, "RadiosityColor")
+check(np.array_equal(cell_array(bright.output, "Radiosity"), cell_array(dim.output, "Radiosity"))
+      and cb is not None and (cd <= cb).all() and (cd < cb).any(),
+      "exposure=-1 darkens RadiosityColor, Radiosity unchanged")
+
 # --- Reproducible for a seed; a different seed differs. ---
 a = cell_array(hemirad.solve(scene, rays=50000, seed=9).output, "Radiosity")
 b = cell_array(hemirad.solve(scene, rays=50000, seed=9, threads=1).output, "Radiosity")

@@ -131,7 +131,8 @@ for action in parser()._actions:
         check(("default %s" % shown) in action.help,
               "%s: the help's default (%s) is the real default %r" % (flag, action.help[-40:],
                                                                      action.default))
-for option, unit in (("--emission-array", "W/m^2"), ("--exposure", "m^2/W"),
+for option, unit in (("--emission-array", "W/m^2"), ("--exposure", "stops"),
+                     ("--white-point", "W/m^2"),
                      ("--glyph-scale", "sqrt(patch area)"), ("--materials", "W/m^2")):
     action = [a for a in parser()._actions if option in a.option_strings][0]
     check(unit in action.help, "%s gives its unit (%s)" % (option, unit))
@@ -265,6 +266,17 @@ p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", 
                    cwd=work, capture_output=True, text=True, timeout=300)
 check(p.returncode == 0 and os.path.isfile(os.path.join(work, "old.png")),
       "the old --png flag still renders")
+p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+                    "-o", "dark.vtu", "--rays", "20000", "--render", "dark.png", "--exposure", "-2"],
+                   cwd=work, capture_output=True, text=True, timeout=300)
+dark, old = os.path.join(work, "dark.png"), os.path.join(work, "old.png")
+if os.path.isfile(dark) and os.path.isfile(old):
+    d, b = png_pixels(dark), png_pixels(old)
+    lit = b.sum(axis=2) > 30
+    check(d[lit].mean() < 0.8 * b[lit].mean(),
+          "--exposure -2 renders darker (%.0f vs %.0f)" % (d[lit].mean(), b[lit].mean()))
+else:
+    check(False, "--exposure -2 renders (%s)" % p.stderr.strip()[-200:])
 code, out, err = cli(vtp, "-o", "x.vtu", "--render-glyphs")
 check(code == 2 and "--render PNG" in err, "--render-glyphs without --render is refused")
 
