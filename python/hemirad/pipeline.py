@@ -263,7 +263,8 @@ def field_value(data, name, component=None):
 def field_values(data):
     """Every field-data array of `data` as {name: value}: a string, an int
     (integer arrays), a float, a tuple (one tuple of several components), or
-    a numpy array (arrays of several tuples, e.g. a per-iteration history)."""
+    a numpy array (arrays of several tuples, and always ConvergenceHistory
+    and BatchHistory, one row per tuple)."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
     out = {}
     fd = data.GetFieldData()
@@ -279,7 +280,7 @@ def field_values(data):
         if not a.IsA("vtkDataArray") or a.GetNumberOfTuples() == 0:
             continue
         v = vtk_to_numpy(a)
-        if a.GetNumberOfTuples() > 1:
+        if a.GetNumberOfTuples() > 1 or name in (HISTORY, BATCH_HISTORY):
             out[name] = v.copy()
             continue
         cast = int if v.dtype.kind in "iub" else float

@@ -146,7 +146,8 @@ def plot_convergence(result, path):
     far, seconds since the solve started, unshot / emitted power), and
     `BatchHistory`, one tuple per batch, components (batch, transport rays
     so far, seconds, estimated relative error of Radiosity over the batches
-    done so far, NaN for the first). Raises PipelineError when they are absent.
+    done so far, 0 or NaN while unknown). Raises PipelineError when they are
+    absent.
     """
     import numpy as np
     fd = result.GetFieldData()
@@ -164,21 +165,24 @@ def plot_convergence(result, path):
     if not np.isfinite(h[:, :4]).all():
         raise _error("%s has non-finite values" % HISTORY)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    for b in np.unique(h[:, 0]):
+    for i, b in enumerate(np.unique(h[:, 0])):
         m = h[:, 0] == b
         ax1.semilogy(h[m, 1], np.maximum(h[m, 4], 1e-16), lw=1,
-                     label="batch %d" % (b + 1) if b < 3 else None)
+                     label="batch %d" % (i + 1) if i < 3 else None)
     ax1.set_xlabel("iteration")
     ax1.set_ylabel("unshot / emitted power")
     ax1.set_title("Unshot power per batch")
     ax1.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=8)
-    ax2.semilogy(h[:, 3], np.maximum(h[:, 4], 1e-16), ".", ms=2, label="unshot / emitted")
+    for i, b in enumerate(np.unique(h[:, 0])):
+        m = h[:, 0] == b
+        ax2.semilogy(h[m, 3], np.maximum(h[m, 4], 1e-16), color="C0", lw=1,
+                     label="unshot / emitted, per batch" if i == 0 else None)
     bh = fd.GetArray(BATCH_HISTORY)
     if bh is not None and bh.GetNumberOfComponents() >= 4 and bh.GetNumberOfTuples() > 0:
         b = vtk_to_numpy(bh).reshape(bh.GetNumberOfTuples(), -1)
         ok = np.isfinite(b[:, 3]) & (b[:, 3] > 0)
-        ax2.semilogy(b[ok, 2], b[ok, 3], "o-", label="estimated relative error")
+        ax2.semilogy(b[ok, 2], b[ok, 3], "o-", color="C1", label="estimated relative error")
     ax2.set_xlabel("time (s)")
     ax2.set_title("Against time")
     ax2.grid(True, which="both", alpha=0.3)
