@@ -513,6 +513,33 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   addField(fd, "Partial", static_cast<vtkTypeInt64>(r.aborted ? 1 : 0));
   addField(fd, "MemoryEstimate", memory.total() / (1 << 20));
   addField(fd, "RadiosityColorWhitePoint", tone.whitePoint);
+  // Convergence history (hemirad::SolverResult::history / batchHistory).
+  vtkNew<vtkDoubleArray> history, batches;
+  history->SetName("ConvergenceHistory");
+  history->SetNumberOfComponents(5);
+  history->SetComponentName(0, "Batch");
+  history->SetComponentName(1, "Iteration");
+  history->SetComponentName(2, "TransportRays");
+  history->SetComponentName(3, "Seconds");
+  history->SetComponentName(4, "UnshotFraction");
+  for (const auto& h : r.history) {
+    const double row[5] = {static_cast<double>(h.batch), static_cast<double>(h.iteration),
+                           static_cast<double>(h.rays), h.seconds, h.unshotFraction};
+    history->InsertNextTypedTuple(row);
+  }
+  batches->SetName("BatchHistory");
+  batches->SetNumberOfComponents(4);
+  batches->SetComponentName(0, "Batch");
+  batches->SetComponentName(1, "TransportRays");
+  batches->SetComponentName(2, "Seconds");
+  batches->SetComponentName(3, "RelativeError");
+  for (const auto& b : r.batchHistory) {
+    const double row[4] = {static_cast<double>(b.batch), static_cast<double>(b.rays), b.seconds,
+                           b.relativeError};
+    batches->InsertNextTypedTuple(row);
+  }
+  fd->AddArray(history);
+  fd->AddArray(batches);
   vtkNew<vtkStringArray> strategy;
   strategy->SetName("Strategy");
   strategy->InsertNextValue(strategyName(this->Strategy));

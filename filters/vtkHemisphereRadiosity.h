@@ -35,7 +35,14 @@
  * `EscapedPower`, `UnshotPower` (RGB, W), `EnergyBalanceError` (relative),
  * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
  * `Seed`, `Converged`, `Partial`, `MemoryEstimate` (MiB),
- * `RadiosityColorWhitePoint` (W/m^2, the white point RadiosityColor used).
+ * `RadiosityColorWhitePoint` (W/m^2, the white point RadiosityColor used),
+ * `ConvergenceHistory` (one tuple per iteration of every batch, in order:
+ * batch, iteration (from 1), transport rays of the solve so far, seconds
+ * since the solve started, the batch's unshot / emitted power after it; at
+ * most 100000 per batch) and `BatchHistory` (one tuple per finished batch:
+ * batch, rays so far, seconds, relative error of the mean so far:
+ * sqrt(area-weighted mean SE^2) / area-weighted mean Radiosity, 0 (not yet
+ * known) for the first).
  *
  * Output port 1 (`Hemispheres`): the leaf spherical triangles of the
  * hemispheres of the patches in GlyphPatchIds (or the GlyphCount patches with

@@ -40,6 +40,8 @@ constexpr uint64_t kBlockRays = uint64_t{1} << 16;
 constexpr uint32_t kMaxBatches = 64;
 constexpr uint32_t kMaxIterations = (1u << 24) - 1;
 constexpr uint64_t kMaxRays = uint64_t{1} << 62;
+// Iterations of one batch recorded in SolverResult::history (memory bound).
+constexpr size_t kMaxHistory = 100000;
 
 enum class Outcome : uint8_t { Miss, Front, Back };
 
@@ -77,6 +79,14 @@ class BatchRunner {
     bool iterationsReached = false;  // stopped because MaxIterations was reached
     bool aborted = false;
     double unshotFraction = 0.0;  // unshot / emitted power when the batch stopped
+    uint64_t spent = 0;           // rays all processes traced in the batch
+    struct Step {
+      uint32_t iteration;  // 1-based
+      uint64_t rays;       // rays traced in the batch so far (all processes)
+      std::chrono::steady_clock::time_point when;
+      double unshotFraction;  // after the iteration
+    };
+    std::vector<Step> steps;  // at most kMaxHistory per batch
   };
 
   /// `progress(raysDoneInBatch, iteration)` returns false to abort; it is
@@ -337,6 +347,9 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     remaining -= rays;
     globalBefore += rays;
     out.iterations = it + 1;
+    if (out.steps.size() < kMaxHistory)
+      out.steps.push_back(
+          {it + 1, globalBefore, std::chrono::steady_clock::now(), nextSum / emittedSum});
     // The observed decay, power kept by patches without rays included: the
     // plan then sees how fast the unshot power really falls.
     ratio = std::clamp(nextSum / unshotSum, 0.0, 0.9999);
@@ -353,6 +366,7 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     if (!out.converged && !out.budgetSpent) out.iterationsReached = true;
   }
   for (const auto& u : unshot) out.energy.unshot += u;
+  out.spent = globalBefore;
   if (distributed) {
     // Rays per patch: only the owner counted them, so the sum is exact.
     std::vector<double> rays(out.rays.begin(), out.rays.end());
@@ -360,6 +374,23 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     for (size_t i = 0; i < n; ++i) out.rays[i] = static_cast<uint64_t>(rays[i]);
   }
   return out;
+}
+
+// sqrt(area-weighted mean over patches and channels of SE^2) / (area-weighted
+// mean over patches and channels of B), SE the standard error of the mean of
+// `done` batches from the Welford sums m2 (SolverResult::batchHistory). 0
+// (unknown) below 2 batches or without light: outputs hold no NaN.
+double relativeError(const std::vector<Patch>& patches, const std::vector<glm::dvec3>& mean,
+                     const std::vector<glm::dvec3>& m2, uint32_t done) {
+  if (done < 2) return 0.0;
+  const double k = done;
+  double se2 = 0.0, b = 0.0, area = 0.0;  // sums of A * (sum over channels), and of A
+  for (size_t i = 0; i < patches.size(); ++i) {
+    se2 += patches[i].area * sum3(m2[i]) / (k * (k - 1.0));
+    b += patches[i].area * sum3(mean[i]);
+    area += patches[i].area;
+  }
+  return b > 0.0 ? std::sqrt(se2 / (3.0 * area)) / (b / (3.0 * area)) : 0.0;
 }
 
 void checkOptions(const SolverOptions& o) {
@@ -493,6 +524,10 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
   uint32_t notConverged = 0;   // finished batches above the threshold
   double worstUnshot = 0.0;    // the largest unshot fraction of a finished batch
   uint64_t tracedRays = 0;     // transport rays traced, those of an aborted batch included
+  uint64_t spentBefore = 0;    // rays (all processes) of the batches before this one
+  auto since = [&start](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(t - start).count();
+  };
   const bool subdivides = sampler.name() != "Uniform";
   arena.execute([&] {
     // Progress is the fraction of Rays traced: subdivision rays first, then
@@ -542,6 +577,10 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
       const BatchRunner::Output o = runner.run(b, budget, report);
       before += budget;
       for (const uint64_t r : o.rays) tracedRays += r;
+      for (const auto& step : o.steps)
+        res.history.push_back({b, step.iteration, spentBefore + step.rays, since(step.when),
+                               step.unshotFraction});
+      spentBefore += o.spent;
       res.aborted = o.aborted;
       // An aborted batch stopped part-way through an iteration, so it is
       // biased low; it is used only when no batch finished (marked partial).
@@ -564,6 +603,8 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
         m2[i] += delta * (b - res.radiosity[i]);
         res.irradiance[i] += (h - res.irradiance[i]) / k;
       }
+      res.batchHistory.push_back({b, spentBefore, since(std::chrono::steady_clock::now()),
+                                  relativeError(patches, res.radiosity, m2, done)});
       res.energy.emitted += o.energy.emitted;
       res.energy.absorbed += o.energy.absorbed;
       res.energy.backFace += o.energy.backFace;

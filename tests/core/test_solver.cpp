@@ -441,3 +441,52 @@ TEST(Abort, PolledEveryBlockOfRaysAndStopsAtTheRequest) {
       << r.warnings.back();
   EXPECT_LT(r.energy.balanceError(), 1e-9);
 }
+
+TEST(History, OneRecordPerIterationAndPerBatch) {
+  // A closed furnace (rho 0.5): in iteration 1 every patch shoots, all of it
+  // lands, so the unshot fraction is exactly 0.5; it never rises (a patch
+  // that gets no ray keeps its power, the rest shrinks by rho).
+  const SceneDescription d = furnace(4, 0.5, 1.0);
+  Scene scene(d);
+  const SolverResult r = run(d, 200000, 3, 1e-4);
+  ASSERT_TRUE(r.converged);
+  ASSERT_FALSE(r.history.empty());
+  uint32_t batch = 0, iteration = 0;
+  uint64_t rays = 0;
+  double seconds = 0.0, unshot = 1.0;
+  for (const auto& h : r.history) {
+    if (h.batch != batch) {
+      EXPECT_EQ(h.batch, batch + 1);
+      EXPECT_LE(unshot, 1e-4);  // the batch ended converged
+      batch = h.batch;
+      iteration = 0;
+      unshot = 1.0;
+    }
+    EXPECT_EQ(h.iteration, iteration + 1);
+    if (h.iteration == 1) EXPECT_NEAR(h.unshotFraction, 0.5, 1e-12);
+    EXPECT_LE(h.unshotFraction, unshot * (1 + 1e-12));
+    EXPECT_GT(h.rays, rays);
+    EXPECT_GE(h.seconds, seconds);
+    iteration = h.iteration;
+    rays = h.rays;
+    seconds = h.seconds;
+    unshot = h.unshotFraction;
+  }
+  EXPECT_EQ(batch, 7u);
+  EXPECT_EQ(rays, r.transportRayCount);
+  EXPECT_LE(seconds, r.seconds);
+  ASSERT_EQ(r.batchHistory.size(), 8u);
+  EXPECT_EQ(r.batchHistory[0].relativeError, 0.0);  // one batch: no spread yet
+  EXPECT_EQ(r.batchHistory.back().rays, r.transportRayCount);
+  // The last record is the error of the result itself, from its SE.
+  double se2 = 0.0, b = 0.0, area = 0.0;
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+    const auto& se = r.radiosityStdError[i];
+    se2 += scene.patch(i).area * (se.x * se.x + se.y * se.y + se.z * se.z);
+    b += scene.patch(i).area * (r.radiosity[i].x + r.radiosity[i].y + r.radiosity[i].z);
+    area += scene.patch(i).area;
+  }
+  const double expected = std::sqrt(se2 / (3 * area)) / (b / (3 * area));
+  EXPECT_NEAR(r.batchHistory.back().relativeError, expected, 1e-9 * expected);
+  EXPECT_GT(r.batchHistory[1].relativeError, r.batchHistory.back().relativeError);
+}

@@ -24,7 +24,11 @@ names = [fd.GetAbstractArray(i).GetName() for i in range(fd.GetNumberOfArrays())
 check(set(stats) == set(names), "stats has every field array (%s)" % sorted(set(names) ^ set(stats)))
 for name in names:
     v, f = stats[name], field(out, name)
-    same = v == (tuple(f) if isinstance(f, list) else f)
+    if isinstance(v, np.ndarray):  # several tuples (ConvergenceHistory, BatchHistory)
+        a = fd.GetArray(name)
+        same = np.array_equal(v.reshape(-1), [a.GetValue(j) for j in range(a.GetNumberOfValues())])
+    else:
+        same = v == (tuple(f) if isinstance(f, list) else f)
     check(same, "stats[%s] = %r is the field value %r" % (name, v, f))
 check(isinstance(stats["Iterations"], int) and isinstance(stats["Seed"], int) and
       stats["Seed"] == 4 and stats["Strategy"] == "VisibleSurface",

@@ -221,6 +221,18 @@ check(np.array_equal(col, srgb_bytes(B / balance / W)),
       "Cornell box: every RadiosityColor byte = sRGB(clamp(B / balance / W))")
 mean = {s: col[sid == s].mean(axis=0) for s in range(9)}
 check((col[sid == 8] == 255).all(), "the light is white")
+# Convergence history as field data (the CLI's --plot reads it).
+hist = out.GetFieldData().GetArray("ConvergenceHistory")
+bh = out.GetFieldData().GetArray("BatchHistory")
+h = np.array([hist.GetTuple(i) for i in range(hist.GetNumberOfTuples())])
+b = np.array([bh.GetTuple(i) for i in range(bh.GetNumberOfTuples())])
+check(h.shape[1] == 5 and list(np.unique(h[:, 0])) == list(range(8))
+      and h[-1, 2] == field(out, "TransportRays") and (np.diff(h[:, 2]) > 0).all()
+      and (h[h[:, 0] == 7][-1, 4] <= 1e-3) and field(out, "Iterations") == h[:, 1].max(),
+      "ConvergenceHistory: (batch, iteration, rays, seconds, unshot) per iteration, %d rows"
+      % len(h))
+check(b.shape == (8, 4) and b[0, 3] == 0 and b[-1, 3] > 0 and b[-1, 1] == h[-1, 2],
+      "BatchHistory: one row per batch, relative error %.4f after 8 batches" % b[-1, 3])
 check(mean[7][0] > 2 * mean[7][1] and mean[6][1] > 1.5 * mean[6][0],
       "the left wall is red %s, the right wall green %s" % (mean[7].round(), mean[6].round()))
 check(abs(mean[4][0] - mean[4][2]) < 0.2 * mean[4][1] and mean[4].min() > 100,

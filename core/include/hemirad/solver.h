@@ -109,6 +109,28 @@ struct SolverResult {
   bool converged = false;  ///< every batch (at least one) reached the threshold
   bool aborted = false;    ///< stopped by the progress callback: partial result
   std::vector<std::string> warnings;
+
+  /// One record per shooting iteration of every batch, in order (at most
+  /// 100000 per batch): the convergence history.
+  struct Iteration {
+    uint32_t batch;       ///< 0-based
+    uint32_t iteration;   ///< 1-based, within the batch
+    uint64_t rays;        ///< transport rays of the solve so far (all processes)
+    double seconds;       ///< since the solve started
+    double unshotFraction;  ///< the batch's unshot / emitted power after it
+  };
+  std::vector<Iteration> history;
+  /// One record per finished batch: rays and seconds so far and the relative
+  /// error of the mean over the batches so far, sqrt(area-weighted mean of
+  /// SE^2) / (area-weighted mean of B), over patches and channels (0, not
+  /// yet known, for the first batch).
+  struct Batch {
+    uint32_t batch;
+    uint64_t rays;
+    double seconds;
+    double relativeError;
+  };
+  std::vector<Batch> batchHistory;
 };
 
 /// Runs the solve. Throws std::invalid_argument for bad options (on every
