@@ -48,7 +48,7 @@ void embreeError(void* user, RTCError code, const char* message) {
 struct ExcludeContext {
   RTCIntersectContext base;
   const uint32_t* triPatch;
-  const glm::dvec3* triNormal;  // null: two-sided (every face is a front)
+  bool oneSided;  // false: two-sided (every face is a front)
   uint32_t excludePatch;
   uint32_t excludeTriangle;
   float backDistance;
@@ -64,10 +64,14 @@ void excludeSource(const RTCFilterFunctionNArguments* args) {
       args->valid[i] = 0;
       continue;
     }
-    if (!ctx->triNormal) continue;
-    const glm::dvec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                       RTCRayN_dir_z(args->ray, args->N, i));
-    if (glm::dot(d, ctx->triNormal[prim]) >= 0.0) {  // a back face: remember, go on
+    if (!ctx->oneSided) continue;
+    // Embree's geometry normal points out of the front face (the side from
+    // which the vertices are counter-clockwise), as the patch normals do;
+    // using it spares a lookup of the triangle's normal in memory.
+    const float facing = RTCRayN_dir_x(args->ray, args->N, i) * RTCHitN_Ng_x(args->hit, args->N, i) +
+                         RTCRayN_dir_y(args->ray, args->N, i) * RTCHitN_Ng_y(args->hit, args->N, i) +
+                         RTCRayN_dir_z(args->ray, args->N, i) * RTCHitN_Ng_z(args->hit, args->N, i);
+    if (facing >= 0.0f) {  // a back face: remember, go on
       const float t = RTCRayN_tfar(args->ray, args->N, i);
       if (t < ctx->backDistance) {
         ctx->backDistance = t;
@@ -416,7 +420,7 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   ctx.triPatch = triPatch_.data();
   ctx.excludePatch = excludePatch;
   ctx.excludeTriangle = excludeTriangle;
-  ctx.triNormal = options_.twoSided ? nullptr : triNormal_.data();
+  ctx.oneSided = !options_.twoSided;
   ctx.backDistance = std::numeric_limits<float>::infinity();
   ctx.backPrim = 0;
 
