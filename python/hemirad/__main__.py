@@ -76,7 +76,8 @@ def parser():
                    help="glyph radius in units of sqrt(patch area) (default 0.5)")
     g.add_argument("--plot", metavar="PNG",
                    help="plot unshot power and the estimated error against iterations and "
-                        "time (needs the filter's ConvergenceHistory field data; default: none)")
+                        "time, from the result's ConvergenceHistory and BatchHistory field data "
+                        "(default: none)")
     s = p.add_argument_group("sampling")
     s.add_argument("--strategy", default="Auto", choices=list(pipeline.STRATEGIES),
                    help="how rays are spread over each patch's hemisphere; Auto chooses "

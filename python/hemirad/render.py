@@ -140,7 +140,7 @@ BATCH_HISTORY = "BatchHistory"
 def plot_convergence(result, path):
     """Plots unshot power and the estimated error against iterations and time.
 
-    Needs the filter's per-iteration history in the field data (see README,
+    From the filter's per-iteration history in the field data (see README,
     "Convergence plot"): `ConvergenceHistory`, one tuple per iteration of
     every batch in order, components (batch, iteration, transport rays so
     far, seconds since the solve started, unshot / emitted power), and
@@ -154,8 +154,9 @@ def plot_convergence(result, path):
     hist = fd.GetArray(HISTORY)
     if hist is None or hist.GetNumberOfComponents() < 5 or hist.GetNumberOfTuples() == 0:
         raise _error(
-            "no convergence plot: the filter's output has no %s field array (per-iteration "
-            "unshot power and time); this build of vtkHemisphereRadiosity does not record one"
+            "no convergence plot: the result has no %s field array (per-iteration unshot "
+            "power and time); it comes from vtkHemisphereRadiosity's output (a file from an "
+            "older HemiRad, or data passed through a filter that drops field data, has none)"
             % HISTORY)
     from vtkmodules.util.numpy_support import vtk_to_numpy
     import matplotlib

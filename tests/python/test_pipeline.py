@@ -155,7 +155,14 @@ check(code == 2 and "must be a .vtu" in err, "--glyphs needs a .vtu name")
 code, out, err = cli(vtp, "-o", "p.vtu", "--rays", 20000, "--plot", "plot.png")
 has_history = field(read_vtu(os.path.join(work, "p.vtu")), "ConvergenceHistory") is not None
 if has_history:
-    check(code == 0 and os.path.isfile(os.path.join(work, "plot.png")), "--plot writes the plot")
+    ok = code == 0 and os.path.isfile(os.path.join(work, "plot.png"))
+    if ok:
+        r = vtkPNGReader()
+        r.SetFileName(os.path.join(work, "plot.png"))
+        r.Update()
+        ok = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(float).std() > 10
+    check(ok and "wrote plot.png" in out, "--plot writes a (non-blank) plot from the solve's "
+          "history (%s)" % err.strip()[-200:])
 else:
     check(code == 2 and "no ConvergenceHistory field array" in err and
           os.path.isfile(os.path.join(work, "p.vtu")) and "patches" in out,
