@@ -45,15 +45,23 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   // The leaf limit is watched while building (once passed, the remaining
   // patches are skipped and the error below is certain, whatever the order).
   std::atomic<uint64_t> built{0};
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(n), 16),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
-                      for (uint32_t p = r.begin(); p < r.end(); ++p) {
-                        if (built.load() > options_.maxLeaves) return;
-                        if (!shoots(scene.patch(p))) continue;
-                        hemispheres_[p] = criterion_->build(scene, p, gen);
-                        built += hemispheres_[p].leaves.size();
-                      }
-                    });
+  // In groups of patches, so that progress is reported (and a stop honoured)
+  // from this thread between groups, every few tenths of a second.
+  constexpr uint32_t kGroup = 2048;
+  for (uint32_t first = 0; first < n; first += kGroup) {
+    const uint32_t last = static_cast<uint32_t>(std::min<size_t>(n, size_t{first} + kGroup));
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(first, last, 16),
+                      [&](const tbb::blocked_range<uint32_t>& r) {
+                        for (uint32_t p = r.begin(); p < r.end(); ++p) {
+                          if (built.load() > options_.maxLeaves) return;
+                          if (!shoots(scene.patch(p))) continue;
+                          hemispheres_[p] = criterion_->build(scene, p, gen);
+                          built += hemispheres_[p].leaves.size();
+                        }
+                      });
+    if (built.load() > options_.maxLeaves) break;
+    reportPreparation(static_cast<double>(last) / static_cast<double>(n));
+  }
   if (built.load() > options_.maxLeaves)
     throw std::runtime_error("the hemisphere subdivision needs more than " +
                              std::to_string(options_.maxLeaves) +

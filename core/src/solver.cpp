@@ -542,7 +542,22 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     }
     // Preprocessing may use at most half of the budget (Sampler::setProbeBudget).
     sampler.setProbeBudget(opt.rays / 2);
-    res.subdivisionRayCount = sampler.prepare(scene, gen);
+    // Progress (and a stop) during the subdivision too, in serial solves: a
+    // process of a distributed solve must not leave alone (the others would
+    // wait for its sums), so there a stop waits for the first iteration.
+    if (subdivides && opt.progress && !opt.distribution.active())
+      sampler.setPreparationProgress([&](double fraction) {
+        return opt.progress(0.0, preparing + ": " + std::to_string(static_cast<int>(100.0 * fraction)) +
+                                     "% of the patches");
+      });
+    try {
+      res.subdivisionRayCount = sampler.prepare(scene, gen);
+    } catch (const PreparationAborted&) {
+      sampler.setPreparationProgress(nullptr);
+      res.aborted = true;
+      return;
+    }
+    sampler.setPreparationProgress(nullptr);
     for (uint32_t i = 0; i < n; ++i) res.complexity[i] = sampler.complexity(i);
     const double rayBudget = static_cast<double>(opt.rays);
     if (subdivides && opt.progress &&

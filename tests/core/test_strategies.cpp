@@ -476,3 +476,33 @@ TEST(Strategies, LeafLimitGivesAClearError) {
     EXPECT_NE(std::string(e.what()).find("MaxLevel"), std::string::npos);
   }
 }
+
+TEST(Strategies, SubdivisionReportsProgressAndStopsWhenAsked) {
+  // 13824 patches: the hemispheres are built in groups of 2048, each followed
+  // by a report from the calling thread. Stopping at the third report ends
+  // the solve there: no transport, B = E, marked aborted, balanced.
+  const SceneDescription d = hemirad::test::furnace(48, 0.5, 1.0);
+  Scene scene(d);
+  auto count = [&](int stopAt, int& reports) {
+    auto sampler = makeStrategySampler("VisibleSurface", CriterionOptions{}, HemisphereOptions{});
+    SolverOptions o;
+    o.rays = 2000000;
+    o.seed = 3;
+    o.progress = [&](double, const std::string& phase) {
+      if (phase.find("% of the patches") == std::string::npos) return true;
+      return ++reports != stopAt;
+    };
+    return solve(scene, *sampler, o);
+  };
+  int all = 0;
+  const SolverResult full = count(-1, all);
+  EXPECT_EQ(all, 7);  // ceil(13824 / 2048)
+  EXPECT_FALSE(full.aborted);
+  int reports = 0;
+  const SolverResult r = count(3, reports);
+  EXPECT_EQ(reports, 3);
+  EXPECT_TRUE(r.aborted);
+  EXPECT_EQ(r.transportRayCount, 0u);
+  for (const auto& b : r.radiosity) EXPECT_EQ(b, glm::dvec3(1.0));
+  EXPECT_LT(r.energy.balanceError(), 1e-12);
+}

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <string>
@@ -28,6 +29,9 @@
 namespace hemirad {
 
 class Scene;
+
+/// Thrown by Sampler::prepare when its progress callback asks to stop.
+struct PreparationAborted {};
 
 /// One direction in the patch frame (z = patch normal), its weight (see the
 /// contract above) and the region of the hemisphere it was drawn in (0 for
@@ -60,6 +64,12 @@ class Sampler {
     (void)scene;
     (void)gen;
     return 0;
+  }
+  /// Polled by prepare() from the calling thread between groups of patches,
+  /// with the fraction of patches done; returning false abandons the
+  /// preprocessing: prepare() then throws PreparationAborted.
+  void setPreparationProgress(std::function<bool(double fraction)> progress) {
+    preparationProgress_ = std::move(progress);
   }
   /// The most rays prepare() may trace (the solver passes half of Rays, so
   /// that preprocessing never eats the transport budget). Called before
@@ -94,6 +104,15 @@ class Sampler {
     (void)patch;
     return 0.0;
   }
+
+ protected:
+  /// For prepare(): reports progress; throws PreparationAborted on a stop.
+  void reportPreparation(double fraction) const {
+    if (preparationProgress_ && !preparationProgress_(fraction)) throw PreparationAborted{};
+  }
+
+ private:
+  std::function<bool(double)> preparationProgress_;
 };
 
 /// Block 0 of a ray's stream belongs to the solver (origin, side); samplers use
