@@ -132,8 +132,10 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// rays cross. GlobalDensity: by the number of patch centroids inside each
   /// spherical triangle's pyramid. VisibleSurface: subdivided where probe
   /// rays see different surfaces; VisibleSurfaceNeighbours: where a zone's
-  /// surface differs from an edge neighbour's. Auto: a five-ray pilot per
-  /// patch chooses Uniform or VisibleSurface. *Dynamic: the allocation is steered
+  /// surface differs from an edge neighbour's. Auto (default): a five-ray
+  /// pilot per patch; patches that look mostly at the sky or at patches 16x
+  /// apart in area are subdivided as by VisibleSurface with rays spread by
+  /// importance, the others keep cosine sampling. *Dynamic: the allocation is steered
   /// by the distinct patches each region's rays reached in the previous
   /// iteration. Every strategy is unbiased; they differ in variance.
   vtkSetMacro(Strategy, int);
@@ -321,7 +323,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   };
   std::map<std::string, Clamp> Clamped;
 
-  int Strategy{UNIFORM};
+  int Strategy{AUTO};
   int Subdivision{ADAPTIVE};
   int Allocation{PROJECTED};
   int MaxLevel{3};

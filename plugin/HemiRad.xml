@@ -22,7 +22,7 @@
       <OutputPort name="Radiosity" index="0"/>
       <OutputPort name="Hemispheres" index="1"/>
 
-      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="0">
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="7">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Uniform"/>
           <Entry value="1" text="LocalDensity"/>
@@ -39,8 +39,11 @@
           scored by the number of patch centroids inside each triangle's pyramid (no probe rays).
           VisibleSurface: triangles are split while their vertex probes see different surfaces,
           then every leaf gets the same rays; VisibleSurfaceNeighbours splits a triangle whose
-          surface (seen at its centre) differs from an edge neighbour's. Auto: five pilot rays per
-          patch choose between Uniform and VisibleSurface. The Dynamic variants also steer each iteration's
+          surface (seen at its centre) differs from an edge neighbour's. Auto (default): five pilot
+          rays per patch; a patch that looks mostly at the sky, or at patches 16x apart in area,
+          is subdivided as by VisibleSurface with rays spread by importance (denser towards small
+          patches, fewer into the sky); every other patch keeps plain cosine sampling, so a
+          closed scene costs Uniform plus five rays a patch. The Dynamic variants also steer each iteration's
           rays by how many distinct patches each region's rays reached in the previous one. All
           are unbiased; they differ in noise and in probe-ray cost.</Documentation>
       </IntVectorProperty>

@@ -10,6 +10,7 @@ from testing import Messages, cell_array, check, field, finish, parallel_squares
 def run(data, **props):
     f = vtkHemisphereRadiosity()
     f.SetInputData(data)
+    f.SetStrategy(0)  # Uniform unless a test asks otherwise (the default is Auto)
     for k, v in props.items():
         getattr(f, "Set" + k)(v)
     msgs = Messages(f)

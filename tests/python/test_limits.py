@@ -30,7 +30,7 @@ triangles = sum(cb.GetCell(i).GetNumberOfPoints() - 2 for i in range(patches))  
 def run(data=cb, **props):
     f = vtkHemisphereRadiosity()
     f.SetInputData(data)
-    settings = dict(Rays=20000, Seed=1)
+    settings = dict(Rays=20000, Seed=1, Strategy=0)
     settings.update(props)
     for k, v in settings.items():
         getattr(f, "Set" + k)(v)

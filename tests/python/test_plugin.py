@@ -16,12 +16,13 @@ box = CornellBox(Resolution=6)  # noqa: F821 (defined by LoadPlugin)
 f = HemisphereRadiosity(Input=box)  # noqa: F821
 f.Rays = 300000
 f.Seed = 7
-check(f.Strategy == "Uniform" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
-      "property defaults: Strategy Uniform, ConvergenceThreshold 1e-3, Batches 8")
+check(f.Strategy == "Auto" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
+      "property defaults: Strategy Auto, ConvergenceThreshold 1e-3, Batches 8")
 domain = f.GetProperty("Strategy").GetAvailable()
 expected = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic", "VisibleSurface",
             "VisibleSurfaceNeighbours", "VisibleSurfaceDynamic", "Auto"]
 check(all(name in domain for name in expected), "Strategy drop-down lists %s" % list(domain))
+f.Strategy = "Uniform"  # the checks below are of plain cosine sampling
 check(list(f.GetProperty("Subdivision").GetAvailable()) == ["Regular", "Adaptive"],
       "Subdivision drop-down: Regular, Adaptive")
 f.UpdatePipeline()

@@ -35,7 +35,7 @@ def solve(abort_at=None, **props):
     events [(progress, text)] and the index of the request in events."""
     f = vtkHemisphereRadiosity()
     f.SetInputData(scene)
-    settings = dict(Rays=RAYS, Seed=1, ConvergenceThreshold=0.0, Batches=8)
+    settings = dict(Rays=RAYS, Seed=1, ConvergenceThreshold=0.0, Batches=8, Strategy=0)
     settings.update(props)
     for k, v in settings.items():
         getattr(f, "Set" + k)(v)
