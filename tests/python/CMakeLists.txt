@@ -57,7 +57,7 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
   get_filename_component(plugin_dir "${CMAKE_BINARY_DIR}/lib/paraview-5.11/plugins/HemiRad" ABSOLUTE)
   set_tests_properties(gui.plugin_path PROPERTIES
     ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
-    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI cells=304 radiosity-max=positive glyphs=shown screenshot=saved"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI menu=ok image=ok left-red=ok right-green=ok ceiling-bright=ok cells=ok glyphs=ok screenshot=ok"
     LABELS python TIMEOUT 300)
 endif()
 
