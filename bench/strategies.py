@@ -117,33 +117,21 @@ def time_to(rows, target):
     return None
 
 
-def peak_memory(scene_vtp, strategy, subdivision, allocation, rays):
-    """Peak resident memory (MiB) of a separate pvpython solving the scene
-    once, less that of the same process stopping before the solve."""
-    code = ("import resource, sys\nfrom hemirad import pipeline\n"
-            "pd = pipeline.read_surface(sys.argv[1])\n"
-            "if sys.argv[2] != 'none':\n"
-            "    pipeline.solve(pd, rays=int(sys.argv[3]), seed=1, threshold=1e-5, strategy=sys.argv[2],"
-            " subdivision=sys.argv[4], allocation=sys.argv[5], max_level=3)\n"
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
-    def rss(strat):
-        out = subprocess.run(["pvpython", "-c", code, scene_vtp, strat, str(rays), subdivision, allocation],
-                             check=True, capture_output=True, text=True).stdout
-        return int(out.strip().splitlines()[-1]) / 1024.0
-    return rss(strategy) - rss("none")
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
+    ap.add_argument("--report-only", action="store_true",
+                    help="tables and plots from DIR/strategies.csv, no solves")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     budgets = [100000, 400000] if args.quick else [100000, 400000, 1600000, 6400000]
     seeds = [1, 2] if args.quick else [1, 2, 3, 4, 5]
     ref_rays = 200000 if args.quick else 2000000
     configs = [c for c in CONFIGS if not args.quick or c[0] in QUICK_CONFIGS]
-    rows, memory = [], []
+    if args.report_only:
+        return report_only(args, budgets, seeds, ref_rays, configs)
+    rows = []
     cache = os.path.join(args.out, "cache")
     for name, build, exact in scene_lib.all_scenes(args.quick):
         pd = build()
@@ -174,25 +162,22 @@ def main():
                 print("  %-30s %8d rays  rmse %.4f  p95 %.4f  bias %+.4f  %.3f s%s" % (
                     label, rays, row["rmse"], row["p95"], row["bias"], row["seconds"],
                     "" if row["judged"] else "  (below 10x reference SE)"), flush=True)
-        if not args.quick and name in ("cornell_r4", "open_scene"):
-            vtp = os.path.join(cache, name + ".vtp")
-            write_vtp(pd, vtp)
-            for label, strategy, subdivision, allocation in configs:
-                memory.append(dict(scene=name, strategy=label, patches=len(area),
-                                   peak_mib=peak_memory(vtp, strategy, subdivision, allocation,
-                                                        budgets[-1])))
-                print("  %-30s peak memory %+.1f MiB" % (label, memory[-1]["peak_mib"]), flush=True)
     with open(os.path.join(args.out, "strategies.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    if memory:
-        with open(os.path.join(args.out, "memory.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(memory[0]))
-            w.writeheader()
-            w.writerows(memory)
     plot(rows, args.out, configs)
-    table(rows, memory, args.out, budgets, seeds, ref_rays, configs)
+    table(rows, args.out, budgets, seeds, ref_rays, configs)
+
+
+def report_only(args, budgets, seeds, ref_rays, configs):
+    """Tables and plots again from DIR/strategies.csv, without solving."""
+    with open(os.path.join(args.out, "strategies.csv")) as f:
+        rows = []
+        for r in csv.DictReader(f):
+            rows.append({k: (v if k in ("scene", "strategy") else float(v)) for k, v in r.items()})
+    plot(rows, args.out, configs)
+    table(rows, args.out, budgets, seeds, ref_rays, configs)
 
 
 def analytic_reference(pd, exact):
@@ -212,10 +197,10 @@ def plot(rows, out, configs):
     import matplotlib.pyplot as plt
     for scene in sorted({r["scene"] for r in rows}):
         fig, ax = plt.subplots(figsize=(7, 5))
-        for label, _, _, _ in configs:
+        for i, (label, _, _, _) in enumerate(configs):
             pts = [(r["seconds"], r["rmse"]) for r in rows if r["scene"] == scene and r["strategy"] == label]
             if pts:
-                ax.loglog(*zip(*pts), marker="o", label=label,
+                ax.loglog(*zip(*pts), marker="o", label=label, color=plt.cm.tab20(i % 20),
                           linestyle="--" if "PerLeaf" in label else "-",
                           linewidth=2.5 if label == "Uniform" else 1.2)
         for level in TARGETS:
@@ -233,7 +218,7 @@ def plot(rows, out, configs):
 TARGETS = (0.05, 0.02, 0.01)
 
 
-def table(rows, memory, out, budgets, seeds, ref_rays, configs):
+def table(rows, out, budgets, seeds, ref_rays, configs):
     lines = ["Median over seeds %s; reference: %d stratified rays per patch (furnace: analytic)."
              % (seeds, ref_rays),
              "Efficiency = 1 / (RMSE^2 x seconds), shown relative to Uniform at the same budget "
@@ -284,15 +269,6 @@ def table(rows, memory, out, budgets, seeds, ref_rays, configs):
         lines += ["Auto against Uniform on the furnace and the Cornell box: worst time-to-error "
                   "ratio %.2f (%s, %g RMSE); the target is at least 0.91 (no more than 10%% slower)."
                   % (worst[2], worst[0], worst[1]), ""]
-    if memory:
-        lines += ["Peak memory of one solve at %g rays (resident, MiB above the same process "
-                  "without the solve):" % budgets[-1], "",
-                  "| scene | patches | " + " | ".join(m["strategy"] for m in memory if m["scene"] == memory[0]["scene"]) + " |",
-                  "|---|---|" + "---|" * sum(1 for m in memory if m["scene"] == memory[0]["scene"])]
-        for scene in dict.fromkeys(m["scene"] for m in memory):
-            ms = [m for m in memory if m["scene"] == scene]
-            lines.append("| %s | %d | %s |" % (scene, ms[0]["patches"], " | ".join("%.1f" % m["peak_mib"] for m in ms)))
-        lines.append("")
     with open(os.path.join(out, "strategies.md"), "w") as f:
         f.write("\n".join(lines))
 
