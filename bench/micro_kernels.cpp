@@ -150,7 +150,8 @@ SphericalTriangle descend(SphericalTriangle t, int which, int levels) {
 // gives to Arvo (projection filling under a quarter of its box) with the
 // lowest max cos (thin); a level-5 leaf at the pole (small).
 SphericalTriangle horizonLeaf() {
-  std::vector<SphericalTriangle> level{initialHemisphere().begin(), initialHemisphere().end()};
+  const auto initial = initialHemisphere();  // one array: begin and end of the same one
+  std::vector<SphericalTriangle> level(initial.begin(), initial.end());
   for (int k = 0; k < 3; ++k) {
     std::vector<SphericalTriangle> next;
     for (const auto& t : level)
