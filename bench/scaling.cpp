@@ -50,8 +50,9 @@ void resetPeak() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--header") {
-    std::printf("resolution,triangles,patches,strategy,build_s,transport_rays,ns_per_ray_1t,"
-                "ns_per_ray_2t,speedup_2t,engine_peak_mib,bytes_per_patch\n");
+    std::printf(
+        "resolution,triangles,patches,strategy,build_s,transport_rays,ns_per_ray_1t,"
+        "ns_per_ray_2t,speedup_2t,engine_peak_mib,bytes_per_patch\n");
     return 0;
   }
   if (argc != 4) {

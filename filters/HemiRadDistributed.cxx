@@ -20,10 +20,10 @@ namespace hemirad {
 namespace adapter {
 namespace {
 
-constexpr int kKeyWords = 14;    // count, vertex mean 3, Newell normal 3, rho 3, E 3, SurfaceId
+constexpr int kKeyWords = 14;  // count, vertex mean 3, Newell normal 3, rho 3, E 3, SurfaceId
 constexpr int kPatchDoubles = kKeyWords + 6;  // + reflectance 3, emission 3
-constexpr int kPatchInts = 4;    // surface id, label, global id, has global id
-constexpr int kHeader = 6;       // points, triangles, patches, surfaces?, reflectance?, emission?
+constexpr int kPatchInts = 4;                 // surface id, label, global id, has global id
+constexpr int kHeader = 6;  // points, triangles, patches, surfaces?, reflectance?, emission?
 
 int processCount(vtkMultiProcessController* c) { return c ? c->GetNumberOfProcesses() : 1; }
 
@@ -70,14 +70,26 @@ void cellKey(vtkPolyData* input, vtkIdType cell, const glm::dvec3& rho, const gl
   }
   if (!p.empty()) mean /= static_cast<double>(p.size());
   const double v[kKeyWords] = {strip ? -static_cast<double>(n) : static_cast<double>(n),
-                               mean.x, mean.y, mean.z, normal.x, normal.y, normal.z,
-                               rho.x, rho.y, rho.z, e.x, e.y, e.z, static_cast<double>(surface)};
+                               mean.x,
+                               mean.y,
+                               mean.z,
+                               normal.x,
+                               normal.y,
+                               normal.z,
+                               rho.x,
+                               rho.y,
+                               rho.z,
+                               e.x,
+                               e.y,
+                               e.z,
+                               static_cast<double>(surface)};
   std::copy(v, v + kKeyWords, key);
 }
 
 vtkDataArray* globalIds(vtkPolyData* input) {
   vtkDataArray* ids = input->GetCellData()->GetGlobalIds();
-  if (!ids) ids = vtkDataArray::SafeDownCast(input->GetCellData()->GetAbstractArray("GlobalCellIds"));
+  if (!ids)
+    ids = vtkDataArray::SafeDownCast(input->GetCellData()->GetAbstractArray("GlobalCellIds"));
   return ids && ids->GetNumberOfComponents() == 1 &&
                  ids->GetNumberOfTuples() >= input->GetNumberOfCells()
              ? ids
@@ -112,7 +124,8 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
   std::vector<char> ghost(nLocal, 0);
   if (ghostArray)
     for (size_t j = 0; j < nLocal; ++j)
-      ghost[j] = (ghostArray->GetValue(local.patchCell[j]) & vtkDataSetAttributes::DUPLICATECELL) != 0;
+      ghost[j] =
+          (ghostArray->GetValue(local.patchCell[j]) & vtkDataSetAttributes::DUPLICATECELL) != 0;
   vtkDataArray* ids = globalIds(input);
 
   // This process's message: points, triangles of its own (non-ghost) patches, patches.
@@ -134,10 +147,10 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
   for (size_t t = 0; t < d.triangles.size(); ++t) {
     const uint32_t j = d.trianglePatch[t];
     if (ghost[j]) continue;
-    ints.insert(ints.end(), {static_cast<vtkIdType>(d.triangles[t][0]),
-                             static_cast<vtkIdType>(d.triangles[t][1]),
-                             static_cast<vtkIdType>(d.triangles[t][2]),
-                             static_cast<vtkIdType>(sent[j])});
+    ints.insert(
+        ints.end(),
+        {static_cast<vtkIdType>(d.triangles[t][0]), static_cast<vtkIdType>(d.triangles[t][1]),
+         static_cast<vtkIdType>(d.triangles[t][2]), static_cast<vtkIdType>(sent[j])});
     ++nTriangles;
   }
   for (size_t j = 0; j < nLocal; ++j) {
@@ -150,9 +163,12 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
                 {static_cast<vtkIdType>(local.hasSurfaceIds ? d.surfaceId[j] : 0), cell,
                  ids ? static_cast<vtkIdType>(ids->GetComponent(cell, 0)) : 0, ids ? 1 : 0});
   }
-  const std::vector<vtkIdType> header = {static_cast<vtkIdType>(d.points.size()), nTriangles,
-                                         nSent, local.hasSurfaceIds ? 1 : 0,
-                                         arrays.reflectance ? 1 : 0, arrays.emission ? 1 : 0};
+  const std::vector<vtkIdType> header = {static_cast<vtkIdType>(d.points.size()),
+                                         nTriangles,
+                                         nSent,
+                                         local.hasSurfaceIds ? 1 : 0,
+                                         arrays.reflectance ? 1 : 0,
+                                         arrays.emission ? 1 : 0};
   std::vector<vtkIdType> lengths;
   const std::vector<vtkIdType> heads = allGatherV(controller, header, lengths);
   const std::vector<double> allDbl = allGatherV(controller, dbl, lengths);
@@ -168,9 +184,9 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
         if (heads[r * kHeader + 3 + a] != heads[first * kHeader + 3 + a]) {
           const int with = heads[r * kHeader + 3 + a] ? r : first;
           const int without = with == r ? first : r;
-          throw InputError(std::string("the ") + names[a] + " cell array is on the piece of process " +
-                           std::to_string(with) + " but not on that of process " +
-                           std::to_string(without) +
+          throw InputError(std::string("the ") + names[a] +
+                           " cell array is on the piece of process " + std::to_string(with) +
+                           " but not on that of process " + std::to_string(without) +
                            "; every piece with cells must have the same material arrays");
         }
     }
@@ -208,7 +224,8 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
     }
     for (vtkIdType j = 0; j < h[2]; ++j, dOff += kPatchDoubles, iOff += kPatchInts) {
       const double* p = &allDbl[dOff];
-      patches.push_back({p, allInts[iOff + 2], allInts[iOff + 3] != 0, r, static_cast<uint32_t>(j)});
+      patches.push_back(
+          {p, allInts[iOff + 2], allInts[iOff + 3] != 0, r, static_cast<uint32_t>(j)});
       rho.push_back({p[kKeyWords], p[kKeyWords + 1], p[kKeyWords + 2]});
       emission.push_back({p[kKeyWords + 3], p[kKeyWords + 4], p[kKeyWords + 5]});
       surfaceIds.push_back(allInts[iOff]);

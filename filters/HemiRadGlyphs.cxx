@@ -61,9 +61,9 @@ std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
         chosen.push_back(p);
   }
   if (!request.owned.empty())
-    chosen.erase(std::remove_if(chosen.begin(), chosen.end(),
-                                [&](uint32_t p) { return !request.owned[p]; }),
-                 chosen.end());
+    chosen.erase(
+        std::remove_if(chosen.begin(), chosen.end(), [&](uint32_t p) { return !request.owned[p]; }),
+        chosen.end());
 
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();

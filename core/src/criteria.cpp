@@ -98,8 +98,8 @@ void surfaceAllocation(std::vector<HemisphereRegion>& leaves) {
   size_t seen = 0;
   for (const auto& r : leaves) seen += r.density > 0.0;
   for (auto& r : leaves)
-    r.allocation = seen == 0 ? r.projected / kPi
-                             : (r.density > 0.0 ? 1.0 / static_cast<double>(seen) : 0.0);
+    r.allocation =
+        seen == 0 ? r.projected / kPi : (r.density > 0.0 ? 1.0 / static_cast<double>(seen) : 0.0);
 }
 
 // Regular: rays in proportion to density (a hemisphere that sees nothing
@@ -310,7 +310,8 @@ struct Seen {
   double importance = 0.0;
 };
 
-Seen seenAlong(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir, uint32_t patch) {
+Seen seenAlong(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
+               uint32_t patch) {
   const Hit hit = scene.trace(origin, dir, patch);
   if (hit.patch == kNoPatch) return {};
   const Patch& P = scene.patch(hit.patch);
@@ -325,12 +326,14 @@ class Auto final : public Criterion {
     if (probeLimit() < kInitialProbes + kPilot) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
-    ProbeCache<Seen> probe(frame, [&](const glm::dvec3& dir) { return seenAlong(scene, origin, dir, p); });
+    ProbeCache<Seen> probe(frame,
+                           [&](const glm::dvec3& dir) { return seenAlong(scene, origin, dir, p); });
     // The pilot: the pole and the centres of the four initial triangles.
     std::array<Seen, kPilot> pilot;
     pilot[0] = probe(glm::dvec3(0, 0, 1));
     const auto initial = initialHemisphere();
-    for (size_t k = 0; k < initial.size(); ++k) pilot[k + 1] = probe(initial[k].centroidDirection());
+    for (size_t k = 0; k < initial.size(); ++k)
+      pilot[k + 1] = probe(initial[k].centroidDirection());
     if (!worthSubdividing(pilot)) {
       PatchHemisphere h;  // no leaves: plain cosine sampling
       h.probeRays = probe.rays();
@@ -346,7 +349,8 @@ class Auto final : public Criterion {
     };
     PatchHemisphere h;
     h.leaves = subdivide(
-        probe, o_.maxLevel, probeLimit(), [&](const std::array<Seen, 3>& v) { return distinct(v) > 1; },
+        probe, o_.maxLevel, probeLimit(),
+        [&](const std::array<Seen, 3>& v) { return distinct(v) > 1; },
         [&](const std::array<Seen, 3>& v, HemisphereRegion& r) {
           r.density = (v[0].importance + v[1].importance + v[2].importance) / 3.0;
           r.visibleSurface = v[0].surface;

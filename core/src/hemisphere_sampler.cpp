@@ -142,7 +142,8 @@ void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint
       size_t step = 1;
       while (next + step < mix.size() && !(x < mix[next + step])) step *= 2;
       next = static_cast<size_t>(
-          std::upper_bound(mix.begin() + next, mix.begin() + std::min(next + step + 1, mix.size()), x) -
+          std::upper_bound(mix.begin() + next, mix.begin() + std::min(next + step + 1, mix.size()),
+                           x) -
           mix.begin());
       const size_t k = std::min(next - 1, leaves.size() - 1);
       if (k == lastLeaf) {

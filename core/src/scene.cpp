@@ -68,9 +68,10 @@ void excludeSource(const RTCFilterFunctionNArguments* args) {
     // Embree's geometry normal points out of the front face (the side from
     // which the vertices are counter-clockwise), as the patch normals do;
     // using it spares a lookup of the triangle's normal in memory.
-    const float facing = RTCRayN_dir_x(args->ray, args->N, i) * RTCHitN_Ng_x(args->hit, args->N, i) +
-                         RTCRayN_dir_y(args->ray, args->N, i) * RTCHitN_Ng_y(args->hit, args->N, i) +
-                         RTCRayN_dir_z(args->ray, args->N, i) * RTCHitN_Ng_z(args->hit, args->N, i);
+    const float facing =
+        RTCRayN_dir_x(args->ray, args->N, i) * RTCHitN_Ng_x(args->hit, args->N, i) +
+        RTCRayN_dir_y(args->ray, args->N, i) * RTCHitN_Ng_y(args->hit, args->N, i) +
+        RTCRayN_dir_z(args->ray, args->N, i) * RTCHitN_Ng_z(args->hit, args->N, i);
     if (facing >= 0.0f) {  // a back face: remember, go on
       const float t = RTCRayN_tfar(args->ray, args->N, i);
       if (t < ctx->backDistance) {

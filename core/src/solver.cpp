@@ -188,8 +188,8 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
   std::vector<uint32_t> regionLog, hitLog;
   std::vector<double> message;  // what one iteration sums over processes
   uint64_t remaining = budget;
-  uint64_t done = 0;            // rays this process traced in the batch
-  uint64_t globalBefore = 0;    // rays all processes traced in earlier iterations
+  uint64_t done = 0;          // rays this process traced in the batch
+  uint64_t globalBefore = 0;  // rays all processes traced in earlier iterations
 
   for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
     double unshotSum = 0.0;
@@ -268,8 +268,8 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
       // Progress in rays of the whole solve: this process's share of the
       // iteration stands for the iteration.
       const uint64_t estimate =
-          globalBefore + static_cast<uint64_t>(static_cast<double>(rays) *
-                                                static_cast<double>(end) / local);
+          globalBefore +
+          static_cast<uint64_t>(static_cast<double>(rays) * static_cast<double>(end) / local);
       if (progress && !progress(distributed ? estimate : done, it)) stopped = true;
     }
     out.aborted = stopped;
@@ -521,10 +521,10 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
   std::vector<glm::dvec3> m2(n, glm::dvec3(0.0));  // Welford over batches
   uint32_t done = 0;
   bool budgetSpent = false, iterationsReached = false;
-  uint32_t notConverged = 0;   // finished batches above the threshold
-  double worstUnshot = 0.0;    // the largest unshot fraction of a finished batch
-  uint64_t tracedRays = 0;     // transport rays traced, those of an aborted batch included
-  uint64_t spentBefore = 0;    // rays (all processes) of the batches before this one
+  uint32_t notConverged = 0;  // finished batches above the threshold
+  double worstUnshot = 0.0;   // the largest unshot fraction of a finished batch
+  uint64_t tracedRays = 0;    // transport rays traced, those of an aborted batch included
+  uint64_t spentBefore = 0;   // rays (all processes) of the batches before this one
   auto since = [&start](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(t - start).count();
   };
@@ -547,7 +547,8 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     // wait for its sums), so there a stop waits for the first iteration.
     if (subdivides && opt.progress && !opt.distribution.active())
       sampler.setPreparationProgress([&](double fraction) {
-        return opt.progress(0.0, preparing + ": " + std::to_string(static_cast<int>(100.0 * fraction)) +
+        return opt.progress(0.0, preparing + ": " +
+                                     std::to_string(static_cast<int>(100.0 * fraction)) +
                                      "% of the patches");
       });
     try {
@@ -581,20 +582,19 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     uint64_t before = 0;
     for (uint32_t b = 0; b < batches && !res.aborted; ++b) {
       const uint64_t budget = transport / batches + (b < transport % batches ? 1 : 0);
-      const std::string phase =
-          "Shooting rays: batch " + std::to_string(b + 1) + " of " + std::to_string(batches) +
-          ", iteration ";
+      const std::string phase = "Shooting rays: batch " + std::to_string(b + 1) + " of " +
+                                std::to_string(batches) + ", iteration ";
       auto report = [&](uint64_t raysDone, uint32_t iteration) {
         const double traced = static_cast<double>(res.subdivisionRayCount + before + raysDone);
-        return !opt.progress ||
-               opt.progress(std::min(1.0, traced / rayBudget), phase + std::to_string(iteration + 1));
+        return !opt.progress || opt.progress(std::min(1.0, traced / rayBudget),
+                                             phase + std::to_string(iteration + 1));
       };
       const BatchRunner::Output o = runner.run(b, budget, report);
       before += budget;
       for (const uint64_t r : o.rays) tracedRays += r;
       for (const auto& step : o.steps)
-        res.history.push_back({b, step.iteration, spentBefore + step.rays, since(step.when),
-                               step.unshotFraction});
+        res.history.push_back(
+            {b, step.iteration, spentBefore + step.rays, since(step.when), step.unshotFraction});
       spentBefore += o.spent;
       res.aborted = o.aborted;
       // An aborted batch stopped part-way through an iteration, so it is
@@ -656,9 +656,8 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     res.warnings.push_back("no patch emits light: every radiosity is zero");
   if (res.aborted)
     res.warnings.push_back("the solve was aborted after " + std::to_string(res.tracedRayCount) +
-                           " of " + std::to_string(opt.rays) +
-                           " rays: the result is partial (" + std::to_string(done) + " of " +
-                           std::to_string(batches) + " batches" +
+                           " of " + std::to_string(opt.rays) + " rays: the result is partial (" +
+                           std::to_string(done) + " of " + std::to_string(batches) + " batches" +
                            (done <= 1 ? ", the error estimate is unreliable" : "") + ")");
   // With threshold 0 the budget is meant to end the solve: no warning then.
   if (notConverged > 0 && !res.aborted && opt.convergenceThreshold > 0.0) {
@@ -669,8 +668,8 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
     s << "unshot power is above ConvergenceThreshold " << opt.convergenceThreshold << " in "
       << notConverged << " of " << done << " batches (the worst stopped with "
       << formatNumber(worstUnshot) << " of its emitted power unshot; mean over batches "
-      << formatNumber(sum3(res.energy.unshot) / std::max(1e-300, sum3(res.energy.emitted)))
-      << ", " << formatNumber(sum3(res.energy.unshot)) << " W): stopped because ";
+      << formatNumber(sum3(res.energy.unshot) / std::max(1e-300, sum3(res.energy.emitted))) << ", "
+      << formatNumber(sum3(res.energy.unshot)) << " W): stopped because ";
     if (budgetSpent && iterationsReached)
       s << "the ray budget (Rays) was spent in some batches and " << iterationBound
         << " was reached in others; radiosity misses that power (raise Rays and MaxIterations)";

@@ -96,8 +96,8 @@ struct SolverResult {
   std::vector<uint64_t> transportRays;  ///< rays shot from the patch
   std::vector<double> complexity;       ///< the sampler's estimate
 
-  EnergyTotals energy;      ///< mean over batches
-  uint32_t iterations = 0;  ///< most iterations of any batch
+  EnergyTotals energy;             ///< mean over batches
+  uint32_t iterations = 0;         ///< most iterations of any batch
   uint64_t transportRayCount = 0;  ///< rays that went into the result
   /// Rays traced, subdivision rays and the discarded rays of an aborted batch included.
   uint64_t tracedRayCount = 0;
@@ -113,10 +113,10 @@ struct SolverResult {
   /// One record per shooting iteration of every batch, in order (at most
   /// 100000 per batch): the convergence history.
   struct Iteration {
-    uint32_t batch;       ///< 0-based
-    uint32_t iteration;   ///< 1-based, within the batch
-    uint64_t rays;        ///< transport rays of the solve so far (all processes)
-    double seconds;       ///< since the solve started
+    uint32_t batch;         ///< 0-based
+    uint32_t iteration;     ///< 1-based, within the batch
+    uint64_t rays;          ///< transport rays of the solve so far (all processes)
+    double seconds;         ///< since the solve started
     double unshotFraction;  ///< the batch's unshot / emitted power after it
   };
   std::vector<Iteration> history;
