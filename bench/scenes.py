@@ -49,9 +49,6 @@ def polys_scene(polys):
     return pd
 
 
-# The historical name (bench/strategies.py before scenes.py).
-quads_scene = polys_scene
-
 
 def grid(p0, p1, p3, m, n=None):
     """m x n quads spanning the parallelogram (p0, p1, p3) (see the module doc)."""

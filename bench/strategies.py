@@ -26,6 +26,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 import scenes as scene_lib
+from targets import interp_time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD = os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build"))
@@ -101,20 +102,10 @@ def metrics(B, ref, area):
     return out
 
 
-def rmse(B, ref, area):
-    return metrics(B, ref, area)["rmse"]
-
-
 def time_to(rows, target):
-    """Seconds to reach an RMSE of `target`, interpolated log-log between the
-    budgets that bracket it (None when no budget reaches it, or the first
-    already does: then it is only known to be below the smallest time)."""
-    pts = sorted((r["seconds"], r["rmse"]) for r in rows)
-    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
-        if e0 >= target >= e1 and e0 > e1:
-            a = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
-            return math.exp(math.log(t0) + a * (math.log(t1) - math.log(t0)))
-    return None
+    """Seconds the rows' (seconds, rmse) curve needs to reach `target`
+    (targets.interp_time: log-log between the budgets that bracket it)."""
+    return interp_time([(r["seconds"], r["rmse"]) for r in rows], target)
 
 
 def main():

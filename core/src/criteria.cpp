@@ -111,12 +111,36 @@ void densityAllocation(std::vector<HemisphereRegion>& leaves, bool regular) {
   for (auto& r : leaves) r.allocation = sum > 0.0 ? r.density / sum : r.projected / kPi;
 }
 
+// Auto's importance of a direction: how much a ray that way lowers the
+// area-weighted relative error of the radiosity. Patch i's rays reaching j
+// with density rho (relative to cosine sampling) add to j's relative
+// variance in proportion to P_ij / (A_j B_j^2 rho), P_ij the form factor;
+// for a fixed number of rays the sum over j weighted by A_j is least for
+// rho_j proportional to 1 / (B_j sqrt(A_j)), whatever the shooter. Before
+// the solve B is unknown, so the importance is 1 / sqrt(A_j): small patches
+// need denser rays for the same relative error, large ones fewer; a ray that
+// escapes or meets a back face informs no radiosity (importance 0).
+struct Seen {
+  int64_t surface = kSkySurface;
+  double importance = 0.0;
+};
+
+Seen seenAlong(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
+               uint32_t patch) {
+  const Hit hit = scene.trace(origin, dir, patch);
+  if (hit.patch == kNoPatch) return {};
+  const Patch& P = scene.patch(hit.patch);
+  return {P.surfaceId, hit.frontFace && P.area > 0.0 ? 1.0 / std::sqrt(P.area) : 0.0};
+}
+
 // The surface a probe from `origin` sees first (kSkySurface when it escapes).
 int64_t surfaceSeen(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
                     uint32_t patch) {
-  const Hit hit = scene.trace(origin, dir, patch);
-  return hit.patch == kNoPatch ? kSkySurface : scene.patch(hit.patch).surfaceId;
+  return seenAlong(scene, origin, dir, patch).surface;
 }
+
+// How many different surfaces three probes saw (1 to 3).
+int distinctSurfaces(int64_t a, int64_t b, int64_t c) { return 1 + (b != a) + (c != a && c != b); }
 
 void checkOptions(const CriterionOptions& o) {
   if (o.maxLevel < 0 || o.maxLevel > 8)
@@ -209,7 +233,7 @@ class VisibleSurface final : public Criterion {
       return surfaceSeen(scene, origin, dir, p);
     });
     auto distinct = [](const std::array<int64_t, 3>& v) {
-      return 1 + (v[1] != v[0]) + (v[2] != v[0] && v[2] != v[1]);
+      return distinctSurfaces(v[0], v[1], v[2]);
     };
     auto skyOnly = [](const std::array<int64_t, 3>& v) {
       return v[0] == kSkySurface && v[1] == kSkySurface && v[2] == kSkySurface;
@@ -296,28 +320,6 @@ class VisibleSurfaceNeighbours final : public Criterion {
   CriterionOptions o_;
 };
 
-// Auto's importance of a direction: how much a ray that way lowers the
-// area-weighted relative error of the radiosity. Patch i's rays reaching j
-// with density rho (relative to cosine sampling) add to j's relative
-// variance in proportion to P_ij / (A_j B_j^2 rho), P_ij the form factor;
-// for a fixed number of rays the sum over j weighted by A_j is least for
-// rho_j proportional to 1 / (B_j sqrt(A_j)), whatever the shooter. Before
-// the solve B is unknown, so the importance is 1 / sqrt(A_j): small patches
-// need denser rays for the same relative error, large ones fewer; a ray that
-// escapes or meets a back face informs no radiosity (importance 0).
-struct Seen {
-  int64_t surface = kSkySurface;
-  double importance = 0.0;
-};
-
-Seen seenAlong(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir,
-               uint32_t patch) {
-  const Hit hit = scene.trace(origin, dir, patch);
-  if (hit.patch == kNoPatch) return {};
-  const Patch& P = scene.patch(hit.patch);
-  return {P.surfaceId, hit.frontFace && P.area > 0.0 ? 1.0 / std::sqrt(P.area) : 0.0};
-}
-
 class Auto final : public Criterion {
  public:
   explicit Auto(const CriterionOptions& o) : o_(o) { checkOptions(o); }
@@ -344,8 +346,7 @@ class Auto final : public Criterion {
     // times its solid angle, which the Projected allocation turns into a ray
     // density, relative to cosine sampling, proportional to the importance.
     auto distinct = [](const std::array<Seen, 3>& v) {
-      return 1 + (v[1].surface != v[0].surface) +
-             (v[2].surface != v[0].surface && v[2].surface != v[1].surface);
+      return distinctSurfaces(v[0].surface, v[1].surface, v[2].surface);
     };
     PatchHemisphere h;
     h.leaves = subdivide(
