@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <glm/geometric.hpp>
-#include <map>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "hemirad/centroid_tree.h"
 #include "hemirad/hemisphere_neighbours.h"
@@ -25,7 +26,7 @@ class ProbeCache {
   using Probe = std::function<Value(const glm::dvec3& world)>;
   ProbeCache(const Frame& frame, Probe probe) : frame_(frame), probe_(std::move(probe)) {}
   Value operator()(const glm::dvec3& local) {
-    const std::array<double, 3> key{local.x, local.y, local.z};
+    const Key key{local.x, local.y, local.z};
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
     const Value v = probe_(glm::normalize(frame_.toWorld(local)));
@@ -35,9 +36,24 @@ class ProbeCache {
   uint64_t rays() const { return cache_.size(); }
 
  private:
+  using Key = std::array<double, 3>;
+  // Hash of the three coordinates' bits (keys are compared exactly, as the
+  // same midpoint computation gives the same bits).
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (double x : k) {
+        x += 0.0;  // -0 and +0 compare equal: one hash
+        uint64_t b;
+        std::memcpy(&b, &x, sizeof b);
+        h ^= b + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+      }
+      return static_cast<size_t>(h);
+    }
+  };
   Frame frame_;
   Probe probe_;
-  std::map<std::array<double, 3>, Value> cache_;
+  std::unordered_map<Key, Value, KeyHash> cache_;
 };
 
 HemisphereRegion region(const SphericalTriangle& t, int level) {
@@ -325,7 +341,16 @@ class Auto final : public Criterion {
   explicit Auto(const CriterionOptions& o) : o_(o) { checkOptions(o); }
   std::string name() const override { return "Auto"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
-    if (probeLimit() < kInitialProbes + kPilot) return {};
+    // Auto's probes for a patch: at most 1/kProbeShare of its probe limit,
+    // i.e. 1/16 of the rays a patch shoots on average. A subdivision can
+    // only save part of its own patch's rays, and most patches shoot little
+    // (on the Cornell box at resolution 4 the patches the pilot subdivides
+    // carry 0.8% of the power), so with few rays per patch a subdivision's
+    // fixed cost (its probes and leaves) outweighs what it saves: bench/
+    // paired.py measured Auto 1.2x slower than Uniform to equal error at
+    // 1e5 rays there with the whole limit. Too few for the pilot: cosine.
+    const uint64_t limit = probeLimit() / kProbeShare;
+    if (limit < kInitialProbes + kPilot) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
     ProbeCache<Seen> probe(frame,
@@ -350,8 +375,7 @@ class Auto final : public Criterion {
     };
     PatchHemisphere h;
     h.leaves = subdivide(
-        probe, o_.maxLevel, probeLimit(),
-        [&](const std::array<Seen, 3>& v) { return distinct(v) > 1; },
+        probe, o_.maxLevel, limit, [&](const std::array<Seen, 3>& v) { return distinct(v) > 1; },
         [&](const std::array<Seen, 3>& v, HemisphereRegion& r) {
           r.density = (v[0].importance + v[1].importance + v[2].importance) / 3.0;
           r.visibleSurface = v[0].surface;
@@ -366,6 +390,7 @@ class Auto final : public Criterion {
 
  private:
   static constexpr size_t kPilot = 5;
+  static constexpr uint64_t kProbeShare = 8;
   // Whether the pilot promises a saving that repays the hemisphere sampling
   // (about 1.4x the cost of a cosine ray, bench/RESULTS.md): most of it
   // escapes (cosine sampling would waste about 3/5 of the rays; with

@@ -47,8 +47,8 @@ const Config kConfigs[] = {
      Allocation::PerLeaf},
     {"VisibleSurface/PerLeaf/UF0", "VisibleSurface", Subdivision::Adaptive, 0.0, 1.0,
      Allocation::PerLeaf},
-    {"GlobalDensityDynamic/Regular/PerLeaf", "GlobalDensityDynamic", Subdivision::Regular, 0.2,
-     1.0, Allocation::PerLeaf},
+    {"GlobalDensityDynamic/Regular/PerLeaf", "GlobalDensityDynamic", Subdivision::Regular, 0.2, 1.0,
+     Allocation::PerLeaf},
 };
 
 std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
@@ -315,7 +315,8 @@ TEST(Strategies, ProjectedAllocationIsThePapersTimesTheMeanCosine) {
             EXPECT_EQ(la[k].allocation, 0.0);
             continue;
           }
-          const double c = la[k].allocation / (lb[k].allocation * la[k].projected / la[k].solidAngle);
+          const double c =
+              la[k].allocation / (lb[k].allocation * la[k].projected / la[k].solidAngle);
           if (constant < 0.0) constant = c;
           EXPECT_NEAR(c, constant, 1e-9 * constant) << strategy << " patch " << p << " leaf " << k;
           // A leaf that touches the horizon (a vertex with z = 0) loses share.
@@ -364,6 +365,25 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
     }
   EXPECT_GT(skyF, 0.3);      // the other square fills under 0.2 of the cosine measure
   EXPECT_EQ(skyShare, 0.0);  // complexity-driven rays go only where something is seen
+}
+
+TEST(Strategies, AutoIsUniformWhenRaysPerPatchAreTooFewForItsPilot) {
+  // Auto spends at most 1/16 of a patch's mean ray share on probes; below
+  // ten probes (its pilot and the initial vertices) it does not even pilot:
+  // the whole budget is Uniform's, bitwise.
+  const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
+  Scene scene(f);
+  const uint64_t rays = 16 * 9 * scene.patchCount();  // 9 probes' worth a patch
+  auto automatic = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  const SolverResult ra = run(scene, *automatic, rays, 3, 1e-3);
+  EXPECT_EQ(ra.subdivisionRayCount, 0u);
+  UniformSampler uniform;
+  const SolverResult ru = run(scene, uniform, rays, 3, 1e-3);
+  EXPECT_EQ(ra.radiosity, ru.radiosity);
+  // Ten probes' worth: the pilot runs (five rays a patch).
+  auto piloted = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  EXPECT_EQ(run(scene, *piloted, 16 * 10 * scene.patchCount(), 3, 1e-3).subdivisionRayCount,
+            5 * scene.patchCount());
 }
 
 TEST(Strategies, AutoSendsDenserRaysTowardsSmallPatches) {
