@@ -43,7 +43,7 @@ def main():
     args = ap.parse_args()
     build = dict((n, b) for n, b, _ in scenes.all_scenes(False))[args.scene]
     pd = build()
-    ref, area, _ = strategies.reference(args.scene, pd, args.cache, 2000000)
+    ref, area, _, _ = strategies.best_cached_reference(args.scene, pd, args.cache, 2000000)
     sid = vtk_to_numpy(pd.GetCellData().GetArray("SurfaceId"))
     r = ref.mean(1)
     lit = r > 0

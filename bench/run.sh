@@ -3,8 +3,8 @@
 # run time against error for every strategy on every scene, scaling with the
 # mesh, threads and MPI ranks, the matrix method, micro-kernels; then
 # bench/RESULTS.md from the files they wrote.
-#   bench/run.sh                full run (about 40 minutes on 2 cores the first time,
-#                               most of it the cached reference solutions):
+#   bench/run.sh                full run (about an hour on 2 cores with the committed
+#                               reference solutions; 40 minutes more without):
 #                               bench/results/ and bench/RESULTS.md
 #   bench/run.sh --quick [DIR]  a few minutes: build/bench-quick/ (what ctest runs, label bench)
 #   bench/run.sh --report       RESULTS.md again from bench/results/, measuring nothing
@@ -32,6 +32,7 @@ if [ "$measure" = 1 ]; then
     "$bin/hemirad_bench_engine_overhead" 4000000 3 > "$out/engine_overhead.csv"
   fi
   pvpython "$root/bench/strategies.py" $quick --out "$out"
+  pvpython "$root/bench/paired.py" $quick --out "$out"
   pvpython "$root/bench/scaling.py" $quick --out "$out"
   pvpython "$root/bench/ranks.py" $quick --out "$out"
   if [ -z "$quick" ]; then
@@ -84,6 +85,15 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
   echo "UniformFraction 0.2, ConvergenceThreshold 1e-5. Plots: \`rmse_vs_time_<scene>.png\`."
   echo
   cat "$out/strategies.md"
+  echo
+  echo "## Strategy against Uniform, paired at equal rays"
+  echo
+  echo "The time-to-error ratios read off the curves above are too noisy to judge 10%."
+  echo "\`pvpython bench/paired.py\` measures them directly: Uniform and the strategy back to"
+  echo "back at the same rays and seed, many seeds; both are unbiased, so their MSE falls as"
+  echo "1/rays and the time to any equal error is (time ratio) x (MSE ratio)."
+  echo
+  cat "$out/paired.md"
   echo
   echo "## Scaling with the mesh and the threads; the matrix method as a peer"
   echo

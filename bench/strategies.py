@@ -6,8 +6,10 @@ For each scene: a reference radiosity from bench/reference_solver.cpp
 (form factors from stratified rays + Gauss-Seidel; cached in DIR/cache),
 then every strategy at several ray budgets and seeds. Writes
 DIR/strategies.csv, DIR/rmse_vs_time_<scene>.png and DIR/strategies.md (the
-tables RESULTS.md includes). Errors are judged only where they are at least
-10x the reference's own standard error (flagged otherwise).
+tables RESULTS.md includes). The reference's own error must be at least 10x
+below every error it judges: where the smallest median RMSE of a scene is
+not 12x above it, the reference is solved again with 2^k times the rays
+(cached too), and any error still below 10x is flagged.
 """
 import argparse
 import csv
@@ -60,9 +62,9 @@ def write_vtp(pd, path):
     w.Write()
 
 
-def reference(name, pd, cache, rays_per_patch):
-    """Reference B (cells x 3) and its relative RMS standard error, cached
-    under a key of the scene and of the sources that compute it."""
+def reference_key(name, pd, cache):
+    """Write the scene to the cache; the key of the scene and of the sources
+    that compute its reference."""
     os.makedirs(cache, exist_ok=True)
     vtp = os.path.join(cache, name + ".vtp")
     write_vtp(pd, vtp)
@@ -71,7 +73,15 @@ def reference(name, pd, cache, rays_per_patch):
                  os.path.join(HERE, "..", "core", "src", "scene.cpp")):
         with open(path, "rb") as f:
             digest.update(f.read())
-    out = os.path.join(cache, "%s_ref_%d_%s.csv" % (name, rays_per_patch, digest.hexdigest()[:10]))
+    return vtp, digest.hexdigest()[:10]
+
+
+def reference(name, pd, cache, rays_per_patch):
+    """Reference B (cells x 3), patch areas and the reference's relative RMS
+    standard error, cached under a key of the scene and of the sources that
+    compute it."""
+    vtp, key = reference_key(name, pd, cache)
+    out = os.path.join(cache, "%s_ref_%d_%s.csv" % (name, rays_per_patch, key))
     if not os.path.isfile(out):
         exe = os.path.join(BUILD, "bin", "hemirad_reference")
         subprocess.run([exe, vtp, out, str(rays_per_patch), "1"], check=True)
@@ -81,6 +91,18 @@ def reference(name, pd, cache, rays_per_patch):
     data = np.loadtxt(out, delimiter=",", skiprows=2)
     order = np.argsort(data[:, 0])
     return data[order, 2:5], data[order, 1], rms_se
+
+
+def best_cached_reference(name, pd, cache, min_rays):
+    """The cached reference of this scene with the most rays (at least
+    min_rays; computed with min_rays if there is none): reference()'s
+    result and the rays per patch."""
+    _, key = reference_key(name, pd, cache)
+    prefix, suffix = name + "_ref_", "_" + key + ".csv"
+    cached = [int(f[len(prefix):-len(suffix)]) for f in os.listdir(cache)
+              if f.startswith(prefix) and f.endswith(suffix) and f[len(prefix):-len(suffix)].isdigit()]
+    rays = max([min_rays] + cached)
+    return reference(name, pd, cache, rays) + (rays,)
 
 
 def metrics(B, ref, area):
@@ -100,6 +122,28 @@ def metrics(B, ref, area):
         wc = area[lc] / np.sum(area[lc])
         out["rmse_" + name] = math.sqrt(np.sum(wc * ((B[lc, c] - ref[lc, c]) / ref[lc, c]) ** 2))
     return out
+
+
+# The reference's own error must be at least this many times below the
+# smallest error it judges (the issue asks 10x; 12x leaves room for the noise
+# of the next run's errors).
+REFERENCE_MARGIN = 12.0
+
+
+def summarize(scene, label, rays, runs, ref, area, ref_se, ref_rays):
+    """One table row: the median over seeds of each metric against `ref`."""
+    ms = []
+    for run in runs:
+        m = metrics(run["B"], ref, area)
+        m.update(seconds=run["seconds"], transport_rays=run["transport_rays"],
+                 subdivision_rays=run["subdivision_rays"])
+        ms.append(m)
+    row = dict(scene=scene, strategy=label, rays=rays, patches=len(area))
+    for key in ms[0]:
+        row[key] = statistics.median(m[key] for m in ms)
+    row.update(efficiency=1.0 / (row["rmse"] ** 2 * row["seconds"]), reference_se=ref_se,
+               reference_rays=int(ref_rays or 0), judged=int(row["rmse"] >= 10 * ref_se))
+    return row
 
 
 def time_to(rows, target):
@@ -126,33 +170,45 @@ def main():
     cache = os.path.join(args.out, "cache")
     for name, build, exact in scene_lib.all_scenes(args.quick):
         pd = build()
+        scene_rays = ref_rays
         if exact is not None:
             ref, area, ref_se = analytic_reference(pd, exact)
         else:
-            ref, area, ref_se = reference(name, pd, cache, ref_rays)
+            ref, area, ref_se, scene_rays = best_cached_reference(name, pd, cache, ref_rays)
         print("%s: %d patches, reference relative RMS SE %.2g" % (name, len(area), ref_se), flush=True)
+        runs = {}
         for label, strategy, subdivision, allocation in configs:
             for rays in budgets:
-                runs = []
                 for seed in seeds:
                     out, _ = pipeline.solve(pd, rays=rays, seed=seed, threshold=1e-5,
                                             strategy=strategy, subdivision=subdivision,
                                             allocation=allocation, max_level=3)
-                    B = vtk_to_numpy(out.GetCellData().GetArray("Radiosity"))
-                    m = metrics(B, ref, area)
-                    m.update(seconds=pipeline.field_value(out, "SolveSeconds"),
-                             transport_rays=pipeline.field_value(out, "TransportRays"),
-                             subdivision_rays=pipeline.field_value(out, "SubdivisionRays"))
-                    runs.append(m)
-                row = dict(scene=name, strategy=label, rays=rays, patches=len(area))
-                for key in runs[0]:
-                    row[key] = statistics.median(r[key] for r in runs)
-                row.update(efficiency=1.0 / (row["rmse"] ** 2 * row["seconds"]), reference_se=ref_se,
-                           judged=int(row["rmse"] >= 10 * ref_se))
-                rows.append(row)
-                print("  %-30s %8d rays  rmse %.4f  p95 %.4f  bias %+.4f  %.3f s%s" % (
-                    label, rays, row["rmse"], row["p95"], row["bias"], row["seconds"],
-                    "" if row["judged"] else "  (below 10x reference SE)"), flush=True)
+                    B = vtk_to_numpy(out.GetCellData().GetArray("Radiosity")).astype(float)
+                    runs.setdefault((label, rays), []).append(dict(
+                        B=B, seconds=pipeline.field_value(out, "SolveSeconds"),
+                        transport_rays=pipeline.field_value(out, "TransportRays"),
+                        subdivision_rays=pipeline.field_value(out, "SubdivisionRays")))
+                row = summarize(name, label, rays, runs[(label, rays)], ref, area, ref_se,
+                                exact is None and scene_rays)
+                print("  %-30s %8d rays  rmse %.4f  p95 %.4f  bias %+.4f  %.3f s" % (
+                    label, rays, row["rmse"], row["p95"], row["bias"], row["seconds"]), flush=True)
+        # The reference must be at least 10x more accurate than every error it
+        # judges: if the smallest median RMSE is not (with a margin, 12x), solve
+        # the reference again with 2^k times the rays (cached like the first).
+        while exact is None:
+            smallest = min(summarize(name, l, b, r, ref, area, ref_se, scene_rays)["rmse"]
+                           for (l, b), r in runs.items())
+            if smallest >= REFERENCE_MARGIN * ref_se:
+                break
+            need = (REFERENCE_MARGIN * ref_se / smallest) ** 2
+            scene_rays *= 2 ** max(1, math.ceil(math.log2(need)))
+            ref, area, ref_se = reference(name, pd, cache, scene_rays)
+            print("  smallest RMSE %.4f: reference again with %d rays per patch, relative RMS SE %.2g"
+                  % (smallest, scene_rays, ref_se), flush=True)
+        for label, _, _, _ in configs:
+            for rays in budgets:
+                rows.append(summarize(name, label, rays, runs[(label, rays)], ref, area, ref_se,
+                                      exact is None and scene_rays))
     with open(os.path.join(args.out, "strategies.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -210,7 +266,8 @@ TARGETS = (0.05, 0.02, 0.01)
 
 
 def table(rows, out, budgets, seeds, ref_rays, configs):
-    lines = ["Median over seeds %s; reference: %d stratified rays per patch (furnace: analytic)."
+    lines = ["Median over seeds %s; reference: at least %d stratified rays per patch, more where "
+             "its own error was not 12x below the smallest RMSE (per scene below; furnace: analytic)."
              % (seeds, ref_rays),
              "Efficiency = 1 / (RMSE^2 x seconds), shown relative to Uniform at the same budget "
              "(> 1: better than Uniform). * marks an RMSE below 10x the reference's own error.", ""]
@@ -218,7 +275,10 @@ def table(rows, out, budgets, seeds, ref_rays, configs):
     for scene in [s for s in dict.fromkeys(r["scene"] for r in rows)]:
         srows = [r for r in rows if r["scene"] == scene]
         ref_se = srows[0]["reference_se"]
-        lines += ["### %s (%d patches, reference relative RMS SE %.2g)" % (scene, srows[0]["patches"], ref_se), "",
+        ref_rays_scene = int(srows[0].get("reference_rays", 0))
+        lines += ["### %s (%d patches, reference %s, relative RMS SE %.2g)" % (
+            scene, srows[0]["patches"],
+            "%.3g rays per patch" % ref_rays_scene if ref_rays_scene else "analytic", ref_se), "",
                   "| strategy | " + " | ".join("%g rays: RMSE, s, eff." % b for b in budgets) +
                   " | at %g rays: p95, bias, RMSE R/G/B | time to 5%% / 2%% / 1%% (Uniform's / its) |" % budgets[-1],
                   "|---|" + "---|" * (len(budgets) + 2)]

@@ -4,8 +4,10 @@ bench/run.sh:
 
     python3 bench/targets.py OUT_DIR        (markdown on stdout)
 
-engine_overhead.csv, scaling.csv, strategies.csv (the VTK-only target is
-judged by sections_extra.py). Standard library only; a missing file gives a
+engine_overhead.csv, scaling.csv, strategies.csv, paired.csv (the VTK-only
+target is judged by sections_extra.py). The two strategy targets are judged
+from paired.csv (equal-ray paired runs with a 95% interval) when it exists;
+the curves of strategies.csv are shown beside them. Standard library only; a missing file gives a
 line saying so.
 """
 import csv
@@ -39,6 +41,52 @@ def interp_time(curve, err):
     return None
 
 
+def closed_scene(scene):
+    return scene.startswith("furnace") or scene.startswith("cornell")
+
+
+def judge(high, low, limit):
+    """met when the whole 95% interval is at or below limit, not met when it
+    is all above, otherwise unresolved (more seed pairs needed)."""
+    if high <= limit:
+        return "met"
+    if low > limit:
+        return "**not met**"
+    return "**not resolved** (the 95% interval contains the limit)"
+
+
+def judge_paired(paired):
+    """The two strategy targets from paired.csv: time to equal error of the
+    strategy over Uniform's, with its bootstrap 95% interval."""
+    auto = [r for r in paired if r["strategy"] == "Auto" and closed_scene(r["scene"])]
+    if auto:
+        worst = max(auto, key=lambda r: float(r["high95"]))
+        print("- Auto never more than 10%% slower than Uniform to any error level on the furnace and "
+              "the Cornell box: %s; worst: Auto needs %.3f [95%%: %.3f, %.3f] of Uniform's time to "
+              "equal error (%s, %s rays, Uniform's RMSE %.4f; at most 1.10 wanted), over %d paired "
+              "points (%s seed pairs each)." % (
+                  judge(max(float(r["high95"]) for r in auto), max(float(r["low95"]) for r in auto), 1.10),
+                  float(worst["time_to_error_ratio"]), float(worst["low95"]), float(worst["high95"]),
+                  worst["scene"], worst["rays"], float(worst["uniform_rmse"]), len(auto), worst["seeds"]))
+    mixed = [r for r in paired if r["scene"] in MIXED]
+    if mixed:
+        best = {}
+        for r in mixed:
+            if r["scene"] not in best or float(r["time_to_error_ratio"]) < float(best[r["scene"]]["time_to_error_ratio"]):
+                best[r["scene"]] = r
+        # 2x sooner: time to equal error at most 0.5 on every mixed scene.
+        verdicts = [judge(float(r["high95"]), float(r["low95"]), 0.5) for r in best.values()]
+        overall = ("met" if all(v == "met" for v in verdicts)
+                   else "**not met**" if any(v == "**not met**" for v in verdicts)
+                   else "**not resolved**")
+        print("- On the mixed-complexity scenes the best hemisphere strategy reaches 2%% RMSE at least "
+              "2x sooner than Uniform (paired, near 2%% RMSE): %s; best speed-ups %s." % (
+                  overall, ", ".join("%s %.2fx [95%%: %.2f, %.2f] (%s, Uniform's RMSE %.4f)" % (
+                      s, 1 / float(r["time_to_error_ratio"]), 1 / float(r["high95"]),
+                      1 / float(r["low95"]), r["strategy"], float(r["uniform_rmse"]))
+                      for s, r in best.items())))
+
+
 def main(out):
     print("## Targets")
     print()
@@ -62,6 +110,9 @@ def main(out):
     else:
         print("- (no engine_overhead.csv)")
     st = rows(out, "strategies.csv")
+    paired = rows(out, "paired.csv") or []
+    if paired:
+        judge_paired(paired)
     if st:
         best = {}
         for scene in MIXED:
@@ -78,7 +129,7 @@ def main(out):
                     best[scene] = (label, tu / tm)
         if best:
             worst = min(best.items(), key=lambda x: x[1][1])
-            print("- On the mixed-complexity scenes the best hemisphere strategy reaches 2%% RMSE at least "
+            print("- (From the curves of strategies.csv.) On the mixed-complexity scenes the best hemisphere strategy reaches 2%% RMSE at least "
                   "2x sooner than Uniform: %s; best speed-ups %s." % (
                       verdict(worst[1][1] >= 2.0),
                       ", ".join("%s %.2fx (%s)" % (s, r, l) for s, (l, r) in best.items())))
@@ -86,7 +137,7 @@ def main(out):
             print("- Mixed scenes: no strategy's budgets bracket 2% RMSE together with Uniform's.")
         ratios = []
         for scene in dict.fromkeys(r["scene"] for r in st):
-            if not (scene.startswith("furnace") or scene.startswith("cornell")):
+            if not closed_scene(scene):
                 continue
             uni = [(float(r["seconds"]), float(r["rmse"])) for r in st
                    if r["scene"] == scene and r["strategy"] == "Uniform"]
@@ -95,7 +146,7 @@ def main(out):
                     tu = interp_time(uni, float(r["rmse"]))
                     if tu:
                         ratios.append((tu / float(r["seconds"]), scene, r["rays"]))
-        if ratios:
+        if ratios and not paired:
             w = min(ratios)
             print("- Auto never more than 10%% slower than Uniform to any error level on the furnace and "
                   "the Cornell box: %s; worst: Uniform reaches Auto's error in %.2f of Auto's time "

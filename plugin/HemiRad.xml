@@ -43,7 +43,8 @@
           rays per patch; a patch that looks mostly at the sky, or at patches 16x apart in area,
           is subdivided as by VisibleSurface with rays spread by importance (denser towards small
           patches, fewer into the sky); every other patch keeps plain cosine sampling, so a
-          closed scene costs Uniform plus five rays a patch. The Dynamic variants also steer each iteration's
+          closed scene costs Uniform plus five rays a patch. Auto's probes take at most 1/16 of
+          a patch's mean share of Rays (none below 160 rays a patch: then it is Uniform). The Dynamic variants also steer each iteration's
           rays by how many distinct patches each region's rays reached in the previous one. All
           are unbiased; they differ in noise and in probe-ray cost.</Documentation>
       </IntVectorProperty>

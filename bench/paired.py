@@ -1,0 +1,159 @@
+"""Time to equal error, strategy against Uniform, from paired runs at equal rays.
+
+    pvpython bench/paired.py [--quick] [--out DIR]
+
+Reading a time-to-error ratio off two noisy RMSE-against-time curves (as
+strategies.py does) cannot resolve a 10% difference. This script measures it
+directly. Both estimators are unbiased, so at a fixed configuration their
+mean squared error falls as 1/rays: a strategy that, at the same rays, has
+mean squared error M_s in time T_s reaches any error level in
+
+    t_s / t_Uniform = (T_s / T_Uniform) x (M_s / M_Uniform)
+
+of Uniform's time (for budgets where the fixed costs are what they are at
+that budget; each budget is reported on its own). For every seed, Uniform and
+the strategy run back to back at the same rays, in alternating order (so a
+drift of the machine's load hits both alike). The squared errors are against
+the reference of strategies.py (its expected contribution, the square of its
+relative RMS standard error, is subtracted; the furnace's is exact). The
+ratio uses the mean of the squared errors (the unbiased estimate of each MSE)
+and the median of the per-seed time ratios (robust against a busy machine);
+its 95% interval comes from a bootstrap over the seed pairs (fixed generator
+seed). Writes DIR/paired.csv and DIR/paired.md; targets.py judges the
+issue's targets from DIR/paired.csv when it exists.
+"""
+import argparse
+import csv
+import os
+import sys
+
+import numpy as np
+
+from hemirad import pipeline
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import scenes as scene_lib
+import strategies
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# (scene, strategies compared with Uniform, budgets). The furnace and the
+# Cornell box judge "Auto never more than 10% slower than Uniform to any
+# error level" (budgets spanning about 4% to 0.4% RMSE); the mixed scenes
+# judge "the best hemisphere strategy reaches 2% RMSE at least 2x sooner"
+# at the budget where Uniform's RMSE is near 2%.
+FULL = [
+    ("furnace_8", ["Auto"], [100000, 400000, 1600000, 6400000]),
+    ("cornell_r2", ["Auto"], [100000, 400000, 1600000, 6400000]),
+    ("cornell_r4", ["Auto"], [100000, 400000, 1600000, 6400000]),
+    ("wall_clutter", ["Auto", "VisibleSurface"], [800000]),
+    ("flat_wall_vs_clutter", ["Auto", "VisibleSurface"], [800000]),
+    ("room_opening", ["Auto", "VisibleSurface"], [1600000]),
+    ("open_scene", ["Auto", "VisibleSurface"], [1600000]),
+]
+QUICK = [("furnace_4", ["Auto"], [100000]), ("cornell_r4", ["Auto"], [100000])]
+CONFIG = {c[0]: c[1:] for c in strategies.CONFIGS}
+BOOTSTRAP = 2000
+
+
+def seed_pairs(rays, quick):
+    """Seed pairs at a budget: the per-seed MSE of a small scene spreads by
+    tens of percent, so resolving 10% takes a hundred pairs; cheap budgets
+    get more (5e7 rays a point, 16 to 128 pairs)."""
+    return 4 if quick else max(16, min(128, round(5e7 / rays)))
+
+
+def solve(pd, label, rays, seed):
+    strategy, subdivision, allocation = CONFIG[label]
+    out, _ = pipeline.solve(pd, rays=rays, seed=seed, threshold=1e-5, strategy=strategy,
+                            subdivision=subdivision, allocation=allocation, max_level=3)
+    B = vtk_to_numpy(out.GetCellData().GetArray("Radiosity")).astype(float)
+    return B, pipeline.field_value(out, "SolveSeconds")
+
+
+def ratio(t_s, t_u, m_s, m_u, idx=None):
+    """Time-to-equal-error ratio of the seed pairs idx (all by default)."""
+    if idx is None:
+        idx = np.arange(len(t_s))
+    return float(np.median(t_s[idx] / t_u[idx]) * np.mean(m_s[idx]) / np.mean(m_u[idx]))
+
+
+def compare(name, pd, ref, area, ref_se, label, rays, seeds):
+    t_u, t_s, m_u, m_s = [], [], [], []
+    for k, seed in enumerate(seeds):
+        order = ("Uniform", label) if k % 2 == 0 else (label, "Uniform")
+        got = {}
+        for lab in order:
+            B, seconds = solve(pd, lab, rays, seed)
+            got[lab] = (seconds, strategies.metrics(B, ref, area)["rmse"] ** 2 - ref_se ** 2)
+        t_u.append(got["Uniform"][0])
+        t_s.append(got[label][0])
+        m_u.append(got["Uniform"][1])
+        m_s.append(got[label][1])
+    t_u, t_s, m_u, m_s = map(np.asarray, (t_u, t_s, m_u, m_s))
+    rng = np.random.default_rng(20261212)
+    boot = sorted(ratio(t_s, t_u, m_s, m_u, rng.integers(0, len(seeds), len(seeds)))
+                  for _ in range(BOOTSTRAP))
+    return dict(scene=name, strategy=label, rays=rays, seeds=len(seeds),
+                uniform_rmse=float(np.sqrt(np.mean(m_u))), strategy_rmse=float(np.sqrt(np.mean(m_s))),
+                mse_ratio=float(np.mean(m_s) / np.mean(m_u)), time_ratio=float(np.median(t_s / t_u)),
+                time_to_error_ratio=ratio(t_s, t_u, m_s, m_u),
+                low95=boot[int(0.025 * BOOTSTRAP)], high95=boot[int(0.975 * BOOTSTRAP) - 1],
+                reference_se=ref_se)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=os.path.join(HERE, "results"))
+    ap.add_argument("--seeds", type=int, default=None,
+                    help="seed pairs per point (default: 5e7 / rays, 16 to 128; quick 4)")
+    ap.add_argument("--scenes", help="comma-separated subset of the plan's scenes")
+    ap.add_argument("--rays", help="comma-separated budgets instead of the plan's")
+    args = ap.parse_args()
+    plan = QUICK if args.quick else FULL
+    if args.scenes:
+        plan = [p for p in plan if p[0] in args.scenes.split(",")]
+    if args.rays:
+        plan = [(n, l, [int(float(b)) for b in args.rays.split(",")]) for n, l, _ in plan]
+    builders = {name: (build, exact) for name, build, exact in scene_lib.all_scenes(False)}
+    builders.update({name: (build, exact) for name, build, exact in scene_lib.all_scenes(True)})
+    cache = os.path.join(args.out, "cache")
+    rows = []
+    for name, labels, budgets in plan:
+        build, exact = builders[name]
+        pd = build()
+        if exact is not None:
+            ref, area, ref_se = strategies.analytic_reference(pd, exact)
+        else:
+            ref, area, ref_se, _ = strategies.best_cached_reference(name, pd, cache,
+                                                                    200000 if args.quick else 2000000)
+        for label in labels:
+            for rays in budgets:
+                seeds = list(range(101, 101 + (args.seeds or seed_pairs(rays, args.quick))))
+                row = compare(name, pd, ref, area, ref_se, label, rays, seeds)
+                rows.append(row)
+                print("%-22s %-24s %8d rays: RMSE %.4f vs %.4f, MSE ratio %.3f, time ratio %.3f, "
+                      "time to equal error %.3f [%.3f, %.3f]" % (
+                          name, label, rays, row["strategy_rmse"], row["uniform_rmse"], row["mse_ratio"],
+                          row["time_ratio"], row["time_to_error_ratio"], row["low95"], row["high95"]),
+                      flush=True)
+    with open(os.path.join(args.out, "paired.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["Seed pairs per point in the table, Uniform and the strategy back to back at equal rays. "
+             "Time to equal error = (time ratio) x (MSE ratio), both strategy / Uniform "
+             "(< 1: the strategy is faster); 95% bootstrap interval over the seed pairs.", "",
+             "| scene | strategy | rays | seed pairs | RMSE Uniform / strategy | MSE ratio | time ratio | "
+             "time to equal error [95%] |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| %s | %s | %g | %d | %.4f / %.4f | %.3f | %.3f | %.3f [%.3f, %.3f] |" % (
+            r["scene"], r["strategy"], r["rays"], r["seeds"], r["uniform_rmse"], r["strategy_rmse"], r["mse_ratio"],
+            r["time_ratio"], r["time_to_error_ratio"], r["low95"], r["high95"]))
+    with open(os.path.join(args.out, "paired.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
