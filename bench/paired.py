@@ -58,9 +58,9 @@ BOOTSTRAP = 2000
 
 def seed_pairs(rays, quick):
     """Seed pairs at a budget: the per-seed MSE of a small scene spreads by
-    tens of percent, so resolving 10% takes a hundred pairs; cheap budgets
-    get more (5e7 rays a point, 16 to 128 pairs)."""
-    return 4 if quick else max(16, min(128, round(5e7 / rays)))
+    tens of percent, so resolving 10% takes hundreds of pairs; cheap budgets
+    get more (1e8 rays a point, 16 to 512 pairs)."""
+    return 4 if quick else max(16, min(512, round(1e8 / rays)))
 
 
 def solve(pd, label, rays, seed):
@@ -107,7 +107,7 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     ap.add_argument("--seeds", type=int, default=None,
-                    help="seed pairs per point (default: 5e7 / rays, 16 to 128; quick 4)")
+                    help="seed pairs per point (default: 1e8 / rays, 16 to 512; quick 4)")
     ap.add_argument("--scenes", help="comma-separated subset of the plan's scenes")
     ap.add_argument("--rays", help="comma-separated budgets instead of the plan's")
     args = ap.parse_args()
