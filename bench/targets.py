@@ -64,7 +64,7 @@ def judge_paired(paired):
         print("- Auto never more than 10%% slower than Uniform to any error level on the furnace and "
               "the Cornell box: %s; worst: Auto needs %.3f [95%%: %.3f, %.3f] of Uniform's time to "
               "equal error (%s, %s rays, Uniform's RMSE %.4f; at most 1.10 wanted), over %d paired "
-              "points (%s seed pairs each)." % (
+              "points (%s seed pairs at the worst)." % (
                   judge(max(float(r["high95"]) for r in auto), max(float(r["low95"]) for r in auto), 1.10),
                   float(worst["time_to_error_ratio"]), float(worst["low95"]), float(worst["high95"]),
                   worst["scene"], worst["rays"], float(worst["uniform_rmse"]), len(auto), worst["seeds"]))
