@@ -19,28 +19,48 @@ glm::dvec3 tangentTowards(const glm::dvec3& a, const glm::dvec3& v) {
   return glm::normalize(v - glm::dot(v, a) * a);
 }
 
-// Largest dot(axis, d) for d on the great-circle arc from u to v (shorter arc).
-double arcMax(const glm::dvec3& u, const glm::dvec3& v, const glm::dvec3& axis) {
-  double best = std::max(glm::dot(u, axis), glm::dot(v, axis));
-  const glm::dvec3 m = glm::cross(u, v);
-  const double len = glm::length(m);
-  if (len < 1e-300) return best;
-  const glm::dvec3 n = m / len;
-  const glm::dvec3 top = axis - glm::dot(axis, n) * n;  // the axis projected on the circle's plane
-  const double tl = glm::length(top);
-  if (tl < 1e-300) return best;  // the circle is perpendicular to the axis: constant 0
-  const glm::dvec3 p = top / tl;
-  // p is on the arc when it lies between u and v (same side of both ends).
-  if (glm::dot(glm::cross(u, p), n) >= 0.0 && glm::dot(glm::cross(p, v), n) >= 0.0)
-    best = std::max(best, glm::dot(p, axis));
-  return best;
-}
+// Largest dot(axis, d) over a spherical triangle, for many axes: per edge
+// (u, v) the unit normal n of its great circle and the two tangent planes
+// that bound the arc, computed once. For a unit axis the circle's highest
+// point along it is p = (axis - (axis.n) n) / sqrt(1 - (axis.n)^2), at height
+// sqrt(1 - (axis.n)^2); it lies on the arc when it is on the inner side of
+// u and of v, i.e. (u x p).n >= 0 and (p x v).n >= 0, which are
+// axis.(n x u) >= 0 and axis.(v x n) >= 0 (the n-component drops out).
+// Otherwise the edge's highest point is an end.
+class Extent {
+ public:
+  explicit Extent(const SphericalTriangle& t) : t_(t) {
+    const glm::dvec3 v[3] = {t.a, t.b, t.c};
+    for (int e = 0; e < 3; ++e) {
+      const glm::dvec3& p = v[e];
+      const glm::dvec3& q = v[(e + 1) % 3];
+      const glm::dvec3 m = glm::cross(p, q);
+      const double len = glm::length(m);
+      arc_[e] = len >= 1e-300;
+      if (!arc_[e]) continue;
+      n_[e] = m / len;
+      fromStart_[e] = glm::cross(n_[e], p);
+      toEnd_[e] = glm::cross(q, n_[e]);
+    }
+  }
+  double max(const glm::dvec3& axis) const {
+    if (t_.contains(axis)) return 1.0;
+    double best = std::max({glm::dot(t_.a, axis), glm::dot(t_.b, axis), glm::dot(t_.c, axis)});
+    for (int e = 0; e < 3; ++e) {
+      if (!arc_[e] || glm::dot(axis, fromStart_[e]) < 0.0 || glm::dot(axis, toEnd_[e]) < 0.0)
+        continue;
+      const double s = glm::dot(axis, n_[e]);
+      best = std::max(best, std::sqrt(std::max(0.0, 1.0 - s * s)));
+    }
+    // A bound, so a rounding below the true extent must not cut a sliver.
+    return std::min(1.0, best + 1e-12);
+  }
 
-// Largest dot(axis, d) over the triangle.
-double triangleMax(const SphericalTriangle& t, const glm::dvec3& axis) {
-  if (t.contains(axis)) return 1.0;
-  return std::max({arcMax(t.a, t.b, axis), arcMax(t.b, t.c, axis), arcMax(t.c, t.a, axis)});
-}
+ private:
+  const SphericalTriangle& t_;
+  glm::dvec3 n_[3], fromStart_[3], toEnd_[3];
+  bool arc_[3];
+};
 
 }  // namespace
 
@@ -74,7 +94,7 @@ bool SphericalTriangle::contains(const glm::dvec3& d) const {
          glm::dot(d, glm::cross(c, a)) >= eps;
 }
 
-double SphericalTriangle::maxCosine() const { return triangleMax(*this, glm::dvec3(0, 0, 1)); }
+double SphericalTriangle::maxCosine() const { return Extent(*this).max(glm::dvec3(0, 0, 1)); }
 
 glm::dvec3 SphericalTriangle::sampleUniform(double u1, double u2) const {
   return TriangleSampler(*this).sampleUniform(u1, u2);
@@ -94,11 +114,13 @@ TriangleSampler::TriangleSampler(const SphericalTriangle& t, Method method)
       cosAlpha_(std::cos(alpha_)),
       sinAlpha_(std::sin(alpha_)),
       cosAB_(glm::dot(t.a, t.b)),
-      maxCos_(t.maxCosine()) {
-  x0_ = -triangleMax(t, glm::dvec3(-1, 0, 0));
-  y0_ = -triangleMax(t, glm::dvec3(0, -1, 0));
-  dx_ = triangleMax(t, glm::dvec3(1, 0, 0)) - x0_;
-  dy_ = triangleMax(t, glm::dvec3(0, 1, 0)) - y0_;
+      maxCos_(0.0) {
+  const Extent extent(t);
+  maxCos_ = extent.max(glm::dvec3(0, 0, 1));
+  x0_ = -extent.max(glm::dvec3(-1, 0, 0));
+  y0_ = -extent.max(glm::dvec3(0, -1, 0));
+  dx_ = extent.max(glm::dvec3(1, 0, 0)) - x0_;
+  dy_ = extent.max(glm::dvec3(0, 1, 0)) - y0_;
   // The projection's area on the disk is the projected solid angle.
   const double fill = dx_ * dy_ > 0.0 ? t.projectedSolidAngle() / (dx_ * dy_) : 0.0;
   disk_ = method == Method::Disk || (method == Method::Automatic && fill >= 0.25);

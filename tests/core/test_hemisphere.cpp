@@ -83,6 +83,26 @@ TEST(SphericalTriangle, MaxCosineBoundsTheTriangle) {
   EXPECT_EQ(initialHemisphere()[0].maxCosine(), 1.0);
 }
 
+TEST(SphericalTriangle, MaxCosineIsTight) {
+  // The highest point of a triangle without the pole is on an edge: walk
+  // each great-circle arc finely and compare (a loose bound would pass the
+  // test above but slow the rejection samplers down).
+  for (int level : {1, 3, 5}) {
+    for (const auto& t : regular(level)) {
+      if (t.contains(glm::dvec3(0, 0, 1))) continue;
+      double walked = -1.0;
+      const glm::dvec3 v[3] = {t.a, t.b, t.c};
+      for (int e = 0; e < 3; ++e)
+        for (int k = 0; k <= 4000; ++k) {
+          const double f = k / 4000.0;
+          walked = std::max(walked, glm::normalize((1 - f) * v[e] + f * v[(e + 1) % 3]).z);
+        }
+      ASSERT_GE(t.maxCosine(), walked - 1e-15);
+      ASSERT_LE(t.maxCosine(), walked + 1e-6);
+    }
+  }
+}
+
 namespace {
 // Fraction of samples falling in each child must match the density: Omega
 // ratios for uniform sampling, Phi ratios for cosine sampling (6 sigma).
