@@ -177,8 +177,8 @@ int vtkHemisphereRadiosity::FillInputPortInformation(int, vtkInformation* info) 
   return 1;
 }
 
-void vtkHemisphereRadiosity::NoteClamp(const char* name, double requested, double used,
-                                       double min, double max) {
+void vtkHemisphereRadiosity::NoteClamp(const char* name, double requested, double used, double min,
+                                       double max) {
   if (requested == used || std::isnan(requested))
     this->Clamped.erase(name);
   else
@@ -191,8 +191,8 @@ std::string vtkHemisphereRadiosity::ClampReport() const {
   s << "Settings outside their ranges were clamped (requested -> used, accepted range): ";
   const char* sep = "";
   for (const auto& [name, c] : this->Clamped) {
-    s << sep << name << " " << formatSetting(c.requested) << " -> " << formatSetting(c.used)
-      << " [" << formatSetting(c.min) << ", " << formatSetting(c.max) << "]";
+    s << sep << name << " " << formatSetting(c.requested) << " -> " << formatSetting(c.used) << " ["
+      << formatSetting(c.min) << ", " << formatSetting(c.max) << "]";
     sep = "; ";
   }
   return s.str();
@@ -239,7 +239,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     // with other pieces; ghost cells should let vtkDataSetSurfaceFilter tell
     // them apart (not verified here), so their absence is worth a warning.
     if (controller && lead && !given->HasAnyGhostCells())
-      vtkWarningMacro("A parallel run with " << given->GetClassName()
+      vtkWarningMacro("A parallel run with "
+                      << given->GetClassName()
                       << " input and no ghost cells: each process uses the surface of its "
                          "own piece, so faces between pieces become walls. Generate ghost "
                          "cells first, or extract the surface of the whole dataset.");
@@ -277,7 +278,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   }
   hemirad::adapter::PieceArrays arrays;
   vtkCellData* icd = input->GetCellData();
-  arrays.reflectance = !names.reflectance.empty() && icd->GetAbstractArray(names.reflectance.c_str());
+  arrays.reflectance =
+      !names.reflectance.empty() && icd->GetAbstractArray(names.reflectance.c_str());
   arrays.emission = !names.emission.empty() && icd->GetAbstractArray(names.emission.c_str());
   hemirad::adapter::GatheredScene gathered;
   std::unique_ptr<hemirad::Scene> scene;
@@ -345,8 +347,8 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     return 0;
   }
   const auto& labels = gathered.scene.patchCell;
-  const std::string ignored = hemirad::adapter::ignoredCellsMessage(local.vertexCells,
-                                                                   local.lineCells);
+  const std::string ignored =
+      hemirad::adapter::ignoredCellsMessage(local.vertexCells, local.lineCells);
   if (!ignored.empty()) vtkWarningMacro(<< ignored << ".");
   if (gathered.unmatchedGhosts > 0)
     vtkWarningMacro(<< gathered.unmatchedGhosts
@@ -416,8 +418,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     output->SetStrips(input->GetStrips());
     vtkCellData* out = output->GetCellData();
     out->CopyAllocate(input->GetCellData(), nOut);
-    for (vtkIdType i = 0; i < nOut; ++i)
-      out->CopyData(input->GetCellData(), local.patchCell[i], i);
+    for (vtkIdType i = 0; i < nOut; ++i) out->CopyData(input->GetCellData(), local.patchCell[i], i);
   }
   vtkCellData* cd = output->GetCellData();
   const auto& P = scene->patches();
@@ -430,23 +431,25 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   };
   const auto& ld = local.description;
   addRgb(cd, "Radiosity", nOut, [&](vtkIdType i) {
-    return patchOr(i, [&](uint32_t k) { return r.radiosity[k]; },
-                   [&](vtkIdType j) { return ld.emission[j]; });
+    return patchOr(
+        i, [&](uint32_t k) { return r.radiosity[k]; }, [&](vtkIdType j) { return ld.emission[j]; });
   });
   addRgb(cd, "Irradiance", nOut, [&](vtkIdType i) {
-    return patchOr(i, [&](uint32_t k) { return r.irradiance[k]; }, [&](vtkIdType) { return zero; });
+    return patchOr(
+        i, [&](uint32_t k) { return r.irradiance[k]; }, [&](vtkIdType) { return zero; });
   });
   addRgb(cd, "Emission", nOut, [&](vtkIdType i) {
-    return patchOr(i, [&](uint32_t k) { return P[k].emission; },
-                   [&](vtkIdType j) { return ld.emission[j]; });
+    return patchOr(
+        i, [&](uint32_t k) { return P[k].emission; }, [&](vtkIdType j) { return ld.emission[j]; });
   });
   addRgb(cd, "Reflectance", nOut, [&](vtkIdType i) {
-    return patchOr(i, [&](uint32_t k) { return P[k].reflectance; },
-                   [&](vtkIdType j) { return ld.reflectance[j]; });
+    return patchOr(
+        i, [&](uint32_t k) { return P[k].reflectance; },
+        [&](vtkIdType j) { return ld.reflectance[j]; });
   });
   addRgb(cd, "RadiosityStdError", nOut, [&](vtkIdType i) {
-    return patchOr(i, [&](uint32_t k) { return r.radiosityStdError[k]; },
-                   [&](vtkIdType) { return zero; });
+    return patchOr(
+        i, [&](uint32_t k) { return r.radiosityStdError[k]; }, [&](vtkIdType) { return zero; });
   });
   vtkNew<vtkTypeInt64Array> surface, transport, subdivision;
   vtkNew<vtkDoubleArray> complexity;
@@ -582,8 +585,8 @@ std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
   co.densityThreshold = this->DensityThreshold;
   hemirad::HemisphereOptions ho;
   ho.uniformFraction = this->UniformFraction;
-  ho.allocation = this->Allocation == PER_LEAF ? hemirad::Allocation::PerLeaf
-                                               : hemirad::Allocation::Projected;
+  ho.allocation =
+      this->Allocation == PER_LEAF ? hemirad::Allocation::PerLeaf : hemirad::Allocation::Projected;
   return hemirad::makeStrategySampler(name, co, ho);
 }
 
@@ -592,8 +595,7 @@ void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
   const char* strategy = strategyName(this->Strategy);
   os << indent << "Strategy: " << (strategy ? strategy : "(invalid)") << "\n"
      << indent << "Subdivision: " << (this->Subdivision == REGULAR ? "Regular" : "Adaptive") << "\n"
-     << indent << "Allocation: " << (this->Allocation == PER_LEAF ? "PerLeaf" : "Projected")
-     << "\n"
+     << indent << "Allocation: " << (this->Allocation == PER_LEAF ? "PerLeaf" : "Projected") << "\n"
      << indent << "MaxLevel: " << this->MaxLevel << "\n"
      << indent << "UniformFraction: " << this->UniformFraction << "\n"
      << indent << "DensityThreshold: " << this->DensityThreshold << "\n"

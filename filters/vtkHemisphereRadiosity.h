@@ -86,19 +86,17 @@
 /// requested value, used value, accepted range). Get<name>MinValue() and
 /// Get<name>MaxValue() are generated as by vtkSetClampMacro. NaN is kept (and
 /// rejected with an error by the solve), not clamped.
-#define hemiradSetClampMacro(name, type, min, max)                                  \
-  virtual void Set##name(type _arg)                                                 \
-  {                                                                                 \
-    const type used = (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg));       \
-    this->NoteClamp(#name, static_cast<double>(_arg), static_cast<double>(used),    \
-                    static_cast<double>(min), static_cast<double>(max));            \
-    if (this->name != used)                                                         \
-    {                                                                               \
-      this->name = used;                                                            \
-      this->Modified();                                                             \
-    }                                                                               \
-  }                                                                                 \
-  virtual type Get##name##MinValue() { return (min); }                              \
+#define hemiradSetClampMacro(name, type, min, max)                               \
+  virtual void Set##name(type _arg) {                                            \
+    const type used = (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg));    \
+    this->NoteClamp(#name, static_cast<double>(_arg), static_cast<double>(used), \
+                    static_cast<double>(min), static_cast<double>(max));         \
+    if (this->name != used) {                                                    \
+      this->name = used;                                                         \
+      this->Modified();                                                          \
+    }                                                                            \
+  }                                                                              \
+  virtual type Get##name##MinValue() { return (min); }                           \
   virtual type Get##name##MaxValue() { return (max); }
 
 namespace hemirad {
