@@ -23,7 +23,6 @@ seed). Writes DIR/paired.csv and DIR/paired.md; targets.py judges the
 issue's targets from DIR/paired.csv when it exists.
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -34,6 +33,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import scenes as scene_lib
 import strategies
+from targets import write_rows
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -138,10 +138,7 @@ def main():
                           name, label, rays, row["strategy_rmse"], row["uniform_rmse"], row["mse_ratio"],
                           row["time_ratio"], row["time_to_error_ratio"], row["low95"], row["high95"]),
                       flush=True)
-    with open(os.path.join(args.out, "paired.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(os.path.join(args.out, "paired.csv"), rows)
     lines = ["Seed pairs per point in the table, Uniform and the strategy back to back at equal rays. "
              "Time to equal error = (time ratio) x (MSE ratio), both strategy / Uniform "
              "(< 1: the strategy is faster); 95% bootstrap interval over the seed pairs.", "",

@@ -9,13 +9,14 @@ The solve time of a rank includes its share of the rays, the per-iteration
 sums over the ranks and waiting for the slowest rank.
 """
 import argparse
-import csv
 import os
 import subprocess
 import sys
 import tempfile
 
 import numpy as np
+
+from targets import write_rows
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD = os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build"))
@@ -57,10 +58,7 @@ def main():
                              solve_seconds=seconds, speedup=first[0] / seconds,
                              max_relative_difference=diff))
             print("  ranks %s" % rows[-1], flush=True)
-    with open(os.path.join(args.out, "ranks.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(os.path.join(args.out, "ranks.csv"), rows)
     lines = ["Cornell box, resolution %d (%d patches), %g rays, Uniform, one thread per rank "
              "(`pvpython bench/ranks.py`): solve time of the gathered result and its largest "
              "relative difference from the 1-rank run." % (resolution, rows[0]["patches"], rays), "",

@@ -31,6 +31,8 @@ from hemirad import pipeline
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
 
+from targets import write_rows
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 BIN = os.path.join(os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build")), "bin")
 
@@ -107,10 +109,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         matrix = run_matrix(mres, per_patch, tmp)
     for name, rows in (("scaling", scaling), ("matrix", matrix)):
-        with open(os.path.join(args.out, name + ".csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_rows(os.path.join(args.out, name + ".csv"), rows)
     plot(scaling, matrix, args.out)
     report(scaling, matrix, rays, per_patch, args.out)
 

@@ -28,7 +28,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 import scenes as scene_lib
-from targets import interp_time
+from targets import interp_time, write_rows
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD = os.environ.get("HEMIRAD_BUILD", os.path.join(HERE, "..", "build"))
@@ -80,7 +80,11 @@ def reference(name, pd, cache, rays_per_patch):
     """Reference B (cells x 3), patch areas and the reference's relative RMS
     standard error, cached under a key of the scene and of the sources that
     compute it."""
-    vtp, key = reference_key(name, pd, cache)
+    return cached_reference(name, *reference_key(name, pd, cache), cache, rays_per_patch)
+
+
+def cached_reference(name, vtp, key, cache, rays_per_patch):
+    """reference() once the scene is written and keyed."""
     out = os.path.join(cache, "%s_ref_%d_%s.csv" % (name, rays_per_patch, key))
     if not os.path.isfile(out):
         exe = os.path.join(BUILD, "bin", "hemirad_reference")
@@ -97,12 +101,12 @@ def best_cached_reference(name, pd, cache, min_rays):
     """The cached reference of this scene with the most rays (at least
     min_rays; computed with min_rays if there is none): reference()'s
     result and the rays per patch."""
-    _, key = reference_key(name, pd, cache)
+    vtp, key = reference_key(name, pd, cache)
     prefix, suffix = name + "_ref_", "_" + key + ".csv"
     cached = [int(f[len(prefix):-len(suffix)]) for f in os.listdir(cache)
               if f.startswith(prefix) and f.endswith(suffix) and f[len(prefix):-len(suffix)].isdigit()]
     rays = max([min_rays] + cached)
-    return reference(name, pd, cache, rays) + (rays,)
+    return cached_reference(name, vtp, key, cache, rays) + (rays,)
 
 
 def metrics(B, ref, area):
@@ -209,10 +213,7 @@ def main():
             for rays in budgets:
                 rows.append(summarize(name, label, rays, runs[(label, rays)], ref, area, ref_se,
                                       exact is None and scene_rays))
-    with open(os.path.join(args.out, "strategies.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(os.path.join(args.out, "strategies.csv"), rows)
     plot(rows, args.out, configs)
     table(rows, args.out, budgets, seeds, ref_rays, configs)
 

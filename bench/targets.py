@@ -26,6 +26,14 @@ def rows(out, name):
         return list(csv.DictReader(f))
 
 
+def write_rows(path, rows):
+    """rows (dicts with the same keys) as a CSV file, the keys as header."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 def verdict(ok):
     return "met" if ok else "**not met**"
 
