@@ -148,4 +148,24 @@ inline SphereComparison compareWithSphere(const Scene& scene, const SolverResult
   return {std::sqrt(err2 / area), std::sqrt(se2 / area), meanB, ebar / (1 - rho)};
 }
 
+/// An open box (no top) with varied materials, two emitters on one wall and a
+/// small plate facing the floor's far side: rays escape, hit back faces and
+/// bleed colour, and the hemisphere strategies find structure to subdivide.
+inline SceneDescription openBox() {
+  using V = glm::dvec3;
+  SceneDescription d;
+  const int m = 3;
+  addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), m, V(0.6), V(0), 0);  // floor
+  addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 0, 1), V(0, 0, 1), m, V(0.7, 0.2, 0.2), V(0), 1);
+  addQuad(d, V(0, 1, 0), V(0, 1, 1), V(1, 1, 1), V(1, 1, 0), m, V(0.2, 0.7, 0.2), V(0), 2);
+  addQuad(d, V(0, 0, 0), V(0, 0, 1), V(0, 1, 1), V(0, 1, 0), m, V(0.5), V(0), 3);
+  addQuad(d, V(1, 0, 0), V(1, 1, 0), V(1, 1, 1), V(1, 0, 1), m, V(0.4), V(0), 4);
+  orientTowards(d, V(0.5, 0.5, 0.5));
+  addQuad(d, V(0.3, 0.3, 0.5), V(0.7, 0.3, 0.5), V(0.7, 0.7, 0.5), V(0.3, 0.7, 0.5), 1, V(0.5),
+          V(0), 5);  // faces +z: its back faces the floor
+  d.emission[3 * m * m + 4] = V(20.0, 15.0, 10.0);
+  d.emission[3 * m * m + 1] = V(5.0);
+  return d;
+}
+
 }  // namespace hemirad::test

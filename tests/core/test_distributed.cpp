@@ -24,35 +24,19 @@ using namespace hemirad;
 
 namespace {
 
-const char* const kStrategies[] = {"Uniform",        "LocalDensity",
-                                   "GlobalDensity",  "GlobalDensityDynamic",
-                                   "VisibleSurface", "VisibleSurfaceNeighbours",
-                                   "VisibleSurfaceDynamic", "Auto"};
+const char* const kStrategies[] = {"Uniform",
+                                   "LocalDensity",
+                                   "GlobalDensity",
+                                   "GlobalDensityDynamic",
+                                   "VisibleSurface",
+                                   "VisibleSurfaceNeighbours",
+                                   "VisibleSurfaceDynamic",
+                                   "Auto"};
 
 std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
   CriterionOptions co;
   co.maxLevel = 2;
   return makeStrategySampler(strategy, co, HemisphereOptions{});
-}
-
-/// An open box (no top) with varied materials, two emitters on one wall and a
-/// small plate facing the floor's far side: rays escape, hit back faces and
-/// bleed colour, and the hemisphere strategies find structure to subdivide.
-SceneDescription openBox() {
-  using V = glm::dvec3;
-  SceneDescription d;
-  const int m = 3;
-  test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), m, V(0.6), V(0), 0);  // floor
-  test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 0, 1), V(0, 0, 1), m, V(0.7, 0.2, 0.2), V(0), 1);
-  test::addQuad(d, V(0, 1, 0), V(0, 1, 1), V(1, 1, 1), V(1, 1, 0), m, V(0.2, 0.7, 0.2), V(0), 2);
-  test::addQuad(d, V(0, 0, 0), V(0, 0, 1), V(0, 1, 1), V(0, 1, 0), m, V(0.5), V(0), 3);
-  test::addQuad(d, V(1, 0, 0), V(1, 1, 0), V(1, 1, 1), V(1, 0, 1), m, V(0.4), V(0), 4);
-  test::orientTowards(d, V(0.5, 0.5, 0.5));
-  test::addQuad(d, V(0.3, 0.3, 0.5), V(0.7, 0.3, 0.5), V(0.7, 0.7, 0.5), V(0.3, 0.7, 0.5), 1,
-                V(0.5), V(0), 5);  // faces +z: its back faces the floor
-  d.emission[3 * m * m + 4] = V(20.0, 15.0, 10.0);
-  d.emission[3 * m * m + 1] = V(5.0);
-  return d;
 }
 
 SolverOptions baseOptions() {
@@ -139,9 +123,7 @@ std::vector<RankRun> runRanks(
         if (tweak) tweak(r, mine, o);
         Scene scene(mine);
         auto sampler = makeSampler(strategy);
-        o.distribution.sumOverProcesses = [&world, r](double* v, size_t n) {
-          world.sum(r, v, n);
-        };
+        o.distribution.sumOverProcesses = [&world, r](double* v, size_t n) { world.sum(r, v, n); };
         runs[r].result = solve(scene, *sampler, o);
       } catch (const std::exception& e) {
         runs[r].error = e.what();
@@ -220,7 +202,7 @@ uint32_t scramble(uint32_t i) { return (i * 2654435761u) >> 7; }
 }  // namespace
 
 TEST(Distributed, TwoAndThreeRanksEqualTheSerialSolve) {
-  const SceneDescription d = openBox();
+  const SceneDescription d = test::openBox();
   const SolverResult serial = runSerial(d, "Uniform");
   ASSERT_GT(serial.energy.escaped.x, 0.0);
   ASSERT_GT(serial.energy.backFace.x, 0.0);
@@ -245,7 +227,7 @@ TEST(Distributed, TwoAndThreeRanksEqualTheSerialSolve) {
 TEST(Distributed, HemisphereStrategiesEqualTheSerialSolve) {
   // The dynamic strategies learn from the rays of each iteration: a rank
   // sees only its own patches' rays, which is all its patches need.
-  const SceneDescription d = openBox();
+  const SceneDescription d = test::openBox();
   for (const char* strategy : {"VisibleSurface", "GlobalDensityDynamic", "VisibleSurfaceDynamic"}) {
     SCOPED_TRACE(strategy);
     const SolverResult serial = runSerial(d, strategy);
@@ -263,7 +245,7 @@ TEST(Distributed, HemisphereStrategiesEqualTheSerialSolve) {
 
 TEST(Distributed, OneRankOwningEverythingIsTheSerialSolveBitForBit) {
   // With one process the sum is the identity: nothing may change a bit.
-  const SceneDescription d = openBox();
+  const SceneDescription d = test::openBox();
   const SolverResult serial = runSerial(d, "VisibleSurfaceDynamic");
   const auto runs = runRanks(1, d, "VisibleSurfaceDynamic", [](uint32_t) { return 0; });
   ASSERT_EQ(runs[0].error, "");
@@ -274,7 +256,7 @@ TEST(Distributed, OneRankOwningEverythingIsTheSerialSolveBitForBit) {
 }
 
 TEST(Distributed, DisagreementsFailOnEveryRank) {
-  const SceneDescription d = openBox();
+  const SceneDescription d = test::openBox();
   auto expectAllThrow = [](const std::vector<RankRun>& runs, const std::string& part) {
     for (size_t r = 0; r < runs.size(); ++r)
       EXPECT_NE(runs[r].error.find(part), std::string::npos)
@@ -283,48 +265,54 @@ TEST(Distributed, DisagreementsFailOnEveryRank) {
   // A patch owned by nobody, one owned twice, an ownership of another size.
   expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t i) { return i == 5 ? 7 : 0; }),
                  "patch 5 is owned by 0 processes");
-  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t) { return 0; },
-                          [](int r, SceneDescription&, SolverOptions& o) {
-                            if (r == 1) o.distribution.owned[3] = 1;
-                          }),
+  expectAllThrow(runRanks(
+                     2, d, "Uniform", [](uint32_t) { return 0; },
+                     [](int r, SceneDescription&, SolverOptions& o) {
+                       if (r == 1) o.distribution.owned[3] = 1;
+                     }),
                  "patch 3 is owned by 2 processes");
-  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t) { return 0; },
-                          [](int r, SceneDescription&, SolverOptions& o) {
-                            if (r == 1) o.distribution.owned.clear();
-                          }),
+  expectAllThrow(runRanks(
+                     2, d, "Uniform", [](uint32_t) { return 0; },
+                     [](int r, SceneDescription&, SolverOptions& o) {
+                       if (r == 1) o.distribution.owned.clear();
+                     }),
                  "one entry per patch");
   // A rank whose scene has another order (two patches swapped) or seed.
-  expectAllThrow(runRanks(2, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 2); },
-                          [](int r, SceneDescription& s, SolverOptions&) {
-                            if (r == 1) std::swap(s.reflectance[0], s.reflectance[20]);
-                          }),
+  expectAllThrow(runRanks(
+                     2, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 2); },
+                     [](int r, SceneDescription& s, SolverOptions&) {
+                       if (r == 1) std::swap(s.reflectance[0], s.reflectance[20]);
+                     }),
                  "differ in their scene");
-  expectAllThrow(runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
-                          [](int r, SceneDescription&, SolverOptions& o) {
-                            if (r == 2) o.seed = 12;
-                          }),
+  expectAllThrow(runRanks(
+                     3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+                     [](int r, SceneDescription&, SolverOptions& o) {
+                       if (r == 2) o.seed = 12;
+                     }),
                  "differ in their scene");
   // A rank with another patch count.
-  expectAllThrow(runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
-                          [](int r, SceneDescription& s, SolverOptions&) {
-                            if (r == 1) {
-                              test::addQuad(s, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 1, 0}, 1,
-                                            glm::dvec3(0.5), glm::dvec3(0), 9);
-                            }
-                          }),
+  expectAllThrow(runRanks(
+                     3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+                     [](int r, SceneDescription& s, SolverOptions&) {
+                       if (r == 1) {
+                         test::addQuad(s, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 1, 0}, 1,
+                                       glm::dvec3(0.5), glm::dvec3(0), 9);
+                       }
+                     }),
                  "patch counts differ");
 }
 
 TEST(Distributed, AnAbortOnOneRankStopsEveryRank) {
-  const SceneDescription d = openBox();
-  const auto runs = runRanks(3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
-                             [](int r, SceneDescription&, SolverOptions& o) {
-                               if (r != 1) return;
-                               auto calls = std::make_shared<int>(0);
-                               o.progress = [calls](double, const std::string&) {
-                                 return ++*calls < 4;  // stops during the first batch
-                               };
-                             });
+  const SceneDescription d = test::openBox();
+  const auto runs = runRanks(
+      3, d, "Uniform", [](uint32_t i) { return static_cast<int>(i % 3); },
+      [](int r, SceneDescription&, SolverOptions& o) {
+        if (r != 1) return;
+        auto calls = std::make_shared<int>(0);
+        o.progress = [calls](double, const std::string&) {
+          return ++*calls < 4;  // stops during the first batch
+        };
+      });
   for (const auto& run : runs) {
     ASSERT_EQ(run.error, "");
     EXPECT_TRUE(run.result.aborted);
@@ -335,7 +323,7 @@ TEST(Distributed, AnAbortOnOneRankStopsEveryRank) {
 }
 
 TEST(Determinism, EveryStrategyIsBitwiseIdenticalOnOneAndTwoThreads) {
-  const SceneDescription d = openBox();
+  const SceneDescription d = test::openBox();
   for (const char* strategy : kStrategies) {
     SCOPED_TRACE(strategy);
     const SolverResult one = runSerial(d, strategy, 1);

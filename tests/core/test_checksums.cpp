@@ -1,0 +1,118 @@
+// Bitwise checksums of solves recorded before the engine's front door was
+// rebuilt (issue 12): refactoring must not change a bit of what a seed gives.
+// Uniform must keep its checksums for good. The hemisphere strategies keep
+// theirs except where a change of their sampling is intended and verified by
+// the statistical tests (then the recorded value is updated, with the reason,
+// in the same commit).
+//
+// HEMIRAD_PRINT_CHECKSUMS=1 prints the current table instead of checking it.
+#include <gtest/gtest.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "hemirad/criteria.h"
+#include "hemirad/hemisphere_sampler.h"
+#include "hemirad/solver.h"
+#include "scenes.h"
+
+using namespace hemirad;
+
+namespace {
+
+struct Case {
+  const char* name;
+  const char* scene;  ///< furnace, openBox, openBoxTwoSided, sphere
+  const char* strategy;
+  Subdivision subdivision;
+  Allocation allocation;
+  uint64_t checksum;
+};
+
+uint64_t fnv(uint64_t h, const void* data, size_t size) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
+template <class T>
+uint64_t fnvVector(uint64_t h, const std::vector<T>& v) {
+  return fnv(h, v.data(), v.size() * sizeof(T));
+}
+
+SceneDescription sceneNamed(const std::string& name) {
+  if (name == "furnace") return test::furnace(3, 0.5, 1.0);
+  if (name == "sphere") return test::sphereInterior(6, 12, 0.6, 0.8, 1.0);
+  return test::openBox();
+}
+
+uint64_t checksumOf(const Case& c) {
+  SceneOptions so;
+  so.twoSided = std::string(c.scene) == "openBoxTwoSided";
+  const Scene scene(sceneNamed(c.scene), so);
+  CriterionOptions co;
+  co.subdivision = c.subdivision;
+  co.maxLevel = 2;
+  HemisphereOptions ho;
+  ho.allocation = c.allocation;
+  auto sampler = makeStrategySampler(c.strategy, co, ho);
+  SolverOptions o;
+  o.rays = 120000;
+  o.batches = 4;
+  o.seed = 7;
+  o.threads = 2;
+  const SolverResult r = solve(scene, *sampler, o);
+  uint64_t h = 1469598103934665603ull;
+  h = fnvVector(h, r.radiosity);
+  h = fnvVector(h, r.irradiance);
+  h = fnvVector(h, r.radiosityStdError);
+  h = fnvVector(h, r.transportRays);
+  h = fnvVector(h, r.complexity);
+  h = fnv(h, &r.energy, sizeof r.energy);
+  h = fnv(h, &r.iterations, sizeof r.iterations);
+  h = fnv(h, &r.subdivisionRayCount, sizeof r.subdivisionRayCount);
+  h = fnv(h, &r.transportRayCount, sizeof r.transportRayCount);
+  return h;
+}
+
+constexpr Subdivision kReg = Subdivision::Regular, kAda = Subdivision::Adaptive;
+constexpr Allocation kProj = Allocation::Projected, kLeaf = Allocation::PerLeaf;
+
+// Recorded at 6f4e88a (before issue 12), g++ 12.2, x86_64, Release.
+const Case kCases[] = {
+    {"Uniform/furnace", "furnace", "Uniform", kAda, kProj, 0x972fe40e17b942b7ull},
+    {"Uniform/openBox", "openBox", "Uniform", kAda, kProj, 0xc142f4356d46c23cull},
+    {"Uniform/openBoxTwoSided", "openBoxTwoSided", "Uniform", kAda, kProj, 0x8efdd0bb17a4d039ull},
+    {"Uniform/sphere", "sphere", "Uniform", kAda, kProj, 0x41923aa115965063ull},
+    {"LocalDensity/Regular", "openBox", "LocalDensity", kReg, kProj, 0x28b79af3c961928bull},
+    {"LocalDensity/Adaptive", "openBox", "LocalDensity", kAda, kProj, 0x291bfee7bda31eecull},
+    {"GlobalDensity/Regular", "openBox", "GlobalDensity", kReg, kProj, 0x51e203c92aaeecdeull},
+    {"GlobalDensity/Adaptive/PerLeaf", "openBox", "GlobalDensity", kAda, kLeaf,
+     0x253aed44a8a63f34ull},
+    {"GlobalDensityDynamic", "openBox", "GlobalDensityDynamic", kReg, kProj, 0x79bb6e788621a7a1ull},
+    {"VisibleSurface", "openBox", "VisibleSurface", kAda, kProj, 0x8c9d0cf609c5d2cdull},
+    {"VisibleSurface/PerLeaf", "openBox", "VisibleSurface", kAda, kLeaf, 0x3c6b16498f63de9eull},
+    {"VisibleSurfaceNeighbours", "openBox", "VisibleSurfaceNeighbours", kAda, kProj,
+     0x120d7792afbfd2edull},
+    {"VisibleSurfaceDynamic", "openBox", "VisibleSurfaceDynamic", kAda, kProj,
+     0xf616bc6cfe9b3b9dull},
+    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0x531f35e2be7055f8ull},
+    {"Auto/furnace", "furnace", "Auto", kAda, kProj, 0xee0e59aa6e246894ull},
+    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x37f7cf5ebb759e0cull},
+};
+
+}  // namespace
+
+TEST(Checksums, SolvesAreBitwiseWhatTheyWere) {
+  const bool print = std::getenv("HEMIRAD_PRINT_CHECKSUMS") != nullptr;
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(c.name);
+    const uint64_t h = checksumOf(c);
+    if (print)
+      std::printf("    {\"%s\", ..., 0x%016" PRIx64 "ull},\n", c.name, h);
+    else
+      EXPECT_EQ(h, c.checksum) << "0x" << std::hex << h;
+  }
+}
