@@ -296,7 +296,7 @@ struct PreparedSampler {
   PreparedSampler() {
     CriterionOptions co;
     co.maxLevel = 3;
-    sampler = makeStrategySampler("VisibleSurface", co, HemisphereOptions{});
+    sampler = makeSampler(strategyNamed("VisibleSurface"), co, HemisphereOptions{});
     sampler->prepare(scene, gen);
     patch = floorPatch(scene);
   }

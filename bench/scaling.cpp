@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   uint64_t transport = 0;
   std::vector<glm::dvec3> radiosity[2];
   for (int t = 0; t < 2; ++t) {
-    auto sampler = makeStrategySampler(strategy, CriterionOptions{}, HemisphereOptions{});
+    auto sampler = makeSampler(strategyNamed(strategy), CriterionOptions{}, HemisphereOptions{});
     SolverOptions o;
     o.rays = rays;
     o.seed = 7;

@@ -7,8 +7,10 @@ add_library(hemirad_core STATIC
   src/ray_plan.cpp
   src/sampling.cpp
   src/scene.cpp
+  src/settings.cpp
   src/solver.cpp
   src/spherical_triangle.cpp
+  src/strategy.cpp
   src/uniform_sampler.cpp)
 add_library(HemiRad::core ALIAS hemirad_core)
 target_include_directories(hemirad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

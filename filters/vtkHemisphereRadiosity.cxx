@@ -11,6 +11,7 @@
 #include "hemirad/hemisphere_sampler.h"
 #include "hemirad/sampler.h"
 #include "hemirad/scene.h"
+#include "hemirad/settings.h"
 #include "hemirad/solver.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -211,6 +212,11 @@ vtkIdType vtkHemisphereRadiosity::GetEffectiveMemoryLimit() const {
 }
 
 vtkHemisphereRadiosity::~vtkHemisphereRadiosity() = default;
+
+const char* vtkHemisphereRadiosity::GetSettingsTable() {
+  static const std::string table = hemirad::settingsTableJson();
+  return table.c_str();
+}
 
 int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** inputVector,
                                         vtkInformationVector* outputVector) {
@@ -571,13 +577,6 @@ void vtkHemisphereRadiosity::SetGlyphPatchId(int i, vtkIdType id) {
 }
 
 std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
-  const char* name = strategyName(this->Strategy);
-  if (!name)
-    throw std::invalid_argument(
-        "Strategy " + std::to_string(this->Strategy) +
-        " is not available; use 0 Uniform, 1 LocalDensity, 2 GlobalDensity, 3 "
-        "GlobalDensityDynamic, 4 VisibleSurface, 5 VisibleSurfaceNeighbours, 6 "
-        "VisibleSurfaceDynamic or 7 Auto");
   hemirad::CriterionOptions co;
   co.subdivision =
       this->Subdivision == REGULAR ? hemirad::Subdivision::Regular : hemirad::Subdivision::Adaptive;
@@ -587,7 +586,7 @@ std::unique_ptr<hemirad::Sampler> vtkHemisphereRadiosity::MakeSampler() const {
   ho.uniformFraction = this->UniformFraction;
   ho.allocation =
       this->Allocation == PER_LEAF ? hemirad::Allocation::PerLeaf : hemirad::Allocation::Projected;
-  return hemirad::makeStrategySampler(name, co, ho);
+  return hemirad::makeSampler(static_cast<hemirad::Strategy>(this->Strategy), co, ho);
 }
 
 void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {

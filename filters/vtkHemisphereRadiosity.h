@@ -288,6 +288,12 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkBooleanMacro(WhiteBalance, bool);
   ///@}
 
+  /// The engine's settings and strategy tables as JSON
+  /// (hemirad::settingsTableJson): every property's name, keyword, kind,
+  /// default, range, choices, group and doc. The Python API and the command
+  /// line are made from it.
+  static const char* GetSettingsTable();
+
   /// The memory limit in MiB that applies (MemoryLimit, or the automatic
   /// one); 0 when none does.
   vtkIdType GetEffectiveMemoryLimit() const;

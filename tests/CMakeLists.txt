@@ -8,7 +8,8 @@ add_executable(hemirad_core_tests
   core/test_strategies.cpp
   core/test_ray_plan.cpp
   core/test_distributed.cpp
-  core/test_checksums.cpp)
+  core/test_checksums.cpp
+  core/test_settings.cpp)
 target_link_libraries(hemirad_core_tests PRIVATE hemirad_core GTest::gtest GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(hemirad_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

@@ -159,17 +159,14 @@ int64_t surfaceSeen(const Scene& scene, const glm::dvec3& origin, const glm::dve
 int distinctSurfaces(int64_t a, int64_t b, int64_t c) { return 1 + (b != a) + (c != a && c != b); }
 
 void checkOptions(const CriterionOptions& o) {
-  if (o.maxLevel < 0 || o.maxLevel > 8)
-    throw std::invalid_argument("MaxLevel is " + std::to_string(o.maxLevel) +
-                                "; it must be in [0, 8]");
-  if (!(o.densityThreshold >= 0.0) || !std::isfinite(o.densityThreshold))
-    throw std::invalid_argument("DensityThreshold must be finite and >= 0");
+  std::string error = rangeError(Setting::MaxLevel, o.maxLevel);
+  if (error.empty()) error = rangeError(Setting::DensityThreshold, o.densityThreshold);
+  if (!error.empty()) throw std::invalid_argument(error);
 }
 
 class LocalDensity final : public Criterion {
  public:
   explicit LocalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  std::string name() const override { return "LocalDensity"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
@@ -200,7 +197,6 @@ class LocalDensity final : public Criterion {
 class GlobalDensity final : public Criterion {
  public:
   explicit GlobalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  std::string name() const override { return "GlobalDensity"; }
   void prepare(const Scene& scene) override {
     std::vector<glm::dvec3> points;
     std::vector<uint32_t> ids;
@@ -241,7 +237,6 @@ class GlobalDensity final : public Criterion {
 class VisibleSurface final : public Criterion {
  public:
   explicit VisibleSurface(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  std::string name() const override { return "VisibleSurface"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
@@ -274,7 +269,6 @@ class VisibleSurface final : public Criterion {
 class VisibleSurfaceNeighbours final : public Criterion {
  public:
   explicit VisibleSurfaceNeighbours(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  std::string name() const override { return "VisibleSurfaceNeighbours"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     if (probeLimit() < 4) return {};  // the four initial zones' centres
     const glm::dvec3 origin = scene.probeOrigin(p);
@@ -339,7 +333,6 @@ class VisibleSurfaceNeighbours final : public Criterion {
 class Auto final : public Criterion {
  public:
   explicit Auto(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  std::string name() const override { return "Auto"; }
   PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
     // Auto's probes for a patch: at most 1/kProbeShare of its probe limit,
     // i.e. 1/16 of the rays a patch shoots on average. A subdivision can
@@ -428,33 +421,6 @@ std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const Criterion
 
 std::unique_ptr<Criterion> makeLocalDensityCriterion(const CriterionOptions& options) {
   return std::make_unique<LocalDensity>(options);
-}
-
-std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
-                                             const CriterionOptions& criterion,
-                                             const HemisphereOptions& hemisphere) {
-  if (strategy == "Uniform") return std::make_unique<UniformSampler>();
-  if (strategy == "LocalDensity")
-    return std::make_unique<HemisphereSampler>(makeLocalDensityCriterion(criterion), hemisphere);
-  if (strategy == "GlobalDensity")
-    return std::make_unique<HemisphereSampler>(makeGlobalDensityCriterion(criterion), hemisphere);
-  if (strategy == "GlobalDensityDynamic")
-    return std::make_unique<DynamicHemisphereSampler>(makeGlobalDensityCriterion(criterion),
-                                                      hemisphere);
-  if (strategy == "VisibleSurface")
-    return std::make_unique<HemisphereSampler>(makeVisibleSurfaceCriterion(criterion), hemisphere);
-  if (strategy == "Auto")
-    return std::make_unique<HemisphereSampler>(makeAutoCriterion(criterion), hemisphere);
-  if (strategy == "VisibleSurfaceNeighbours")
-    return std::make_unique<HemisphereSampler>(makeVisibleSurfaceNeighboursCriterion(criterion),
-                                               hemisphere);
-  if (strategy == "VisibleSurfaceDynamic")
-    return std::make_unique<DynamicHemisphereSampler>(makeVisibleSurfaceCriterion(criterion),
-                                                      hemisphere);
-  throw std::invalid_argument("unknown Strategy '" + strategy +
-                              "'; one of Uniform, LocalDensity, GlobalDensity, "
-                              "GlobalDensityDynamic, VisibleSurface, VisibleSurfaceNeighbours, "
-                              "VisibleSurfaceDynamic, Auto");
 }
 
 std::unique_ptr<Criterion> makeGlobalDensityCriterion(const CriterionOptions& options) {

@@ -20,9 +20,9 @@ static_assert(kFirstSamplerDraw + kMaxTries <= 256, "RayRandom has 256 draw bloc
 constexpr uint64_t kAllocationRay = ~uint64_t{0};
 }  // namespace
 
-HemisphereSampler::HemisphereSampler(std::unique_ptr<Criterion> criterion,
+HemisphereSampler::HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
                                      HemisphereOptions options)
-    : criterion_(std::move(criterion)), options_(options) {
+    : Sampler(strategy), criterion_(std::move(criterion)), options_(options) {
   if (!(options_.uniformFraction >= 0.0 && options_.uniformFraction <= 1.0))
     throw std::invalid_argument("UniformFraction must be in [0, 1]");
 }

@@ -37,9 +37,6 @@ namespace {
 // Rays traced between two progress polls; also the unit of the serial,
 // ray-ordered accumulation that makes results independent of thread count.
 constexpr uint64_t kBlockRays = uint64_t{1} << 16;
-constexpr uint32_t kMaxBatches = 64;
-constexpr uint32_t kMaxIterations = (1u << 24) - 1;
-constexpr uint64_t kMaxRays = uint64_t{1} << 62;
 // Iterations of one batch recorded in SolverResult::history (memory bound).
 constexpr size_t kMaxHistory = 100000;
 
@@ -313,9 +310,9 @@ BatchRunner::Output BatchRunner::run(uint32_t batch, uint64_t budget,
     for (uint32_t i = 0; i < n; ++i) {
       if (counts[i] > 0) {
         if (!out.aborted && std::abs(weightSum[i] - counts[i]) > 1e-6 * counts[i]) {
-          throw std::logic_error("sampler " + sampler_.name() + " broke the weight contract on " +
-                                 scene_.describePatch(i) + ": weights sum to " +
-                                 std::to_string(weightSum[i]) + " for " +
+          throw std::logic_error(std::string("sampler ") + strategySpec(sampler_.strategy()).name +
+                                 " broke the weight contract on " + scene_.describePatch(i) +
+                                 ": weights sum to " + std::to_string(weightSum[i]) + " for " +
                                  std::to_string(counts[i]) + " rays");
         }
         const glm::dvec3 before = unshot[i];
@@ -394,20 +391,18 @@ double relativeError(const std::vector<Patch>& patches, const std::vector<glm::d
 }
 
 void checkOptions(const SolverOptions& o) {
-  if (o.rays == 0 || o.rays > kMaxRays)
-    throw std::invalid_argument("Rays is " + std::to_string(o.rays) + "; it must be in [1, 2^62]");
-  if (!(o.convergenceThreshold >= 0.0 && o.convergenceThreshold < 1.0))
-    throw std::invalid_argument("ConvergenceThreshold is " + formatNumber(o.convergenceThreshold) +
-                                "; it must be in [0, 1)");
-  if (o.maxIterations < 1 || o.maxIterations > kMaxIterations)
-    throw std::invalid_argument("MaxIterations is " + std::to_string(o.maxIterations) +
-                                "; it must be in [1, " + std::to_string(kMaxIterations) + "]");
-  if (o.batches < 1 || o.batches > kMaxBatches)
-    throw std::invalid_argument("Batches is " + std::to_string(o.batches) + "; it must be in [1, " +
-                                std::to_string(kMaxBatches) + "]");
-  if (o.threads < 0)
-    throw std::invalid_argument("NumberOfThreads is " + std::to_string(o.threads) +
-                                "; it must be >= 0 (0: all cores)");
+  // The settings table's ranges (settings.h); whole numbers beyond 2^53 are
+  // compared exactly.
+  std::string error;
+  if (o.rays == 0 || o.rays > static_cast<uint64_t>(kMaxRays))
+    error = "Rays is " + std::to_string(o.rays) + "; it must be in [1, 2^62]";
+  else if (o.threads < 0)
+    error = "NumberOfThreads is " + std::to_string(o.threads) + "; it must be >= 0 (0: all cores)";
+  if (error.empty()) error = rangeError(Setting::ConvergenceThreshold, o.convergenceThreshold);
+  if (error.empty()) error = rangeError(Setting::MaxIterations, o.maxIterations);
+  if (error.empty()) error = rangeError(Setting::Batches, o.batches);
+  if (error.empty()) error = rangeError(Setting::NumberOfThreads, o.threads);
+  if (!error.empty()) throw std::invalid_argument(error);
 }
 
 // A fingerprint of what every process of a distributed solve must share:
@@ -433,8 +428,8 @@ double fingerprint(const Scene& scene, const Sampler& sampler, const SolverOptio
   }
   const char twoSided = scene.options().twoSided ? 1 : 0;
   mix(&twoSided, 1);
-  const std::string name = sampler.name();
-  mix(name.data(), name.size());
+  const auto strategy = static_cast<uint8_t>(sampler.strategy());
+  mix(&strategy, 1);
   mix(&o.rays, sizeof o.rays);
   mix(&o.convergenceThreshold, sizeof o.convergenceThreshold);
   mix(&o.maxIterations, sizeof o.maxIterations);
@@ -528,12 +523,14 @@ SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& op
   auto since = [&start](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(t - start).count();
   };
-  const bool subdivides = sampler.name() != "Uniform";
+  const StrategySpec& strategy = strategySpec(sampler.strategy());
+  const bool subdivides = strategy.criterion != nullptr;
   arena.execute([&] {
     // Progress is the fraction of Rays traced: subdivision rays first, then
     // transport rays, polled every kBlockRays rays (see BatchRunner::run).
     const std::string preparing =
-        subdivides ? "Subdividing hemispheres (" + sampler.name() + ")" : "Preparing the solve";
+        subdivides ? "Subdividing hemispheres (" + std::string(strategy.name) + ")"
+                   : "Preparing the solve";
     bool stop = opt.progress && !opt.progress(0.0, preparing);
     if (opt.distribution.active()) stop = checkDistribution(scene, sampler, opt, stop);
     if (stop) {

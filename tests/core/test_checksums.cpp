@@ -57,7 +57,7 @@ uint64_t checksumOf(const Case& c) {
   co.maxLevel = 2;
   HemisphereOptions ho;
   ho.allocation = c.allocation;
-  auto sampler = makeStrategySampler(c.strategy, co, ho);
+  auto sampler = makeSampler(strategyNamed(c.strategy), co, ho);
   SolverOptions o;
   o.rays = 120000;
   o.batches = 4;

@@ -24,19 +24,10 @@ using namespace hemirad;
 
 namespace {
 
-const char* const kStrategies[] = {"Uniform",
-                                   "LocalDensity",
-                                   "GlobalDensity",
-                                   "GlobalDensityDynamic",
-                                   "VisibleSurface",
-                                   "VisibleSurfaceNeighbours",
-                                   "VisibleSurfaceDynamic",
-                                   "Auto"};
-
 std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
   CriterionOptions co;
   co.maxLevel = 2;
-  return makeStrategySampler(strategy, co, HemisphereOptions{});
+  return hemirad::makeSampler(strategyNamed(strategy), co, HemisphereOptions{});
 }
 
 SolverOptions baseOptions() {
@@ -324,7 +315,7 @@ TEST(Distributed, AnAbortOnOneRankStopsEveryRank) {
 
 TEST(Determinism, EveryStrategyIsBitwiseIdenticalOnOneAndTwoThreads) {
   const SceneDescription d = test::openBox();
-  for (const char* strategy : kStrategies) {
+  for (const char* strategy : kStrategyNames) {
     SCOPED_TRACE(strategy);
     const SolverResult one = runSerial(d, strategy, 1);
     const SolverResult two = runSerial(d, strategy, 2);

@@ -59,7 +59,7 @@ std::unique_ptr<Sampler> makeSampler(const Config& c, int maxLevel = 2) {
   HemisphereOptions ho;
   ho.uniformFraction = c.uniformFraction;
   ho.allocation = c.allocation;
-  return makeStrategySampler(c.strategy, co, ho);
+  return makeSampler(strategyNamed(c.strategy), co, ho);
 }
 
 HemisphereSampler& hemi(std::unique_ptr<Sampler>& s) {
@@ -296,8 +296,8 @@ TEST(Strategies, ProjectedAllocationIsThePapersTimesTheMeanCosine) {
       co.subdivision = sub;
       HemisphereOptions projected, perLeaf;
       perLeaf.allocation = Allocation::PerLeaf;
-      auto a = makeStrategySampler(strategy, co, projected);
-      auto b = makeStrategySampler(strategy, co, perLeaf);
+      auto a = makeSampler(strategyNamed(strategy), co, projected);
+      auto b = makeSampler(strategyNamed(strategy), co, perLeaf);
       const Philox4x32 gen(5);
       a->prepare(scene, gen);
       b->prepare(scene, gen);
@@ -341,7 +341,7 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   Scene scene(f);
   CriterionOptions co;
   HemisphereOptions ho;
-  auto automatic = makeStrategySampler("Auto", co, ho);
+  auto automatic = makeSampler(strategyNamed("Auto"), co, ho);
   const SolverResult ra = run(scene, *automatic, 200000, 3, 1e-3);
   EXPECT_EQ(ra.subdivisionRayCount, 5 * scene.patchCount());
   for (uint32_t p = 0; p < scene.patchCount(); ++p) EXPECT_EQ(automatic->complexity(p), 0.0);
@@ -352,7 +352,7 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   // the leaves that see only the sky keep only the UniformFraction share.
   const SceneDescription sq = hemirad::test::parallelSquares(1.0);
   Scene open(sq);
-  auto open1 = makeStrategySampler("Auto", co, ho);
+  auto open1 = makeSampler(strategyNamed("Auto"), co, ho);
   const SolverResult ro = run(open, *open1, 200000, 3, 1e-3);
   EXPECT_GT(ro.subdivisionRayCount, 5 * open.patchCount());
   const auto& leaves = hemi(open1).hemisphere(0).leaves;
@@ -374,14 +374,14 @@ TEST(Strategies, AutoIsUniformWhenRaysPerPatchAreTooFewForItsPilot) {
   const SceneDescription f = hemirad::test::furnace(4, 0.5, 1.0);
   Scene scene(f);
   const uint64_t rays = 16 * 9 * scene.patchCount();  // 9 probes' worth a patch
-  auto automatic = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  auto automatic = makeSampler(strategyNamed("Auto"), CriterionOptions{}, HemisphereOptions{});
   const SolverResult ra = run(scene, *automatic, rays, 3, 1e-3);
   EXPECT_EQ(ra.subdivisionRayCount, 0u);
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, rays, 3, 1e-3);
   EXPECT_EQ(ra.radiosity, ru.radiosity);
   // Ten probes' worth: the pilot runs (five rays a patch).
-  auto piloted = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  auto piloted = makeSampler(strategyNamed("Auto"), CriterionOptions{}, HemisphereOptions{});
   EXPECT_EQ(run(scene, *piloted, 16 * 10 * scene.patchCount(), 3, 1e-3).subdivisionRayCount,
             5 * scene.patchCount());
 }
@@ -404,7 +404,7 @@ TEST(Strategies, AutoSendsDenserRaysTowardsSmallPatches) {
   hemirad::test::orientTowards(d, V(0.5));
   Scene scene(d);
   ASSERT_EQ(scene.patchCount(), 21u);
-  auto automatic = makeStrategySampler("Auto", CriterionOptions{}, HemisphereOptions{});
+  auto automatic = makeSampler(strategyNamed("Auto"), CriterionOptions{}, HemisphereOptions{});
   // The furnace answer holds whatever the allocation (E = 1, rho = 0.5: B = 2).
   const SolverResult res = run(scene, *automatic, 400000, 9, 1e-6);
   double mean = 0.0, area = 0.0;
@@ -487,7 +487,7 @@ TEST(Strategies, LeafLimitGivesAClearError) {
   co.maxLevel = 3;
   HemisphereOptions ho;
   ho.maxLeaves = 1000;  // 96 patches x 256 leaves would need 24576
-  auto s = makeStrategySampler("LocalDensity", co, ho);
+  auto s = makeSampler(strategyNamed("LocalDensity"), co, ho);
   try {
     run(scene, *s, 10000, 1);
     FAIL() << "expected an error";
@@ -504,7 +504,8 @@ TEST(Strategies, SubdivisionReportsProgressAndStopsWhenAsked) {
   const SceneDescription d = hemirad::test::furnace(48, 0.5, 1.0);
   Scene scene(d);
   auto count = [&](int stopAt, int& reports) {
-    auto sampler = makeStrategySampler("VisibleSurface", CriterionOptions{}, HemisphereOptions{});
+    auto sampler =
+        makeSampler(strategyNamed("VisibleSurface"), CriterionOptions{}, HemisphereOptions{});
     SolverOptions o;
     o.rays = 2000000;
     o.seed = 3;

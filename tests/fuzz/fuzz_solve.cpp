@@ -86,7 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ho.uniformFraction = in.unit();
   hemirad::SolverOptions o;
   o.rays = in.small(3000);
-  o.batches = 1 + in.small(4);
+  o.batches = 2 + in.small(4);
   o.convergenceThreshold = in.byte() < 240 ? in.unit() * 0.1 : in.number();
   o.maxIterations = 1 + in.small(40);
   o.seed = in.byte();
@@ -94,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const char* strategy = strategies[in.small(7)];
   try {
     hemirad::Scene scene(d, so);
-    auto sampler = hemirad::makeStrategySampler(strategy, co, ho);
+    auto sampler = hemirad::makeSampler(hemirad::strategyNamed(strategy), co, ho);
     const hemirad::SolverResult r = hemirad::solve(scene, *sampler, o);
     for (size_t i = 0; i < r.radiosity.size(); ++i)
       for (int c = 0; c < 3; ++c) {

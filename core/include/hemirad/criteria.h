@@ -7,19 +7,22 @@
 #include <memory>
 
 #include "hemirad/hemisphere_sampler.h"
+#include "hemirad/settings.h"
+#include "hemirad/strategy.h"
 
 namespace hemirad {
 
+/// Values are the Subdivision setting's choices (settings.h).
 enum class Subdivision {
-  Regular,  ///< every triangle down to maxLevel; rays in proportion to the score
-  Adaptive  ///< only triangles that meet the criterion; equal rays per leaf
+  Regular = 0,  ///< every triangle down to maxLevel; rays in proportion to the score
+  Adaptive = 1  ///< only triangles that meet the criterion; equal rays per leaf
 };
 
 struct CriterionOptions {
-  Subdivision subdivision = Subdivision::Adaptive;
-  int maxLevel = 3;  ///< 0: the four initial triangles only
+  Subdivision subdivision = settingDefault<Subdivision>(Setting::Subdivision);
+  int maxLevel = settingDefault<int>(Setting::MaxLevel);  ///< 0: the four initial triangles only
   /// LocalDensity, adaptive: split a triangle whose mean density exceeds this.
-  double densityThreshold = 1.0;
+  double densityThreshold = settingDefault<double>(Setting::DensityThreshold);
 };
 
 /// Section 2.2: the local density of a direction is the number of distinct
@@ -70,13 +73,5 @@ std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const Criterion
 /// 1 / (B_j sqrt(A_j)) (derived in criteria.cpp); B is unknown before the
 /// solve.
 std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
-
-/// The sampler of a strategy by its ARCHITECTURE.md name: Uniform,
-/// LocalDensity, GlobalDensity, GlobalDensityDynamic, VisibleSurface,
-/// VisibleSurfaceNeighbours, VisibleSurfaceDynamic, Auto. Throws std::invalid_argument for other
-/// names.
-std::unique_ptr<Sampler> makeStrategySampler(const std::string& strategy,
-                                             const CriterionOptions& criterion,
-                                             const HemisphereOptions& hemisphere);
 
 }  // namespace hemirad

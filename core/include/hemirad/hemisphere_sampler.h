@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hemirad/sampler.h"
+#include "hemirad/settings.h"
 #include "hemirad/spherical_triangle.h"
 
 namespace hemirad {
@@ -38,7 +39,6 @@ struct PatchHemisphere {
 class Criterion {
  public:
   virtual ~Criterion() = default;
-  virtual std::string name() const = 0;
   /// Once per solve, before the patches are built (e.g. a spatial index).
   virtual void prepare(const Scene& scene) { (void)scene; }
   /// The most probe rays build() may trace for one patch; when the next
@@ -54,6 +54,7 @@ class Criterion {
 };
 
 /// How the criterion's scores become ray shares (HemisphereOptions::allocation).
+/// Values are the Allocation setting's choices (settings.h).
 enum class Allocation {
   /// The paper's rule, times each leaf's mean cosine Phi_k / Omega_k. The
   /// paper spreads rays over solid angle (equal rays per leaf, or in
@@ -63,26 +64,26 @@ enum class Allocation {
   /// correction, a leaf's ray density relative to cosine sampling is what the
   /// paper's ray density is relative to uniform sampling: finer or denser
   /// leaves get proportionally more, wherever they are.
-  Projected,
+  Projected = 0,
   /// The paper's rule as written: equal rays per leaf (adaptive) or in
   /// proportion to the score (regular), whatever the leaf's cosine.
-  PerLeaf
+  PerLeaf = 1
 };
 
 struct HemisphereOptions {
-  Allocation allocation = Allocation::Projected;
+  Allocation allocation = settingDefault<Allocation>(Setting::Allocation);
   /// Fraction of each patch's rays spread by projected solid angle, i.e. as
   /// plain cosine-weighted sampling spreads them (section 4 of the paper):
   /// no region starves, whatever its complexity.
-  double uniformFraction = 0.2;
+  double uniformFraction = settingDefault<double>(Setting::UniformFraction);
   /// Upper bound on leaves over all patches (memory: about 150 bytes each).
   uint64_t maxLeaves = 20000000;
 };
 
 class HemisphereSampler : public Sampler {
  public:
-  HemisphereSampler(std::unique_ptr<Criterion> criterion, HemisphereOptions options);
-  std::string name() const override { return criterion_->name(); }
+  HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
+                    HemisphereOptions options);
   uint64_t prepare(const Scene& scene, const Philox4x32& gen) override;
   /// Shared equally by the patches that shoot (each patch's share is a
   /// function of the scene alone, so results stay deterministic).
@@ -140,7 +141,6 @@ class HemisphereSampler : public Sampler {
 class DynamicHemisphereSampler final : public HemisphereSampler {
  public:
   using HemisphereSampler::HemisphereSampler;
-  std::string name() const override { return criterion_->name() + "Dynamic"; }
   void beginBatch() override;
   bool observes() const override { return true; }
   void observe(const IterationRays& rays) override;

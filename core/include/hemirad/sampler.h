@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "hemirad/rng.h"
+#include "hemirad/strategy.h"
 
 namespace hemirad {
 
@@ -54,8 +55,10 @@ struct IterationRays {
 
 class Sampler {
  public:
+  explicit Sampler(Strategy strategy) : strategy_(strategy) {}
   virtual ~Sampler() = default;
-  virtual std::string name() const = 0;
+  /// The strategy it was made for (its row of the strategy table).
+  Strategy strategy() const { return strategy_; }
 
   /// Preprocessing once per solve (e.g. hemisphere subdivision); returns the
   /// number of rays it traced. Random numbers must come from `gen` with
@@ -113,6 +116,7 @@ class Sampler {
 
  private:
   std::function<bool(double)> preparationProgress_;
+  Strategy strategy_;
 };
 
 /// Block 0 of a ray's stream belongs to the solver (origin, side); samplers use
@@ -124,7 +128,7 @@ constexpr uint32_t kSubdivisionStream = 0xFFFFFFFFu;
 /// Plain cosine-weighted sampling: p = cos/pi, every weight 1.
 class UniformSampler final : public Sampler {
  public:
-  std::string name() const override { return "Uniform"; }
+  UniformSampler() : Sampler(Strategy::Uniform) {}
   void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
               uint32_t stream, DirectionSample* out) const override;
 };

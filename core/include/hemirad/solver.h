@@ -36,6 +36,8 @@
 #include <string>
 #include <vector>
 
+#include "hemirad/settings.h"
+
 namespace hemirad {
 
 class Scene;
@@ -57,12 +59,16 @@ struct Distribution {
 };
 
 struct SolverOptions {
-  uint64_t rays = 1000000;             ///< transport rays of the whole solve
-  double convergenceThreshold = 1e-3;  ///< stop when unshot / emitted power falls below
-  uint32_t maxIterations = 1000;       ///< per batch
-  uint64_t seed = 0;
-  uint32_t batches = 8;  ///< independent solves for the standard error, 2..64
-  int threads = 0;       ///< 0: all cores
+  // Defaults and ranges: the settings table (settings.h), checked by solve().
+  /// Rays of the whole solve: the sampler's probes (at most half) and transport.
+  uint64_t rays = settingDefault<uint64_t>(Setting::Rays);
+  /// Stop a batch when its unshot / emitted power falls below this.
+  double convergenceThreshold = settingDefault<double>(Setting::ConvergenceThreshold);
+  uint32_t maxIterations = settingDefault<uint32_t>(Setting::MaxIterations);  ///< per batch
+  uint64_t seed = settingDefault<uint64_t>(Setting::Seed);
+  /// Independent solves for the standard error.
+  uint32_t batches = settingDefault<uint32_t>(Setting::Batches);
+  int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
   /// Called from the calling thread with the fraction of Rays traced so far
   /// (subdivision rays, then transport rays) and the phase ("Subdividing
   /// hemispheres (...)", "Shooting rays: batch b of B, iteration i"): before

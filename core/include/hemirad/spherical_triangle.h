@@ -63,17 +63,36 @@ class TriangleSampler {
   enum class Method { Automatic, Disk, Arvo };
   explicit TriangleSampler(const SphericalTriangle& t, Method method = Method::Automatic);
   glm::dvec3 sampleUniform(double u1, double u2) const;
+  /// Density exactly cos(theta) / Phi (Phi the projected solid angle) by
+  /// inversion, two uniforms and no rejection: the fan of great-circle arcs
+  /// from b to c(t) = slerp(a, c, t). u1 picks the arc, t solving
+  /// Phi(a, b, c(t)) = u1 Phi (Lambert's formula); u2 the point on it, the
+  /// arc distance psi from b solving Int_0^psi z sin = u2 Int_0^L z sin.
+  /// Both by safeguarded Newton, to ~1e-12; continuous and monotone in u1
+  /// and in u2, so stratified or quasi-random (u1, u2) stay so. u1 = 0 is
+  /// the edge ab, u2 = 0 the vertex b. A triangle with Phi <= 0 (on the
+  /// horizon, or degenerate) gives its centroid direction. Unit, z >= 0.
+  glm::dvec3 sampleCosine(double u1, double u2) const;
   /// Density cos(theta) / Phi, one try per block of `rnd` from firstDraw.
+  /// Superseded by sampleCosine(u1, u2); kept until the callers switch.
   glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
   bool usesDisk() const { return disk_; }
 
  private:
+  struct FanArc;
+  FanArc fanArc(double t) const;
+  double solveFan(double u1) const;
+
   SphericalTriangle t_;
   glm::dvec3 towardsC_;  // unit tangent at a towards c
   glm::dvec3 edge_[3];   // a x b, b x c, c x a: inside where all dots are >= 0
   double area_, alpha_, cosAlpha_, sinAlpha_, cosAB_, maxCos_;
   double x0_, y0_, dx_, dy_;  // bounding box of the projection on the disk
   bool disk_;
+  // The fan (sampleCosine(u1, u2)): Phi(t) = phiAB_ + t phiCA_ + (1/2)
+  // theta_bc(t) g_bc(t).z by Lambert; fanPhi_ = Phi(1); fanSlope0_/1_ the
+  // normalised dPhi/dt at t = 0 and 1 (the starting guess's linear density).
+  double lengthAC_, phiAB_, phiCA_, fanPhi_, fanSlope0_, fanSlope1_;
 };
 
 /// The four initial triangles: the pole and consecutive equator points
