@@ -32,12 +32,8 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
   hemispheres_.assign(n, PatchHemisphere{});
   strata_.assign(n, Strata{});
   criterion_->prepare(scene);
-  auto shoots = [&](const Patch& P) {
-    return P.triangleCount > 0 &&
-           (P.emission != glm::dvec3(0.0) || P.reflectance != glm::dvec3(0.0));
-  };
   uint64_t shooting = 0;
-  for (size_t p = 0; p < n; ++p) shooting += shoots(scene.patch(static_cast<uint32_t>(p)));
+  for (size_t p = 0; p < n; ++p) shooting += scene.patch(static_cast<uint32_t>(p)).canShoot();
   criterion_->setProbeLimit(shooting > 0 ? probeBudget_ / shooting : probeBudget_);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
   // never shoots: it is not subdivided. Each patch is independent and writes
@@ -54,7 +50,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
                       [&](const tbb::blocked_range<uint32_t>& r) {
                         for (uint32_t p = r.begin(); p < r.end(); ++p) {
                           if (built.load() > options_.maxLeaves) return;
-                          if (!shoots(scene.patch(p))) continue;
+                          if (!scene.patch(p).canShoot()) continue;
                           hemispheres_[p] = criterion_->build(scene, p, gen);
                           built += hemispheres_[p].leaves.size();
                         }

@@ -54,6 +54,12 @@ struct SceneOptions {
   bool twoSided = false;
 };
 
+/// Whether a patch can ever hold power to shoot: it has area (a triangle) and
+/// emits or reflects. One that cannot is never subdivided and never shoots.
+inline bool canShoot(bool hasArea, const glm::dvec3& emission, const glm::dvec3& reflectance) {
+  return hasArea && (emission != glm::dvec3(0.0) || reflectance != glm::dvec3(0.0));
+}
+
 struct Patch {
   double area = 0.0;  ///< m^2 (units of the input squared)
   /// All triangles in one plane (normals within 1e-9 of each other, vertices
@@ -69,6 +75,7 @@ struct Patch {
   glm::dvec3 reflectance{0.0};
   glm::dvec3 emission{0.0};
   int64_t surfaceId = 0;
+  bool canShoot() const { return hemirad::canShoot(triangleCount > 0, emission, reflectance); }
 };
 
 /// A point on a patch and the triangle it lies on.
