@@ -1,13 +1,17 @@
 # libhemirad: the engine. C++17, Embree 3, GLM, TBB; no VTK.
 add_library(hemirad_core STATIC
   src/centroid_tree.cpp
+  src/batch.cpp
   src/criteria.cpp
+  src/distribution.cpp
   src/hemisphere_neighbours.cpp
   src/hemisphere_sampler.cpp
+  src/philox_points.cpp
   src/ray_plan.cpp
   src/sampling.cpp
   src/scene.cpp
   src/settings.cpp
+  src/shooting_estimator.cpp
   src/solver.cpp
   src/spherical_triangle.cpp
   src/strategy.cpp

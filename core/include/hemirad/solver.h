@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "hemirad/estimator.h"
 #include "hemirad/settings.h"
 
 namespace hemirad {
@@ -69,6 +70,8 @@ struct SolverOptions {
   /// Independent solves for the standard error.
   uint32_t batches = settingDefault<uint32_t>(Setting::Batches);
   int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
+  /// How traced rays become received power (estimator.h's table).
+  EstimatorKind estimator = EstimatorKind::Shooting;
   /// Called from the calling thread with the fraction of Rays traced so far
   /// (subdivision rays, then transport rays) and the phase ("Subdividing
   /// hemispheres (...)", "Shooting rays: batch b of B, iteration i"): before

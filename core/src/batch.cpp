@@ -1,0 +1,304 @@
+#include "batch.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "distribution.h"
+#include "hemirad/ray_plan.h"
+#include "hemirad/sampler.h"
+#include "hemirad/scene.h"
+
+namespace hemirad::detail {
+
+struct BatchRunner::State {
+  std::vector<glm::dvec3> unshot;  ///< W per patch, replicated on every process
+  double emittedSum = 0.0;         ///< W, all channels
+  double ratio = 0.0;              ///< observed decay of the unshot power per iteration
+  uint64_t remaining = 0;          ///< rays left in the batch's budget
+  uint64_t done = 0;               ///< rays this process traced in the batch
+  uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
+  IterationPlan plan;
+  Deposits deposits;
+  std::vector<RayRecord> records;
+  std::vector<uint32_t> regionLog, hitLog;  ///< for samplers that observe()
+};
+
+BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& estimator,
+                         const SolverOptions& options, const Philox4x32& gen,
+                         const std::vector<Frame>& frames)
+    : scene_(scene),
+      sampler_(sampler),
+      estimator_(estimator),
+      opt_(options),
+      gen_(gen),
+      frames_(frames) {}
+
+BatchOutput BatchRunner::run(uint32_t batch, uint64_t budget, const Progress& progress) {
+  BatchOutput out;
+  State s;
+  s.remaining = budget;
+  start(s, out);
+  if (!(s.emittedSum > 0.0)) {
+    out.converged = true;
+    return out;
+  }
+  sampler_.beginBatch();
+  for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
+    if (!plan(s, batch, it, out)) break;
+    const bool stopped = shoot(s, progress, out);
+    out.aborted = stopped;
+    if (opt_.distribution.active())
+      out.aborted = exchangeDeposits(opt_.distribution, s.deposits, stopped);
+    bookkeeping(s, out);
+    if (out.aborted) break;
+  }
+  finish(s, out);
+  return out;
+}
+
+// The emitted power is the first unshot power; the first guess of its decay
+// per iteration is the area-weighted mean reflectance (measured after).
+void BatchRunner::start(State& s, BatchOutput& out) const {
+  const size_t n = scene_.patchCount();
+  const auto& patches = scene_.patches();
+  out.received.assign(n, glm::dvec3(0.0));
+  out.rays.assign(n, 0);
+  s.unshot.resize(n);
+  double areaSum = 0.0, rhoArea = 0.0;
+  const double faces = scene_.options().twoSided ? 2.0 : 1.0;
+  for (size_t i = 0; i < n; ++i) {
+    s.unshot[i] = patches[i].emission * (faces * patches[i].area);
+    out.energy.emitted += s.unshot[i];
+    areaSum += patches[i].area;
+    rhoArea += patches[i].area * sum3(patches[i].reflectance) / 3.0;
+  }
+  s.emittedSum = sum3(out.energy.emitted);
+  s.ratio = areaSum > 0.0 ? rhoArea / areaSum : 0.0;
+  s.deposits.reset(n);
+}
+
+// Rays of the iteration spread over the patches in proportion to their
+// unshot power (systematic sampling); false when the batch stops first
+// (converged, or no ray left).
+bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) {
+  const size_t n = scene_.patchCount();
+  IterationPlan& p = s.plan;
+  std::vector<double> weights(n);
+  p.unshotSum = 0.0;
+  for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = sum3(s.unshot[i]));
+  // Patches holding power now (ignoring rounding residues of shot power).
+  uint64_t holders = 0;
+  for (size_t i = 0; i < n; ++i) holders += weights[i] > 1e-12 * p.unshotSum;
+  if (p.unshotSum <= opt_.convergenceThreshold * s.emittedSum) {
+    out.converged = true;
+    return false;
+  }
+  if (s.remaining == 0) {
+    out.budgetSpent = true;
+    return false;
+  }
+  p.iteration = it;
+  p.stream = streamOf(batch, it);
+  p.rays = raysThisIteration(s.remaining, s.ratio, p.unshotSum / s.emittedSum,
+                             opt_.convergenceThreshold, opt_.maxIterations - it, holders);
+  p.counts = systematicCounts(weights, p.rays, toUnit(gen_({0, kNoPatch, p.stream, 0})[0]));
+  p.traced = p.counts;
+  if (opt_.distribution.active())
+    for (size_t i = 0; i < n; ++i)
+      if (!opt_.distribution.owned[i]) p.traced[i] = 0;
+  sampler_.beginIteration(p.traced, p.stream, gen_);
+  p.offsets.assign(n + 1, 0);
+  p.share.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    p.offsets[i + 1] = p.offsets[i] + p.traced[i];
+    p.share[i] = p.counts[i] > 0 ? s.unshot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
+  }
+  s.deposits.reset(n);
+  return true;
+}
+
+// This process's rays of the iteration, traced and estimated block by block,
+// with a progress poll after each; true when the poll said stop.
+bool BatchRunner::shoot(State& s, const Progress& progress, BatchOutput& out) {
+  const IterationPlan& p = s.plan;
+  const uint64_t local = p.offsets.back();
+  if (sampler_.observes()) {
+    s.regionLog.resize(local);
+    s.hitLog.resize(local);
+  }
+  for (uint64_t begin = 0; begin < local; begin += kBlockRays) {
+    const uint64_t end = std::min(local, begin + kBlockRays);
+    s.records.resize(end - begin);
+    trace(p, begin, end, s.records);
+    estimate(s, begin, end, out);
+    s.done += end - begin;
+    // Progress in rays of the whole solve: this process's share of the
+    // iteration stands for the iteration.
+    const uint64_t estimate =
+        s.globalBefore +
+        static_cast<uint64_t>(static_cast<double>(p.rays) * static_cast<double>(end) / local);
+    if (progress && !progress(opt_.distribution.active() ? estimate : s.done, p.iteration))
+      return true;
+  }
+  return false;
+}
+
+// Rays [begin, end) of the iteration (in patch order) to records, in parallel:
+// each ray is a pure function of its (stream, patch, index).
+void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
+                        std::vector<RayRecord>& records) const {
+  const bool twoSided = scene_.options().twoSided;
+  const auto& patches = scene_.patches();
+  const auto& offsets = plan.offsets;
+  tbb::parallel_for(
+      tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
+        std::vector<DirectionSample> dirs;
+        auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), r.begin()) -
+                                       offsets.begin() - 1);
+        for (uint64_t a = r.begin(); a < r.end();) {
+          while (offsets[p + 1] <= a) ++p;
+          const uint64_t segEnd = std::min<uint64_t>(r.end(), offsets[p + 1]);
+          const uint64_t first = a - offsets[p];
+          dirs.resize(segEnd - a);
+          sampler_.sample(p, plan.traced[p], first, first + (segEnd - a), gen_, plan.stream,
+                          dirs.data());
+          const bool planar = patches[p].planar;
+          for (uint64_t q = a; q < segEnd; ++q) {
+            const auto u = RayRandom(gen_, {plan.stream, p, q - offsets[p]}).uniforms(0);
+            const DirectionSample& d = dirs[q - a];
+            const SurfacePoint from = scene_.samplePoint(p, u[0], u[1], u[2]);
+            // Directions are cosine-distributed about the normal of the point
+            // they leave: the patch frame, turned onto the triangle's normal
+            // where the patch is not flat.
+            const Frame frame =
+                planar ? frames_[p] : turnedFrame(frames_[p], scene_.triangleNormal(from.triangle));
+            // Two-sided patches shoot from either face with probability 1/2.
+            const double side = (twoSided && u[3] < 0.5) ? -1.0 : 1.0;
+            const glm::dvec3 dir = glm::normalize(d.local.x * frame.t + d.local.y * frame.b +
+                                                  side * d.local.z * frame.n);
+            const glm::dvec3 origin =
+                from.position + (side * scene_.triangleOffset(from.triangle)) * frame.n;
+            const Hit hit = scene_.traceFrom(p, from, origin, dir);
+            RayRecord& rec = records[q - begin];
+            rec.weight = d.weight;
+            rec.region = d.region;
+            rec.hit = hit.patch;
+            rec.outcome = hit.patch == kNoPatch
+                              ? RayOutcome::Miss
+                              : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
+          }
+          a = segEnd;
+        }
+      });
+}
+
+// Records of rays [begin, end) to deposits, serially and in ray order, one
+// estimator call per run of a patch's rays: the sums do not depend on the
+// thread count.
+void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const {
+  const auto& offsets = s.plan.offsets;
+  auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), begin) -
+                                 offsets.begin() - 1);
+  for (uint64_t a = begin; a < end;) {
+    while (offsets[p + 1] <= a) ++p;
+    const uint64_t segEnd = std::min<uint64_t>(end, offsets[p + 1]);
+    const RayRecord* first = s.records.data() + (a - begin);
+    estimator_.deposit(p, s.plan.share[p], first, segEnd - a, s.deposits);
+    out.rays[p] += segEnd - a;
+    if (sampler_.observes())
+      for (uint64_t q = a; q < segEnd; ++q) {
+        const RayRecord& rec = first[q - a];
+        s.regionLog[q] = rec.region;
+        s.hitLog[q] = rec.outcome == RayOutcome::Front ? rec.hit : kNoPatch;
+      }
+    a = segEnd;
+  }
+}
+
+// After the exchange every process holds the same deposits: move the power
+// (shot out of the shooters, received, absorbed, reflected into the next
+// unshot power), let adaptive samplers observe, record the history.
+void BatchRunner::bookkeeping(State& s, BatchOutput& out) {
+  const IterationPlan& p = s.plan;
+  out.energy.escaped += s.deposits.escaped;
+  out.energy.absorbed += s.deposits.backFace;
+  out.energy.backFace += s.deposits.backFace;
+  const double nextSum = moveShotPower(s, out);
+  if (sampler_.observes() && !out.aborted) {
+    IterationRays view;
+    view.rayOffset = p.offsets.data();
+    view.region = s.regionLog.data();
+    view.hitPatch = s.hitLog.data();
+    view.patchCount = scene_.patchCount();
+    sampler_.observe(view);
+  }
+  s.remaining -= p.rays;
+  s.globalBefore += p.rays;
+  out.iterations = p.iteration + 1;
+  if (out.steps.size() < kMaxHistory)
+    out.steps.push_back({p.iteration + 1, s.globalBefore, std::chrono::steady_clock::now(),
+                         nextSum / s.emittedSum});
+  // The observed decay, power kept by patches without rays included: the
+  // plan then sees how fast the unshot power really falls.
+  s.ratio = std::clamp(nextSum / p.unshotSum, 0.0, 0.9999);
+}
+
+// What each shooter sent is share * (sum of its weights), which is what
+// leaves its unshot power: the balance holds by construction. A complete
+// iteration sends all of it (the weights sum to the count, to rounding); an
+// aborted one keeps what it did not send. Returns the next unshot power (W).
+double BatchRunner::moveShotPower(State& s, BatchOutput& out) const {
+  const IterationPlan& p = s.plan;
+  const auto& patches = scene_.patches();
+  Deposits& d = s.deposits;
+  double nextSum = 0.0;
+  for (uint32_t i = 0; i < scene_.patchCount(); ++i) {
+    if (p.counts[i] > 0) {
+      if (!out.aborted && std::abs(d.weightSum[i] - p.counts[i]) > 1e-6 * p.counts[i])
+        throw std::logic_error(std::string("sampler ") + strategySpec(sampler_.strategy()).name +
+                               " broke the weight contract on " + scene_.describePatch(i) +
+                               ": weights sum to " + std::to_string(d.weightSum[i]) + " for " +
+                               std::to_string(p.counts[i]) + " rays");
+      const glm::dvec3 before = s.unshot[i];
+      s.unshot[i] -= p.share[i] * d.weightSum[i];
+      // What is left of a fully shot patch is rounding (1e-16 of what it
+      // had), of either sign: count it as absorbed, so that no patch holds a
+      // sliver of negative power and the balance stays exact.
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(s.unshot[i][c]) <= 1e-9 * std::abs(before[c])) {
+          out.energy.absorbed[c] += s.unshot[i][c];
+          s.unshot[i][c] = 0.0;
+        }
+    }
+    const glm::dvec3 rho = patches[i].reflectance;
+    s.unshot[i] += rho * d.received[i];
+    nextSum += sum3(s.unshot[i]);
+    out.energy.absorbed += (1.0 - rho) * d.received[i];
+    out.received[i] += d.received[i];
+  }
+  return nextSum;
+}
+
+void BatchRunner::finish(State& s, BatchOutput& out) const {
+  double unshotSum = 0.0;
+  for (const auto& u : s.unshot) unshotSum += sum3(u);
+  out.unshotFraction = unshotSum / s.emittedSum;
+  if (!out.converged && !out.aborted) {
+    out.converged = unshotSum <= opt_.convergenceThreshold * s.emittedSum;
+    // The loop ran through MaxIterations without a break: whatever is left of
+    // the budget, the iteration bound stopped it (the plan gives the last
+    // allowed iteration every remaining ray, so `remaining` is 0 then).
+    if (!out.converged && !out.budgetSpent) out.iterationsReached = true;
+  }
+  for (const auto& u : s.unshot) out.energy.unshot += u;
+  out.spent = s.globalBefore;
+  if (opt_.distribution.active()) sumRaysOverProcesses(opt_.distribution, out.rays);
+}
+
+}  // namespace hemirad::detail

@@ -1,0 +1,102 @@
+// One independent batch of the stochastic Jacobi solve, as named steps:
+//   plan        the iteration's rays per patch, from the unshot power
+//   trace       a block of rays to RayRecords (parallel)
+//   estimate    records to Deposits (the Estimator; serial, in ray order)
+//   exchange    Deposits summed over processes (distribution.h)
+//   bookkeeping power moved: received, absorbed, next unshot; history
+// Private to the engine (solver.cpp runs the batches and merges them).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "hemirad/estimator.h"
+#include "hemirad/rng.h"
+#include "hemirad/sampling.h"
+#include "hemirad/solver.h"
+
+namespace hemirad {
+
+class Sampler;
+class Scene;
+
+namespace detail {
+
+/// Rays traced between two progress polls; also the unit of the serial,
+/// ray-ordered accumulation that makes results independent of thread count.
+constexpr uint64_t kBlockRays = uint64_t{1} << 16;
+/// Iterations of one batch recorded in SolverResult::history (memory bound).
+constexpr size_t kMaxHistory = 100000;
+
+/// The random stream of an iteration of a batch.
+inline uint32_t streamOf(uint32_t batch, uint32_t iteration) { return (batch << 24) | iteration; }
+
+inline double sum3(const glm::dvec3& v) { return v.x + v.y + v.z; }
+
+struct BatchOutput {
+  std::vector<glm::dvec3> received;  ///< W, per patch
+  std::vector<uint64_t> rays;        ///< shot from each patch (all processes)
+  EnergyTotals energy;
+  uint32_t iterations = 0;
+  bool converged = false;
+  bool budgetSpent = false;        ///< stopped because no ray was left
+  bool iterationsReached = false;  ///< stopped because MaxIterations was reached
+  bool aborted = false;
+  double unshotFraction = 0.0;  ///< unshot / emitted power when the batch stopped
+  uint64_t spent = 0;           ///< rays all processes traced in the batch
+  struct Step {
+    uint32_t iteration;  ///< 1-based
+    uint64_t rays;       ///< rays traced in the batch so far (all processes)
+    std::chrono::steady_clock::time_point when;
+    double unshotFraction;  ///< after the iteration
+  };
+  std::vector<Step> steps;  ///< at most kMaxHistory
+};
+
+/// One iteration's plan: a function of the (replicated) unshot power, so the
+/// same on every process; each process traces the rays of its own patches.
+struct IterationPlan {
+  uint32_t iteration = 0;  ///< 0-based
+  uint32_t stream = 0;
+  uint64_t rays = 0;              ///< all processes
+  std::vector<uint64_t> counts;   ///< rays per patch, all processes
+  std::vector<uint64_t> traced;   ///< rays per patch this process traces
+  std::vector<uint64_t> offsets;  ///< prefix sums of traced (patches + 1)
+  std::vector<glm::dvec3> share;  ///< W per unit weight of each shooter's rays
+  double unshotSum = 0.0;         ///< W (all channels) before the iteration
+};
+
+class BatchRunner {
+ public:
+  /// `progress(raysDoneInBatch, iteration)` returns false to abort; it is
+  /// called after every block of kBlockRays rays (and at least once per iteration).
+  using Progress = std::function<bool(uint64_t, uint32_t)>;
+  BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& estimator,
+              const SolverOptions& options, const Philox4x32& gen,
+              const std::vector<Frame>& frames);
+  BatchOutput run(uint32_t batch, uint64_t budget, const Progress& progress);
+
+ private:
+  struct State;
+  void start(State& s, BatchOutput& out) const;
+  bool plan(State& s, uint32_t batch, uint32_t iteration, BatchOutput& out);
+  bool shoot(State& s, const Progress& progress, BatchOutput& out);
+  void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
+             std::vector<RayRecord>& records) const;
+  void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
+  void bookkeeping(State& s, BatchOutput& out);
+  double moveShotPower(State& s, BatchOutput& out) const;
+  void finish(State& s, BatchOutput& out) const;
+
+  const Scene& scene_;
+  Sampler& sampler_;
+  const Estimator& estimator_;
+  const SolverOptions& opt_;
+  const Philox4x32& gen_;
+  const std::vector<Frame>& frames_;
+};
+
+}  // namespace detail
+}  // namespace hemirad
