@@ -16,9 +16,11 @@ import csv
 import hashlib
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -62,17 +64,36 @@ def write_vtp(pd, path):
     w.Write()
 
 
+# Rays per patch of the small reference solve whose output keys the cache.
+KEY_RAYS = 64
+
+
+def reference_behaviour(vtp):
+    """The output of a small reference solve of the scene (KEY_RAYS rays per
+    patch, seed 1), timing left out: it changes exactly when what computes the
+    reference (reader, scene builder, Scene's geometry and visibility, the
+    reference solver) changes its numbers, and not when their source is only
+    edited or reformatted."""
+    exe = os.path.join(BUILD, "bin", "hemirad_reference")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "key.csv")
+        subprocess.run([exe, vtp, out, str(KEY_RAYS), "1"], check=True, stdout=subprocess.DEVNULL)
+        with open(out, "rb") as f:
+            text = f.read()
+    return re.sub(rb", seconds [0-9.e+-]+", b"", text)
+
+
 def reference_key(name, pd, cache):
-    """Write the scene to the cache; the key of the scene and of the sources
-    that compute its reference."""
+    """Write the scene to the cache; the key of the scene, of the reference
+    solver's source and of its behaviour (reference_behaviour)."""
     os.makedirs(cache, exist_ok=True)
     vtp = os.path.join(cache, name + ".vtp")
     write_vtp(pd, vtp)
     digest = hashlib.sha1()
-    for path in (vtp, os.path.join(HERE, "reference_solver.cpp"),
-                 os.path.join(HERE, "..", "core", "src", "scene.cpp")):
+    for path in (vtp, os.path.join(HERE, "reference_solver.cpp")):
         with open(path, "rb") as f:
             digest.update(f.read())
+    digest.update(reference_behaviour(vtp))
     return vtp, digest.hexdigest()[:10]
 
 
