@@ -224,26 +224,9 @@ void Scene::validate(const SceneDescription& d) const {
 void Scene::buildPatches(const SceneDescription& d) {
   const size_t nPatches = d.reflectance.size();
   labels_ = d.patchLabel;
-
-  // Recentre on the bounding box of the points the triangles use.
-  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  for (const auto& tri : d.triangles)
-    for (uint32_t v : tri) {
-      lo = glm::min(lo, d.points[v]);
-      hi = glm::max(hi, d.points[v]);
-    }
-  if (d.triangles.empty()) lo = hi = glm::dvec3(0.0);
-  center_ = 0.5 * (lo + hi);
-  const glm::dvec3 half = 0.5 * (hi - lo);
-  scale_ = std::max({half.x, half.y, half.z});
-  if (!(scale_ > 0.0)) scale_ = 1.0;
-  // Embree works in float; beyond this the coordinates (and areas) overflow.
-  if (!(scale_ < 1e30))
-    throw InputError("the points span " + formatValue(2 * scale_) +
-                     " units; at most 1e30 fits in the ray tracer's float coordinates");
+  const double scale = recentre(d);
   // A triangle whose area is below this (relative to the scene) is degenerate.
-  const double minArea = 1e-14 * scale_ * scale_;
-
+  const double minArea = 1e-14 * scale * scale;
   patches_.assign(nPatches, Patch{});
   std::vector<glm::dvec3> areaNormal(nPatches, glm::dvec3(0.0));
   std::vector<std::vector<uint32_t>> trisOf(nPatches);
@@ -253,17 +236,13 @@ void Scene::buildPatches(const SceneDescription& d) {
                      c = d.points[tri[2]] - center_;
     const glm::dvec3 cr = glm::cross(b - a, c - a);
     const double area = 0.5 * glm::length(cr);
-    if (!(area > minArea)) {
-      ++degenerateTriangles_;
-      continue;
-    }
+    if (!(area > minArea)) continue;
     const uint32_t p = d.trianglePatch[t];
     trisOf[p].push_back(static_cast<uint32_t>(t));
     areaNormal[p] += 0.5 * cr;
     patches_[p].area += area;
     patches_[p].centroid += area * (a + b + c) / 3.0;
   }
-
   for (uint32_t p = 0; p < nPatches; ++p) {
     Patch& P = patches_[p];
     P.reflectance = d.reflectance[p];
@@ -279,44 +258,73 @@ void Scene::buildPatches(const SceneDescription& d) {
       continue;
     }
     P.centroid /= P.area;
-    const double len = glm::length(areaNormal[p]);
-    // A folded polygon can cancel its own normal: fall back to its largest triangle.
-    double cumulative = 0.0;
-    double largest = -1.0;
-    glm::dvec3 largestNormal(0.0, 0.0, 1.0);
-    for (uint32_t t : trisOf[p]) {
-      const auto& tri = d.triangles[t];
-      const glm::dvec3 a = d.points[tri[0]] - center_, b = d.points[tri[1]] - center_,
-                       c = d.points[tri[2]] - center_;
-      const glm::dvec3 cr = glm::cross(b - a, c - a);
-      const double area = 0.5 * glm::length(cr);
-      triVerts_.push_back({a, b, c});
-      triNormal_.push_back(cr / (2.0 * area));
-      // Rounding the origin and the vertices to float moves each coordinate
-      // by half an ulp of its magnitude, i.e. off the plane by up to
-      // sum_i ulp(|x_i|) |n_i|; 8 ulps of that clears it with margin. A
-      // millionth of the triangle's size covers Embree's own rounding.
-      const glm::dvec3 n = cr / (2.0 * area);
-      const glm::dvec3 big = glm::max(glm::abs(a), glm::max(glm::abs(b), glm::abs(c)));
-      triOffset_.push_back(8.0 * FLT_EPSILON * glm::dot(big, glm::abs(n)) + 1e-6 * std::sqrt(area));
-      triPatch_.push_back(p);
-      cumulative += area;
-      triCdf_.push_back(cumulative / P.area);
-      if (area > largest) {
-        largest = area;
-        largestNormal = cr / (2.0 * area);
-      }
+    addTriangles(d, p, trisOf[p], areaNormal[p]);
+  }
+}
+
+// Recentre on the bounding box of the points the triangles use; returns half
+// its largest extent.
+double Scene::recentre(const SceneDescription& d) {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& tri : d.triangles)
+    for (uint32_t v : tri) {
+      lo = glm::min(lo, d.points[v]);
+      hi = glm::max(hi, d.points[v]);
     }
-    triCdf_.back() = 1.0;
-    P.normal = len > 1e-3 * P.area ? areaNormal[p] / len : largestNormal;
-    const double size = std::sqrt(P.area);
-    const double plane = glm::dot(P.normal, P.centroid);
-    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
-      bool inPlane = glm::dot(triNormal_[t], P.normal) >= 1.0 - 1e-9;
-      for (const auto& v : triVerts_[t])
-        inPlane = inPlane && std::abs(glm::dot(P.normal, v) - plane) <= 1e-9 * size;
-      P.planar = P.planar && inPlane;
+  if (d.triangles.empty()) lo = hi = glm::dvec3(0.0);
+  center_ = 0.5 * (lo + hi);
+  const glm::dvec3 half = 0.5 * (hi - lo);
+  double scale = std::max({half.x, half.y, half.z});
+  if (!(scale > 0.0)) scale = 1.0;
+  // Embree works in float; beyond this the coordinates (and areas) overflow.
+  if (!(scale < 1e30))
+    throw InputError("the points span " + formatValue(2 * scale) +
+                     " units; at most 1e30 fits in the ray tracer's float coordinates");
+  return scale;
+}
+
+// Patch p's triangles in the patch-sorted order (vertices, normals, ray
+// offsets, area CDF), then its normal and whether it is planar.
+void Scene::addTriangles(const SceneDescription& d, uint32_t p, const std::vector<uint32_t>& tris,
+                         const glm::dvec3& areaNormal) {
+  Patch& P = patches_[p];
+  const double len = glm::length(areaNormal);
+  // A folded polygon can cancel its own normal: fall back to its largest triangle.
+  double cumulative = 0.0;
+  double largest = -1.0;
+  glm::dvec3 largestNormal(0.0, 0.0, 1.0);
+  for (uint32_t t : tris) {
+    const auto& tri = d.triangles[t];
+    const glm::dvec3 a = d.points[tri[0]] - center_, b = d.points[tri[1]] - center_,
+                     c = d.points[tri[2]] - center_;
+    const glm::dvec3 cr = glm::cross(b - a, c - a);
+    const double area = 0.5 * glm::length(cr);
+    triVerts_.push_back({a, b, c});
+    triNormal_.push_back(cr / (2.0 * area));
+    // Rounding the origin and the vertices to float moves each coordinate
+    // by half an ulp of its magnitude, i.e. off the plane by up to
+    // sum_i ulp(|x_i|) |n_i|; 8 ulps of that clears it with margin. A
+    // millionth of the triangle's size covers Embree's own rounding.
+    const glm::dvec3 n = cr / (2.0 * area);
+    const glm::dvec3 big = glm::max(glm::abs(a), glm::max(glm::abs(b), glm::abs(c)));
+    triOffset_.push_back(8.0 * FLT_EPSILON * glm::dot(big, glm::abs(n)) + 1e-6 * std::sqrt(area));
+    triPatch_.push_back(p);
+    cumulative += area;
+    triCdf_.push_back(cumulative / P.area);
+    if (area > largest) {
+      largest = area;
+      largestNormal = cr / (2.0 * area);
     }
+  }
+  triCdf_.back() = 1.0;
+  P.normal = len > 1e-3 * P.area ? areaNormal / len : largestNormal;
+  const double size = std::sqrt(P.area);
+  const double plane = glm::dot(P.normal, P.centroid);
+  for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+    bool inPlane = glm::dot(triNormal_[t], P.normal) >= 1.0 - 1e-9;
+    for (const auto& v : triVerts_[t])
+      inPlane = inPlane && std::abs(glm::dot(P.normal, v) - plane) <= 1e-9 * size;
+    P.planar = P.planar && inPlane;
   }
 }
 

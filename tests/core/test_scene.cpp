@@ -112,7 +112,6 @@ TEST(SceneGeometry, PatchAreaNormalCentroid) {
     // Inward: the normal points to the cube centre (recentred at 0).
     EXPECT_LT(glm::dot(p.normal, p.centroid), 0.0);
   }
-  EXPECT_NEAR(s.scale(), 0.5, 1e-12);
   EXPECT_NEAR(glm::length(s.center() - glm::dvec3(0.5)), 0.0, 1e-12);
 }
 

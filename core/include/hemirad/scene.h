@@ -106,14 +106,11 @@ class Scene {
   const std::vector<Patch>& patches() const { return patches_; }
   size_t triangleCount() const { return triPatch_.size(); }
   size_t degeneratePatchCount() const { return degeneratePatches_; }
-  size_t degenerateTriangleCount() const { return degenerateTriangles_; }
   const SceneOptions& options() const { return options_; }
   /// Label of a patch in messages: "cell 17" (the caller's label), else "patch 3".
   std::string describePatch(uint32_t i) const;
 
   glm::dvec3 center() const { return center_; }
-  /// Half the largest bounding-box extent, in input units.
-  double scale() const { return scale_; }
 
   /// Vertices (recentred) of triangle t, in the Scene's patch-sorted order:
   /// patch p owns triangles [firstTriangle, firstTriangle + triangleCount).
@@ -155,6 +152,9 @@ class Scene {
  private:
   void validate(const SceneDescription& d) const;
   void buildPatches(const SceneDescription& d);
+  double recentre(const SceneDescription& d);
+  void addTriangles(const SceneDescription& d, uint32_t patch, const std::vector<uint32_t>& tris,
+                    const glm::dvec3& areaNormal);
   void buildBvh();
   void deriveSurfaces(const SceneDescription& d);
 
@@ -168,9 +168,7 @@ class Scene {
   std::vector<double> triCdf_;     ///< cumulative area fraction within the patch
   std::vector<double> triOffset_;  ///< see triangleOffset()
   size_t degeneratePatches_ = 0;
-  size_t degenerateTriangles_ = 0;
   glm::dvec3 center_{0.0};
-  double scale_ = 1.0;
 
   struct Bvh;
   std::unique_ptr<Bvh> bvh_;
