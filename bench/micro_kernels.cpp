@@ -146,9 +146,8 @@ SphericalTriangle descend(SphericalTriangle t, int which, int levels) {
 }
 
 // Leaves of a subdivided hemisphere: a level-0 quarter (large); the
-// level-3 leaf along the horizon that TriangleSampler's Automatic method
-// gives to Arvo (projection filling under a quarter of its box) with the
-// lowest max cos (thin); a level-5 leaf at the pole (small).
+// level-3 leaf with the lowest max cos (thin, along the horizon); a level-5
+// leaf at the pole (small).
 SphericalTriangle horizonLeaf() {
   const auto initial = initialHemisphere();  // one array: begin and end of the same one
   std::vector<SphericalTriangle> level(initial.begin(), initial.end());
@@ -161,8 +160,7 @@ SphericalTriangle horizonLeaf() {
   SphericalTriangle best = level[0];
   double bestCos = 2.0;
   for (const auto& t : level)
-    if (!TriangleSampler(t).usesDisk() && t.maxCosine() < bestCos)
-      best = t, bestCos = t.maxCosine();
+    if (t.maxCosine() < bestCos) best = t, bestCos = t.maxCosine();
   return best;
 }
 SphericalTriangle leaf(int which) {
@@ -178,20 +176,22 @@ SphericalTriangle leaf(int which) {
 }
 const char* kLeafName[] = {"large", "horizon", "small"};
 
+// The direct (inversion) map of a leaf, cosine-weighted: the cost of one
+// hemisphere-sampled direction inside its leaf.
 void BM_TriangleSamplerCosine(benchmark::State& state) {
-  const auto method =
-      state.range(0) == 0 ? TriangleSampler::Method::Disk : TriangleSampler::Method::Arvo;
-  const SphericalTriangle t = leaf(static_cast<int>(state.range(1)));
-  const TriangleSampler s(t, method);
-  const Philox4x32 gen(3);
+  const SphericalTriangle t = leaf(static_cast<int>(state.range(0)));
+  const TriangleSampler s(t);
+  const PhiloxPoints points(3);
   uint64_t i = 0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(s.sampleCosine(RayRandom(gen, {1, 0, i++}), kFirstSamplerDraw, 64));
+  double u[2];
+  for (auto _ : state) {
+    points.get({1, 0, i++}, kDirectionU, 2, u);
+    benchmark::DoNotOptimize(s.sampleCosine(u[0], u[1]));
+  }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(std::string(state.range(0) == 0 ? "Disk/" : "Arvo/") + kLeafName[state.range(1)] +
-                 (TriangleSampler(t).usesDisk() ? " (auto: Disk)" : " (auto: Arvo)"));
+  state.SetLabel(kLeafName[state.range(0)]);
 }
-BENCHMARK(BM_TriangleSamplerCosine)->ArgsProduct({{0, 1}, {0, 1, 2}})->ArgNames({"arvo", "leaf"});
+BENCHMARK(BM_TriangleSamplerCosine)->DenseRange(0, 2)->ArgName("leaf");
 
 void BM_TriangleSamplerSetup(benchmark::State& state) {
   const SphericalTriangle t = leaf(1);
@@ -245,10 +245,9 @@ void BM_BuildHemisphere(benchmark::State& state) {
   auto criterion = c.make(o);
   criterion->prepare(scene);
   const uint32_t patch = floorPatch(scene);
-  const Philox4x32 gen(11);
   PatchHemisphere h;
   for (auto _ : state) {
-    h = criterion->build(scene, patch, gen);
+    h = criterion->build(scene, patch);
     benchmark::DoNotOptimize(h.leaves.data());
   }
   state.counters["leaves"] = static_cast<double>(h.leaves.size());
@@ -292,12 +291,12 @@ struct PreparedSampler {
   const Scene& scene = cornellScene(16);
   std::unique_ptr<Sampler> sampler;
   uint32_t patch = 0;
-  Philox4x32 gen{13};
+  PhiloxPoints gen{13};
   PreparedSampler() {
     CriterionOptions co;
     co.maxLevel = 3;
     sampler = makeSampler(strategyNamed("VisibleSurface"), co, HemisphereOptions{});
-    sampler->prepare(scene, gen);
+    sampler->prepare(scene);
     patch = floorPatch(scene);
   }
 };
@@ -336,7 +335,7 @@ BENCHMARK(BM_HemisphereSample)->Arg(1024)->ArgName("rays");
 void BM_UniformSample(benchmark::State& state) {
   const Scene& scene = cornellScene(16);
   UniformSampler sampler;
-  const Philox4x32 gen(13);
+  const PhiloxPoints gen(13);
   const auto rays = static_cast<uint64_t>(state.range(0));
   std::vector<DirectionSample> out(rays);
   for (auto _ : state) {

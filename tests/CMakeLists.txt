@@ -9,6 +9,7 @@ add_executable(hemirad_core_tests
   core/test_ray_plan.cpp
   core/test_distributed.cpp
   core/test_checksums.cpp
+  core/test_spherical_inversion.cpp
   core/test_settings.cpp)
 target_link_libraries(hemirad_core_tests PRIVATE hemirad_core GTest::gtest GTest::gtest_main)
 include(GoogleTest)

@@ -30,13 +30,13 @@ struct BatchRunner::State {
 };
 
 BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& estimator,
-                         const SolverOptions& options, const Philox4x32& gen,
+                         const SolverOptions& options, const PointSet& points,
                          const std::vector<Frame>& frames)
     : scene_(scene),
       sampler_(sampler),
       estimator_(estimator),
       opt_(options),
-      gen_(gen),
+      points_(points),
       frames_(frames) {}
 
 BatchOutput BatchRunner::run(uint32_t batch, uint64_t budget, const Progress& progress) {
@@ -107,12 +107,12 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   p.stream = streamOf(batch, it);
   p.rays = raysThisIteration(s.remaining, s.ratio, p.unshotSum / s.emittedSum,
                              opt_.convergenceThreshold, opt_.maxIterations - it, holders);
-  p.counts = systematicCounts(weights, p.rays, toUnit(gen_({0, kNoPatch, p.stream, 0})[0]));
+  p.counts = systematicCounts(weights, p.rays, points_.offset(p.stream, kNoPatch));
   p.traced = p.counts;
   if (opt_.distribution.active())
     for (size_t i = 0; i < n; ++i)
       if (!opt_.distribution.owned[i]) p.traced[i] = 0;
-  sampler_.beginIteration(p.traced, p.stream, gen_);
+  sampler_.beginIteration(p.traced, p.stream, points_);
   p.offsets.assign(n + 1, 0);
   p.share.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -166,11 +166,12 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
           const uint64_t segEnd = std::min<uint64_t>(r.end(), offsets[p + 1]);
           const uint64_t first = a - offsets[p];
           dirs.resize(segEnd - a);
-          sampler_.sample(p, plan.traced[p], first, first + (segEnd - a), gen_, plan.stream,
+          sampler_.sample(p, plan.traced[p], first, first + (segEnd - a), points_, plan.stream,
                           dirs.data());
           const bool planar = patches[p].planar;
           for (uint64_t q = a; q < segEnd; ++q) {
-            const auto u = RayRandom(gen_, {plan.stream, p, q - offsets[p]}).uniforms(0);
+            double u[4];  // kOriginTriangle, kOriginU, kOriginV, kSide
+            points_.get({plan.stream, p, q - offsets[p]}, kOriginTriangle, 4, u);
             const DirectionSample& d = dirs[q - a];
             const SurfacePoint from = scene_.samplePoint(p, u[0], u[1], u[2]);
             // Directions are cosine-distributed about the normal of the point

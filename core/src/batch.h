@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "hemirad/estimator.h"
-#include "hemirad/rng.h"
+#include "hemirad/points.h"
 #include "hemirad/sampling.h"
 #include "hemirad/solver.h"
 
@@ -74,7 +74,7 @@ class BatchRunner {
   /// called after every block of kBlockRays rays (and at least once per iteration).
   using Progress = std::function<bool(uint64_t, uint32_t)>;
   BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& estimator,
-              const SolverOptions& options, const Philox4x32& gen,
+              const SolverOptions& options, const PointSet& points,
               const std::vector<Frame>& frames);
   BatchOutput run(uint32_t batch, uint64_t budget, const Progress& progress);
 
@@ -94,7 +94,7 @@ class BatchRunner {
   Sampler& sampler_;
   const Estimator& estimator_;
   const SolverOptions& opt_;
-  const Philox4x32& gen_;
+  const PointSet& points_;
   const std::vector<Frame>& frames_;
 };
 

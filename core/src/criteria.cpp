@@ -167,7 +167,7 @@ void checkOptions(const CriterionOptions& o) {
 class LocalDensity final : public Criterion {
  public:
   explicit LocalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+  PatchHemisphere build(const Scene& scene, uint32_t p) const override {
     if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<double> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
@@ -207,7 +207,7 @@ class GlobalDensity final : public Criterion {
     }
     tree_ = std::make_unique<CentroidTree>(std::move(points), std::move(ids));
   }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+  PatchHemisphere build(const Scene& scene, uint32_t p) const override {
     const glm::dvec3 origin = scene.probeOrigin(p);
     const Frame frame(scene.patch(p).normal);
     const bool regular = o_.subdivision == Subdivision::Regular;
@@ -237,7 +237,7 @@ class GlobalDensity final : public Criterion {
 class VisibleSurface final : public Criterion {
  public:
   explicit VisibleSurface(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+  PatchHemisphere build(const Scene& scene, uint32_t p) const override {
     if (probeLimit() < kInitialProbes) return {};
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
@@ -269,7 +269,7 @@ class VisibleSurface final : public Criterion {
 class VisibleSurfaceNeighbours final : public Criterion {
  public:
   explicit VisibleSurfaceNeighbours(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+  PatchHemisphere build(const Scene& scene, uint32_t p) const override {
     if (probeLimit() < 4) return {};  // the four initial zones' centres
     const glm::dvec3 origin = scene.probeOrigin(p);
     ProbeCache<int64_t> probe(Frame(scene.patch(p).normal), [&](const glm::dvec3& dir) {
@@ -333,7 +333,7 @@ class VisibleSurfaceNeighbours final : public Criterion {
 class Auto final : public Criterion {
  public:
   explicit Auto(const CriterionOptions& o) : o_(o) { checkOptions(o); }
-  PatchHemisphere build(const Scene& scene, uint32_t p, const Philox4x32&) const override {
+  PatchHemisphere build(const Scene& scene, uint32_t p) const override {
     // Auto's probes for a patch: at most 1/kProbeShare of its probe limit,
     // i.e. 1/16 of the rays a patch shoots on average. A subdivision can
     // only save part of its own patch's rays, and most patches shoot little

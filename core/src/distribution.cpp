@@ -33,8 +33,9 @@ double fingerprint(const Scene& scene, const Sampler& sampler, const SolverOptio
   }
   const char twoSided = scene.options().twoSided ? 1 : 0;
   mix(&twoSided, 1);
-  const auto strategy = static_cast<uint8_t>(sampler.strategy());
-  mix(&strategy, 1);
+  const uint8_t kinds[3] = {static_cast<uint8_t>(sampler.strategy()),
+                            static_cast<uint8_t>(o.estimator), static_cast<uint8_t>(o.points)};
+  mix(kinds, sizeof kinds);
   mix(&o.rays, sizeof o.rays);
   mix(&o.convergenceThreshold, sizeof o.convergenceThreshold);
   mix(&o.maxIterations, sizeof o.maxIterations);

@@ -13,11 +13,8 @@
 
 namespace hemirad {
 namespace {
-// Tries of the cosine rejection sampler per ray (see sampleCosine).
-constexpr uint32_t kMaxTries = 200;
-static_assert(kFirstSamplerDraw + kMaxTries <= 256, "RayRandom has 256 draw blocks per ray");
-// Counter slot of a patch's per-iteration allocation offset (no ray has it).
-constexpr uint64_t kAllocationRay = ~uint64_t{0};
+// The largest double below 1.
+constexpr double kBelowOne = 1.0 - 1.0 / 9007199254740992.0;
 }  // namespace
 
 HemisphereSampler::HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
@@ -27,7 +24,7 @@ HemisphereSampler::HemisphereSampler(Strategy strategy, std::unique_ptr<Criterio
     throw std::invalid_argument("UniformFraction must be in [0, 1]");
 }
 
-uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
+uint64_t HemisphereSampler::prepare(const Scene& scene) {
   const size_t n = scene.patchCount();
   hemispheres_.assign(n, PatchHemisphere{});
   strata_.assign(n, Strata{});
@@ -51,7 +48,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene, const Philox4x32& gen) {
                         for (uint32_t p = r.begin(); p < r.end(); ++p) {
                           if (built.load() > options_.maxLeaves) return;
                           if (!scene.patch(p).canShoot()) continue;
-                          hemispheres_[p] = criterion_->build(scene, p, gen);
+                          hemispheres_[p] = criterion_->build(scene, p);
                           built += hemispheres_[p].leaves.size();
                         }
                       });
@@ -108,7 +105,7 @@ double HemisphereSampler::allocation(uint32_t patch, size_t leaf) const {
 // ray the single stratum is the whole hemisphere (plain cosine sampling).
 // Cost O(n log(L / n)) per patch and iteration (at most O(n + L)).
 void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
-                                       const Philox4x32& gen) {
+                                       const PointSet& points) {
   const double uf = options_.uniformFraction;
   for (uint32_t p = 0; p < counts.size() && p < strata_.size(); ++p) {
     Strata& st = strata_[p];
@@ -126,7 +123,7 @@ void HemisphereSampler::beginIteration(const std::vector<uint64_t>& counts, uint
     }
     const double total = mix.back();
     if (!(total > 0.0) || !std::isfinite(total)) continue;  // plain cosine sampling
-    const double offset = RayRandom(gen, {stream, p, kAllocationRay}).uniforms(0)[0];
+    const double offset = points.offset(stream, p);
     st.firstLeaf.push_back(0);
     st.rayPrefix.push_back(0);
     size_t lastLeaf = leaves.size();  // leaf of the previous position
@@ -203,31 +200,36 @@ std::vector<double> HemisphereSampler::totalLeafRays(uint32_t patch) const {
 // Phi (sampler.h's contract). Neither the criterion nor the allocation can
 // bias this; they only move variance.
 void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
-                               const Philox4x32& gen, uint32_t stream, DirectionSample* out) const {
+                               const PointSet& points, uint32_t stream,
+                               DirectionSample* out) const {
   const Strata& st = strata_[patch];
+  double u[2];
   if (st.rayPrefix.size() < 2) {
     for (uint64_t r = begin; r < end; ++r) {
-      const auto u = RayRandom(gen, {stream, patch, r}).uniforms(kFirstSamplerDraw);
+      points.get({stream, patch, r}, kDirectionU, 2, u);
       out[r - begin] = DirectionSample{sampleCosineHemisphere(u[0], u[1]), 1.0, 0};
     }
     return;
   }
+  const auto& fCum = fCum_[patch];
   size_t g = static_cast<size_t>(std::upper_bound(st.rayPrefix.begin(), st.rayPrefix.end(), begin) -
                                  st.rayPrefix.begin() - 1);
   for (uint64_t r = begin; r < end; ++r) {
     while (st.rayPrefix[g + 1] <= r) ++g;
     const uint64_t ng = st.rayPrefix[g + 1] - st.rayPrefix[g];
-    const auto& fCum = fCum_[patch];
     const double lo = fCum[st.firstLeaf[g]], hi = fCum[st.firstLeaf[g + 1]];
-    const RayRandom rnd(gen, {stream, patch, r});
-    // The leaf, in proportion to f_k within the stratum (the 4th number of
-    // the first block; sampleCosine uses the first three of each block).
-    const double pick = lo + rnd.uniforms(kFirstSamplerDraw)[3] * (hi - lo);
+    points.get({stream, patch, r}, kDirectionU, 2, u);
+    // The leaf, in proportion to f_k within the stratum, from the first
+    // number; what is left of it, rescaled, is the first number inside the
+    // leaf: an area-preserving map of [0, 1)^2 onto the stratum.
+    const double pick = lo + u[0] * (hi - lo);
     auto it = std::upper_bound(fCum.begin() + st.firstLeaf[g] + 1,
                                fCum.begin() + st.firstLeaf[g + 1], pick);
     const auto k = static_cast<size_t>(it - fCum.begin() - 1);
+    const double width = fCum[k + 1] - fCum[k];
+    const double inLeaf = width > 0.0 ? std::clamp((pick - fCum[k]) / width, 0.0, kBelowOne) : 0.5;
     out[r - begin] = DirectionSample{
-        samplers_[patch][k].sampleCosine(rnd, kFirstSamplerDraw, kMaxTries),
+        samplers_[patch][k].sampleCosine(inLeaf, u[1]),
         static_cast<double>(count) * (hi - lo) / static_cast<double>(ng), static_cast<uint32_t>(k)};
   }
 }

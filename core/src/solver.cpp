@@ -104,7 +104,7 @@ class Solve {
   const SolverOptions& opt_;
   const StrategySpec& strategy_;
   const std::chrono::steady_clock::time_point start_;
-  const Philox4x32 gen_;
+  const std::unique_ptr<PointSet> points_;
   std::vector<Frame> frames_;
   SolverResult res_;
   std::vector<glm::dvec3> m2_;  ///< Welford sums over batches
@@ -123,7 +123,7 @@ Solve::Solve(const Scene& scene, Sampler& sampler, const SolverOptions& opt)
       opt_(opt),
       strategy_(strategySpec(sampler.strategy())),
       start_(std::chrono::steady_clock::now()),
-      gen_(opt.seed) {
+      points_(makePointSet(opt.points, opt.seed)) {
   const size_t n = scene.patchCount();
   res_.radiosity.assign(n, glm::dvec3(0.0));
   res_.irradiance.assign(n, glm::dvec3(0.0));
@@ -171,7 +171,7 @@ bool Solve::prepare() {
                                     "% of the patches");
     });
   try {
-    res_.subdivisionRayCount = sampler_.prepare(scene_, gen_);
+    res_.subdivisionRayCount = sampler_.prepare(scene_);
   } catch (const PreparationAborted&) {
     sampler_.setPreparationProgress(nullptr);
     return stopped();
@@ -196,7 +196,7 @@ void Solve::runBatches() {
   const uint64_t transport = opt_.rays - res_.subdivisionRayCount;
   batches_ = static_cast<uint32_t>(std::min<uint64_t>(batches_, transport));
   const auto estimator = makeEstimator(opt_.estimator);
-  detail::BatchRunner runner(scene_, sampler_, *estimator, opt_, gen_, frames_);
+  detail::BatchRunner runner(scene_, sampler_, *estimator, opt_, *points_, frames_);
   uint64_t before = 0;
   for (uint32_t b = 0; b < batches_ && !res_.aborted; ++b) {
     const uint64_t budget = transport / batches_ + (b < transport % batches_ ? 1 : 0);

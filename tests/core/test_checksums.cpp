@@ -80,27 +80,32 @@ uint64_t checksumOf(const Case& c) {
 constexpr Subdivision kReg = Subdivision::Regular, kAda = Subdivision::Adaptive;
 constexpr Allocation kProj = Allocation::Projected, kLeaf = Allocation::PerLeaf;
 
-// Recorded at 6f4e88a (before issue 12), g++ 12.2, x86_64, Release.
+// Recorded at 6f4e88a (before issue 12), g++ 12.2, x86_64, Release. Uniform
+// and Auto/furnace (whose pilot subdivides nothing) are still those values.
+// The subdivided strategies changed once, on purpose: their directions now
+// come from the point set through a direct map (the stratum's leaf and the
+// point inside it from two numbers, TriangleSampler's inversion instead of
+// rejection); test_strategies and test_spherical_inversion verify them.
 const Case kCases[] = {
     {"Uniform/furnace", "furnace", "Uniform", kAda, kProj, 0x972fe40e17b942b7ull},
     {"Uniform/openBox", "openBox", "Uniform", kAda, kProj, 0xc142f4356d46c23cull},
     {"Uniform/openBoxTwoSided", "openBoxTwoSided", "Uniform", kAda, kProj, 0x8efdd0bb17a4d039ull},
     {"Uniform/sphere", "sphere", "Uniform", kAda, kProj, 0x41923aa115965063ull},
-    {"LocalDensity/Regular", "openBox", "LocalDensity", kReg, kProj, 0x28b79af3c961928bull},
-    {"LocalDensity/Adaptive", "openBox", "LocalDensity", kAda, kProj, 0x291bfee7bda31eecull},
-    {"GlobalDensity/Regular", "openBox", "GlobalDensity", kReg, kProj, 0x51e203c92aaeecdeull},
+    {"LocalDensity/Regular", "openBox", "LocalDensity", kReg, kProj, 0x90dc124b3989f24aull},
+    {"LocalDensity/Adaptive", "openBox", "LocalDensity", kAda, kProj, 0x504bec77559a552cull},
+    {"GlobalDensity/Regular", "openBox", "GlobalDensity", kReg, kProj, 0x77443f362ac67c67ull},
     {"GlobalDensity/Adaptive/PerLeaf", "openBox", "GlobalDensity", kAda, kLeaf,
-     0x253aed44a8a63f34ull},
-    {"GlobalDensityDynamic", "openBox", "GlobalDensityDynamic", kReg, kProj, 0x79bb6e788621a7a1ull},
-    {"VisibleSurface", "openBox", "VisibleSurface", kAda, kProj, 0x8c9d0cf609c5d2cdull},
-    {"VisibleSurface/PerLeaf", "openBox", "VisibleSurface", kAda, kLeaf, 0x3c6b16498f63de9eull},
+     0x65acb240c48b756bull},
+    {"GlobalDensityDynamic", "openBox", "GlobalDensityDynamic", kReg, kProj, 0xb99423f61b8f783cull},
+    {"VisibleSurface", "openBox", "VisibleSurface", kAda, kProj, 0xc68f38af83eff515ull},
+    {"VisibleSurface/PerLeaf", "openBox", "VisibleSurface", kAda, kLeaf, 0x2da08a343269652dull},
     {"VisibleSurfaceNeighbours", "openBox", "VisibleSurfaceNeighbours", kAda, kProj,
-     0x120d7792afbfd2edull},
+     0x9e02dee0662c67bdull},
     {"VisibleSurfaceDynamic", "openBox", "VisibleSurfaceDynamic", kAda, kProj,
-     0xf616bc6cfe9b3b9dull},
-    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0x531f35e2be7055f8ull},
+     0xc06997b79d8e4a0cull},
+    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0xba4af0d98f56d90eull},
     {"Auto/furnace", "furnace", "Auto", kAda, kProj, 0xee0e59aa6e246894ull},
-    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x37f7cf5ebb759e0cull},
+    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x7e3e2b8b245cbf3bull},
 };
 
 }  // namespace

@@ -106,17 +106,16 @@ TEST(SphericalTriangle, MaxCosineIsTight) {
 namespace {
 // Fraction of samples falling in each child must match the density: Omega
 // ratios for uniform sampling, Phi ratios for cosine sampling (6 sigma).
-void checkDensity(const SphericalTriangle& t, bool cosine,
-                  TriangleSampler::Method method = TriangleSampler::Method::Automatic) {
-  const TriangleSampler sampler(t, method);
+void checkDensity(const SphericalTriangle& t, bool cosine) {
+  const TriangleSampler sampler(t);
   const Philox4x32 gen(cosine ? 7 : 8);
   const auto kids = t.children();
   const int n = 40000;
   int in[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; ++i) {
-    const RayRandom rnd(gen, {3, 4, static_cast<uint64_t>(i)});
-    const glm::dvec3 d = cosine ? sampler.sampleCosine(rnd, 1, 200)
-                                : sampler.sampleUniform(rnd.uniforms(1)[0], rnd.uniforms(1)[1]);
+    const auto u = RayRandom(gen, {3, 4, static_cast<uint64_t>(i)}).uniforms(1);
+    const glm::dvec3 d =
+        cosine ? sampler.sampleCosine(u[0], u[1]) : sampler.sampleUniform(u[0], u[1]);
     ASSERT_NEAR(glm::length(d), 1.0, 1e-12);
     ASSERT_TRUE(t.contains(d));
     for (int k = 0; k < 4; ++k)
@@ -141,13 +140,8 @@ TEST(SphericalTriangle, SamplingMatchesItsDensity) {
                                      level3.back()};
   for (const auto& t : cases) {
     checkDensity(t, false);
-    // Both exact cosine methods, whichever the automatic choice would take.
-    checkDensity(t, true, TriangleSampler::Method::Disk);
-    checkDensity(t, true, TriangleSampler::Method::Arvo);
+    checkDensity(t, true);
   }
-  // The automatic choice takes the disk for compact triangles, Arvo for thin
-  // ones along the horizon.
-  EXPECT_TRUE(TriangleSampler(initialHemisphere()[0]).usesDisk());
 }
 
 TEST(CentroidTree, CountsEqualBruteForce) {

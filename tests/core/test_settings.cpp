@@ -88,7 +88,9 @@ TEST(Strategies, TableNamesFactoriesAndErrors) {
     ASSERT_TRUE(sampler);
     EXPECT_EQ(sampler->strategy(), s.id);
     EXPECT_EQ(dynamic_cast<HemisphereSampler*>(sampler.get()) != nullptr, s.criterion != nullptr);
-    EXPECT_EQ(sampler->observes(), s.sampler == &makeDynamicHemisphereSampler);
+    EXPECT_EQ(sampler->observes(), s.observes);
+    EXPECT_EQ(s.observes, s.sampler == &makeDynamicHemisphereSampler);
+    if (s.readsSubdivision) EXPECT_NE(s.criterion, nullptr);
   }
   try {
     strategyNamed("Bogus");

@@ -161,8 +161,7 @@ TEST(Strategies, SubdivisionIsDeterministicAndCounted) {
   for (const auto& c : kConfigs) {
     auto a = makeSampler(c);
     auto b = makeSampler(c);
-    const Philox4x32 gen(1);
-    const uint64_t ra = a->prepare(scene, gen), rb = b->prepare(scene, gen);
+    const uint64_t ra = a->prepare(scene), rb = b->prepare(scene);
     EXPECT_EQ(ra, rb) << c.name;
     for (uint32_t p = 0; p < scene.patchCount(); ++p) {
       ASSERT_EQ(hemi(a).hemisphere(p).leaves.size(), hemi(b).hemisphere(p).leaves.size());
@@ -204,8 +203,8 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
   // the hemisphere's average.
   auto wallShare = [&](const Config& c) {
     auto s = makeSampler(c, 3);
-    const Philox4x32 gen(5);
-    s->prepare(scene, gen);
+    const PhiloxPoints gen(5);
+    s->prepare(scene);
     s->beginIteration(std::vector<uint64_t>(scene.patchCount(), 100000), 0, gen);
     const auto rays = hemi(s).expectedLeafRays(0);
     const auto& leaves = hemi(s).hemisphere(0).leaves;
@@ -228,8 +227,8 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
   // returns the share of the next iteration's rays that go towards the wall.
   auto shareAfterOneIteration = [&](const Config& c) {
     auto s = makeSampler(c, 3);
-    const Philox4x32 gen(5);
-    s->prepare(scene, gen);
+    const PhiloxPoints gen(5);
+    s->prepare(scene);
     s->beginBatch();
     std::vector<uint64_t> counts(scene.patchCount(), 0);
     counts[0] = 20000;
@@ -298,9 +297,9 @@ TEST(Strategies, ProjectedAllocationIsThePapersTimesTheMeanCosine) {
       perLeaf.allocation = Allocation::PerLeaf;
       auto a = makeSampler(strategyNamed(strategy), co, projected);
       auto b = makeSampler(strategyNamed(strategy), co, perLeaf);
-      const Philox4x32 gen(5);
-      a->prepare(scene, gen);
-      b->prepare(scene, gen);
+      const PhiloxPoints gen(5);
+      a->prepare(scene);
+      b->prepare(scene);
       bool horizonLighter = false, cosinesDiffer = false;
       for (uint32_t p = 0; p < scene.patchCount(); ++p) {
         const auto& la = hemi(a).hemisphere(p).leaves;

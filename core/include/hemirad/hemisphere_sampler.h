@@ -46,8 +46,7 @@ class Criterion {
   /// the patch keeps plain cosine sampling). Set before the builds.
   virtual void setProbeLimit(uint64_t perPatch) { probeLimit_ = perPatch; }
   uint64_t probeLimit() const { return probeLimit_; }
-  virtual PatchHemisphere build(const Scene& scene, uint32_t patch,
-                                const Philox4x32& gen) const = 0;
+  virtual PatchHemisphere build(const Scene& scene, uint32_t patch) const = 0;
 
  private:
   uint64_t probeLimit_ = UINT64_MAX;
@@ -84,13 +83,13 @@ class HemisphereSampler : public Sampler {
  public:
   HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
                     HemisphereOptions options);
-  uint64_t prepare(const Scene& scene, const Philox4x32& gen) override;
+  uint64_t prepare(const Scene& scene) override;
   /// Shared equally by the patches that shoot (each patch's share is a
   /// function of the scene alone, so results stay deterministic).
   void setProbeBudget(uint64_t rays) override { probeBudget_ = rays; }
   void beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
-                      const Philox4x32& gen) override;
-  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
+                      const PointSet& points) override;
+  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const PointSet& points,
               uint32_t stream, DirectionSample* out) const override;
   /// Number of leaves of the patch's hemisphere (0: not subdivided).
   double complexity(uint32_t patch) const override;

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "hemirad/rng.h"
+#include "hemirad/points.h"
 #include "hemirad/strategy.h"
 
 namespace hemirad {
@@ -61,11 +61,10 @@ class Sampler {
   Strategy strategy() const { return strategy_; }
 
   /// Preprocessing once per solve (e.g. hemisphere subdivision); returns the
-  /// number of rays it traced. Random numbers must come from `gen` with
-  /// stream kSubdivisionStream so that results stay deterministic.
-  virtual uint64_t prepare(const Scene& scene, const Philox4x32& gen) {
+  /// number of rays it traced. Must be deterministic (no random numbers:
+  /// the probes of the criteria are fixed directions).
+  virtual uint64_t prepare(const Scene& scene) {
     (void)scene;
-    (void)gen;
     return 0;
   }
   /// Polled by prepare() from the calling thread between groups of patches,
@@ -81,21 +80,23 @@ class Sampler {
   /// Called before each independent batch of iterations: adaptive state restarts.
   virtual void beginBatch() {}
   /// Called (serially) before the rays of an iteration are traced, with the
-  /// number of rays each patch shoots and the iteration's stream.
+  /// number of rays each patch shoots, the iteration's stream and the point
+  /// set (whose offset() places strata systematically).
   virtual void beginIteration(const std::vector<uint64_t>& counts, uint32_t stream,
-                              const Philox4x32& gen) {
+                              const PointSet& points) {
     (void)counts;
     (void)stream;
-    (void)gen;
+    (void)points;
   }
 
   /// Directions for rays [begin, end) of the `count` rays patch `patch`
   /// shoots in this iteration; out has end - begin entries. Must be a pure
   /// function of its arguments (called concurrently, from any thread). Ray r
-  /// takes its numbers from RayRandom(gen, {stream, patch, r}) blocks
-  /// kFirstSamplerDraw and above.
+  /// takes its numbers from `points` at {stream, patch, r}, dimensions
+  /// kDirectionU and kDirectionV only (points.h), through a direct map (no
+  /// rejection), so that stratified or quasi-random points stay so.
   virtual void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
-                      const Philox4x32& gen, uint32_t stream, DirectionSample* out) const = 0;
+                      const PointSet& points, uint32_t stream, DirectionSample* out) const = 0;
 
   /// Whether observe() wants the rays of each iteration (costs 8 bytes a ray).
   virtual bool observes() const { return false; }
@@ -119,17 +120,11 @@ class Sampler {
   Strategy strategy_;
 };
 
-/// Block 0 of a ray's stream belongs to the solver (origin, side); samplers use
-/// blocks from this one on.
-constexpr uint32_t kFirstSamplerDraw = 1;
-/// Stream of the preprocessing rays (never a (batch, iteration) stream).
-constexpr uint32_t kSubdivisionStream = 0xFFFFFFFFu;
-
 /// Plain cosine-weighted sampling: p = cos/pi, every weight 1.
 class UniformSampler final : public Sampler {
  public:
   UniformSampler() : Sampler(Strategy::Uniform) {}
-  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const Philox4x32& gen,
+  void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const PointSet& points,
               uint32_t stream, DirectionSample* out) const override;
 };
 

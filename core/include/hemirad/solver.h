@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "hemirad/estimator.h"
+#include "hemirad/points.h"
 #include "hemirad/settings.h"
 
 namespace hemirad {
@@ -72,6 +73,8 @@ struct SolverOptions {
   int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
   /// How traced rays become received power (estimator.h's table).
   EstimatorKind estimator = EstimatorKind::Shooting;
+  /// Where the rays' numbers come from (points.h's table).
+  PointSetKind points = PointSetKind::PseudoRandom;
   /// Called from the calling thread with the fraction of Rays traced so far
   /// (subdivision rays, then transport rays) and the phase ("Subdividing
   /// hemispheres (...)", "Shooting rays: batch b of B, iteration i"): before

@@ -10,8 +10,6 @@
 
 namespace hemirad {
 
-class RayRandom;
-
 struct SphericalTriangle {
   /// Unit vertices, counter-clockwise seen from outside the sphere
   /// (det[a, b, c] > 0).
@@ -32,14 +30,6 @@ struct SphericalTriangle {
   /// Uniform direction in the triangle (density 1 / solidAngle): Arvo,
   /// "Stratified sampling of spherical triangles", SIGGRAPH 1995.
   glm::dvec3 sampleUniform(double u1, double u2) const;
-  /// Direction with density cos(theta) / projectedSolidAngle(): uniform
-  /// samples accepted with probability cos / maxCosine(), one try per block
-  /// `firstDraw`, `firstDraw + 1`, ... of `rnd`, at most `maxDraws` tries.
-  /// The acceptance rate is mean(cos) / max(cos): at least 1/3 for the
-  /// triangles of a subdivided hemisphere (1/3 for the thin ones along the
-  /// horizon), so running out (then the last try is returned) has
-  /// probability below (2/3)^maxDraws.
-  glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
 
   /// The four children of the 4-way subdivision at normalised edge
   /// midpoints, in the order (a, ab, ca), (ab, b, bc), (ca, bc, c),
@@ -48,51 +38,63 @@ struct SphericalTriangle {
   glm::dvec3 centroidDirection() const;
 };
 
-/// What sampling one spherical triangle many times needs, computed once.
-/// Cosine-weighted directions come from one of two exact methods:
-///  - Disk: Malley's projection maps cos(theta)/pi on the hemisphere to the
-///    uniform density on the unit disk, so a uniform point of the triangle's
-///    projection (rejection from its bounding box: inside the disk and the
-///    three edge planes), lifted, has density cos / Phi. No trigonometry.
-///  - Arvo: uniform samples (Arvo 1995) accepted with probability
-///    cos / max cos. Used when the projection fills less than a quarter of
-///    its box (thin triangles along the horizon), where its acceptance of at
-///    least 1/3 is the better one.
+/// What sampling one spherical triangle many times needs, computed once:
+/// uniform directions (Arvo) and cosine-weighted ones, both by direct maps
+/// of two uniforms (no rejection), so that stratified or quasi-random points
+/// stay stratified.
 class TriangleSampler {
  public:
-  enum class Method { Automatic, Disk, Arvo };
-  explicit TriangleSampler(const SphericalTriangle& t, Method method = Method::Automatic);
+  explicit TriangleSampler(const SphericalTriangle& t);
   glm::dvec3 sampleUniform(double u1, double u2) const;
   /// Density exactly cos(theta) / Phi (Phi the projected solid angle) by
-  /// inversion, two uniforms and no rejection: the fan of great-circle arcs
-  /// from b to c(t) = slerp(a, c, t). u1 picks the arc, t solving
-  /// Phi(a, b, c(t)) = u1 Phi (Lambert's formula); u2 the point on it, the
-  /// arc distance psi from b solving Int_0^psi z sin = u2 Int_0^L z sin.
-  /// Both by safeguarded Newton, to ~1e-12; continuous and monotone in u1
-  /// and in u2, so stratified or quasi-random (u1, u2) stay so. u1 = 0 is
-  /// the edge ab, u2 = 0 the vertex b. A triangle with Phi <= 0 (on the
-  /// horizon, or degenerate) gives its centroid direction. Unit, z >= 0.
+  /// inversion, two uniforms and no rejection. In Malley's picture (uniform
+  /// on the triangle's projection on the unit disk) u1 picks the meridian,
+  /// the ray from the disk's centre, by the area before it, u2 the point on
+  /// it (r^2 uniform between the ray's crossings of the triangle: closed
+  /// form). u1 is closed-form too when the pole is inside (or a vertex),
+  /// else one safeguarded Halley solve to ~1e-15. Continuous and monotone
+  /// in u1 (increasing azimuth) and in u2 (away from the pole), so
+  /// stratified or quasi-random (u1, u2) stay so; u in [0, 1], u1 = 0 and
+  /// u2 = 0, 1 are on the boundary (u2 = 0 is the pole when it is inside).
+  /// Unit, z >= 0. A triangle with Phi <= 0 (on the horizon, or
+  /// degenerate) gives its centroid direction.
   glm::dvec3 sampleCosine(double u1, double u2) const;
-  /// Density cos(theta) / Phi, one try per block of `rnd` from firstDraw.
-  /// Superseded by sampleCosine(u1, u2); kept until the callers switch.
-  glm::dvec3 sampleCosine(const RayRandom& rnd, uint32_t firstDraw, uint32_t maxDraws) const;
-  bool usesDisk() const { return disk_; }
 
  private:
-  struct FanArc;
-  FanArc fanArc(double t) const;
-  double solveFan(double u1) const;
+  struct FanEdge {
+    glm::dvec3 tangent;  // unit, at the start towards the end
+    double length;       // arc length
+    double rate;         // |g.z| / 2: Phi of the sector from the pole per radian
+  };
+  static FanEdge fanEdge(const glm::dvec3& from, const glm::dvec3& to);
+  void setUpFan();
+  struct Ray {
+    glm::dvec3 x, dx, g, dy;  // x, dx/dtheta, the other edge's normal, crossing of x - corner
+    double gx, phi;           // g . x; arc length from the corner
+  };
+  bool afterKink(double theta) const { return theta >= kink_ && kink_ < fan_[0].length; }
+  Ray ray(double theta, bool fromQ) const;
+  struct Residual {
+    double f, d1, d2;  // F - target, F', F''
+  };
+  Residual sideResidual(double theta, double target, bool fromQ) const;
+  double sideAngle(double u1) const;
+  glm::dvec3 poleFan(double u1, double u2) const;
+  glm::dvec3 sideFan(double u1, double u2) const;
 
   SphericalTriangle t_;
   glm::dvec3 towardsC_;  // unit tangent at a towards c
-  glm::dvec3 edge_[3];   // a x b, b x c, c x a: inside where all dots are >= 0
-  double area_, alpha_, cosAlpha_, sinAlpha_, cosAB_, maxCos_;
-  double x0_, y0_, dx_, dy_;  // bounding box of the projection on the disk
-  bool disk_;
-  // The fan (sampleCosine(u1, u2)): Phi(t) = phiAB_ + t phiCA_ + (1/2)
-  // theta_bc(t) g_bc(t).z by Lambert; fanPhi_ = Phi(1); fanSlope0_/1_ the
-  // normalised dPhi/dt at t = 0 and 1 (the starting guess's linear density).
-  double lengthAC_, phiAB_, phiCA_, fanPhi_, fanSlope0_, fanSlope1_;
+  double area_, alpha_, cosAlpha_, sinAlpha_, cosAB_;
+  // The meridian fan of sampleCosine(u1, u2). Pole inside: fan_[e] is the
+  // edge from vertex e. Else fan_[0] spans the azimuths from p = vertex
+  // first_ to q, fan_[1] runs p -> r and fan_[2] q -> r, spanBack_ is the
+  // tangent at q towards p; kink_ is the arc length on fan_[0] of r's
+  // meridian, kinkPhi_ the Phi before it and kinkSlope_ dPhi/dtheta there.
+  FanEdge fan_[3];
+  glm::dvec3 spanBack_;
+  double fanPhi_ = 0.0, kink_ = 0.0, kinkPhi_ = 0.0, kinkSlope_ = 0.0;
+  int first_ = 0;
+  bool poleInside_ = false, spanIsFar_ = false;
 };
 
 /// The four initial triangles: the pole and consecutive equator points

@@ -40,6 +40,8 @@ struct StrategySpec {
   const char* name;            ///< user-visible (ARCHITECTURE.md)
   SamplerFactory sampler;      ///< builds the sampler
   CriterionFactory criterion;  ///< the visual-complexity criterion; nullptr: no subdivision
+  bool readsSubdivision;       ///< the criterion honours Subdivision (Regular / Adaptive)
+  bool observes;               ///< steered by what earlier iterations' rays reached (2.4)
   const char* paper;           ///< section of the paper it implements ("" for HemiRad's own)
   const char* doc;             ///< one line
 };
@@ -64,25 +66,27 @@ std::unique_ptr<Criterion> makeAutoCriterion(const CriterionOptions& options);
 
 /// In the order of the Strategy values.
 inline constexpr StrategySpec kStrategies[] = {
-    {Strategy::Uniform, "Uniform", &makeCosineSampler, nullptr, "",
+    {Strategy::Uniform, "Uniform", &makeCosineSampler, nullptr, false, false, "",
      "plain cosine-weighted sampling (the form-factor measure)"},
     {Strategy::LocalDensity, "LocalDensity", &makeHemisphereSampler, &makeLocalDensityCriterion,
-     "2.2", "by the number of patches the probe rays of each spherical triangle cross"},
+     true, false, "2.2",
+     "by the number of patches the probe rays of each spherical triangle cross"},
     {Strategy::GlobalDensity, "GlobalDensity", &makeHemisphereSampler, &makeGlobalDensityCriterion,
-     "2.3", "by the number of patch centroids inside each spherical triangle's pyramid"},
+     true, false, "2.3",
+     "by the number of patch centroids inside each spherical triangle's pyramid"},
     {Strategy::GlobalDensityDynamic, "GlobalDensityDynamic", &makeDynamicHemisphereSampler,
-     &makeGlobalDensityCriterion, "2.4",
+     &makeGlobalDensityCriterion, true, true, "2.4",
      "GlobalDensity steered by the distinct patches each region's rays reached"},
     {Strategy::VisibleSurface, "VisibleSurface", &makeHemisphereSampler,
-     &makeVisibleSurfaceCriterion, "3.2",
+     &makeVisibleSurfaceCriterion, false, false, "3.2",
      "split where a triangle's vertex probes see different surfaces; equal rays per leaf"},
     {Strategy::VisibleSurfaceNeighbours, "VisibleSurfaceNeighbours", &makeHemisphereSampler,
-     &makeVisibleSurfaceNeighboursCriterion, "3.1",
+     &makeVisibleSurfaceNeighboursCriterion, false, false, "3.1",
      "split where a zone's surface differs from an edge neighbour's"},
     {Strategy::VisibleSurfaceDynamic, "VisibleSurfaceDynamic", &makeDynamicHemisphereSampler,
-     &makeVisibleSurfaceCriterion, "conclusion",
+     &makeVisibleSurfaceCriterion, false, true, "conclusion",
      "VisibleSurface steered by the distinct patches each region's rays reached"},
-    {Strategy::Auto, "Auto", &makeHemisphereSampler, &makeAutoCriterion, "",
+    {Strategy::Auto, "Auto", &makeHemisphereSampler, &makeAutoCriterion, false, false, "",
      "a five-ray pilot per patch: subdivided (by importance) only where it can pay, otherwise "
      "cosine sampling"},
 };

@@ -1,0 +1,86 @@
+// Point sets: where a ray's numbers come from.
+//
+// The solver and the samplers never draw random numbers themselves: they ask
+// a PointSet for the coordinates of a ray's point, dimension by dimension
+// (RayDimension). A point is a pure function of (stream, patch, ray index),
+// so results do not depend on threads or on the order rays are traced in.
+// PhiloxPoints is the counter-based pseudo-random set; a (randomised)
+// quasi-random set slots in by implementing the same interface, without
+// touching any sampler. The samplers map each coordinate with a direct,
+// monotone map (no rejection), so stratification of the points survives
+// into the directions.
+#pragma once
+
+#include <cstdint>
+#include <iterator>
+#include <memory>
+
+#include "hemirad/rng.h"
+
+namespace hemirad {
+
+/// The coordinates of a transport ray's point, each uniform on [0, 1).
+enum RayDimension : uint32_t {
+  kOriginTriangle = 0,  ///< which triangle of the patch (area-proportional)
+  kOriginU = 1,         ///< barycentric point on it (square-root map)
+  kOriginV = 2,
+  kSide = 3,        ///< two-sided patches: which face the ray leaves (< 1/2: the back)
+  kDirectionU = 4,  ///< the direction: a stratum's leaf and the point in it (or the cosine map)
+  kDirectionV = 5,
+  kRayDimensions = 6
+};
+
+/// Where a point sits: the iteration's stream, the shooting patch and the
+/// ray's index among that patch's rays of the iteration.
+struct PointKey {
+  uint32_t stream = 0;  ///< batch and iteration (see the solver), or a purpose tag
+  uint32_t patch = 0;
+  uint64_t index = 0;
+};
+
+class PointSet {
+ public:
+  virtual ~PointSet() = default;
+  /// Coordinates [first, first + count) of the point at `key` into out.
+  /// Pure and thread-safe.
+  virtual void get(const PointKey& key, uint32_t first, uint32_t count, double* out) const = 0;
+  /// One uniform number per (stream, patch) for systematic placements (the
+  /// iteration's ray counts with patch kNoPatch, a sampler's strata with the
+  /// patch's index). Pure and thread-safe.
+  virtual double offset(uint32_t stream, uint32_t patch) const = 0;
+};
+
+/// Philox4x32-10 numbers (rng.h) keyed by the seed: coordinate d of a point
+/// is word d % 4 of block d / 4 of the ray's counter (RayRandom).
+class PhiloxPoints final : public PointSet {
+ public:
+  explicit PhiloxPoints(uint64_t seed) : gen_(seed) {}
+  void get(const PointKey& key, uint32_t first, uint32_t count, double* out) const override;
+  double offset(uint32_t stream, uint32_t patch) const override;
+
+ private:
+  Philox4x32 gen_;
+};
+
+std::unique_ptr<PointSet> makePhiloxPoints(uint64_t seed);
+
+/// Values are stable (SolverOptions::points).
+enum class PointSetKind : uint8_t { PseudoRandom = 0 };
+
+struct PointSetSpec {
+  PointSetKind id;
+  const char* name;
+  std::unique_ptr<PointSet> (*make)(uint64_t seed);
+  const char* doc;
+};
+
+/// The point-set table, in the order of the PointSetKind values.
+inline constexpr PointSetSpec kPointSets[] = {
+    {PointSetKind::PseudoRandom, "PseudoRandom", &makePhiloxPoints,
+     "Philox4x32-10 counter-based pseudo-random numbers"},
+};
+
+/// The point set of a kind for a seed (throws std::invalid_argument for an unknown kind).
+std::unique_ptr<PointSet> makePointSet(PointSetKind kind, uint64_t seed);
+
+}  // namespace hemirad
