@@ -14,10 +14,18 @@ if(HEMIRAD_BUILD_TESTING)
   endif()
 endif()
 
+# The programs below that read .vtp scenes or the Cornell box use the VTK
+# adapter (hemirad::adapter::buildScene, filters/HemiRadSceneBuilder.h) from
+# the filters library, HemiRad::Filters.
+function(hemirad_bench_uses_filters target)
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/filters)
+  target_link_libraries(${target} PRIVATE HemiRad::Filters)
+endfunction()
+
 # The reference solver reads .vtp scenes through the VTK adapter.
 if(HEMIRAD_BUILD_PARAVIEW)
-  add_executable(hemirad_reference reference_solver.cpp ${CMAKE_SOURCE_DIR}/filters/HemiRadSceneBuilder.cxx)
-  target_include_directories(hemirad_reference PRIVATE ${CMAKE_SOURCE_DIR}/filters)
+  add_executable(hemirad_reference reference_solver.cpp)
+  hemirad_bench_uses_filters(hemirad_reference)
   target_link_libraries(hemirad_reference PRIVATE hemirad_core TBB::tbb VTK::IOXML VTK::CommonDataModel)
 endif()
 
@@ -43,10 +51,9 @@ endif()
 # (VTK::FiltersGeneral) and vtkModifiedBSPTree (VTK::FiltersFlowPaths in
 # ParaView 5.11), against the engine on the same triangles and rays.
 if(HEMIRAD_BUILD_PARAVIEW)
-  add_executable(hemirad_bench_vtk_baseline vtk_baseline.cpp
-                 ${CMAKE_SOURCE_DIR}/filters/HemiRadSceneBuilder.cxx)
-  target_include_directories(hemirad_bench_vtk_baseline PRIVATE ${CMAKE_SOURCE_DIR}/filters
-                             ${CMAKE_SOURCE_DIR}/tests/core)
+  add_executable(hemirad_bench_vtk_baseline vtk_baseline.cpp)
+  hemirad_bench_uses_filters(hemirad_bench_vtk_baseline)
+  target_include_directories(hemirad_bench_vtk_baseline PRIVATE ${CMAKE_SOURCE_DIR}/tests/core)
   target_link_libraries(hemirad_bench_vtk_baseline PRIVATE hemirad_core TBB::tbb VTK::IOXML
                         VTK::CommonDataModel VTK::FiltersFlowPaths VTK::FiltersGeneral)
   if(HEMIRAD_BUILD_TESTING)
@@ -62,10 +69,9 @@ endif()
 # time, time per ray at 1 and 2 threads, peak memory per patch (bench/run.sh
 # runs one process per resolution).
 if(HEMIRAD_BUILD_PARAVIEW)
-  add_executable(hemirad_bench_scaling scaling.cpp ${CMAKE_SOURCE_DIR}/filters/HemiRadSceneBuilder.cxx)
-  target_include_directories(hemirad_bench_scaling PRIVATE ${CMAKE_SOURCE_DIR}/filters)
-  target_link_libraries(hemirad_bench_scaling PRIVATE hemirad_core TBB::tbb HemiRad::Filters
-                        VTK::CommonDataModel)
+  add_executable(hemirad_bench_scaling scaling.cpp)
+  hemirad_bench_uses_filters(hemirad_bench_scaling)
+  target_link_libraries(hemirad_bench_scaling PRIVATE hemirad_core TBB::tbb VTK::CommonDataModel)
   if(HEMIRAD_BUILD_TESTING)
     # Checks the program works (and 1 and 2 threads agree bitwise), not a speed.
     add_test(NAME bench.scaling.quick COMMAND hemirad_bench_scaling 3 20000 VisibleSurface)

@@ -6,6 +6,7 @@ add_library(hemirad_core STATIC
   src/distribution.cpp
   src/hemisphere_neighbours.cpp
   src/hemisphere_sampler.cpp
+  src/memory.cpp
   src/philox_points.cpp
   src/ray_plan.cpp
   src/sampling.cpp
@@ -15,6 +16,7 @@ add_library(hemirad_core STATIC
   src/solver.cpp
   src/spherical_triangle.cpp
   src/strategy.cpp
+  src/tone_map.cpp
   src/uniform_sampler.cpp)
 add_library(HemiRad::core ALIAS hemirad_core)
 target_include_directories(hemirad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

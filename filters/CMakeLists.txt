@@ -6,9 +6,11 @@ vtk_module_add_module(HemiRad::Filters
   SOURCES
     HemiRadDistributed.cxx
     HemiRadGlyphs.cxx
+    HemiRadOutput.cxx
     HemiRadSceneBuilder.cxx
   PRIVATE_HEADERS
     HemiRadDistributed.h
     HemiRadGlyphs.h
+    HemiRadOutput.h
     HemiRadSceneBuilder.h)
 vtk_module_link(HemiRad::Filters PRIVATE hemirad_core)

@@ -112,50 +112,58 @@ std::vector<T> allGatherV(vtkMultiProcessController* c, const std::vector<T>& mi
   return all;
 }
 
-}  // namespace
-
-GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* input,
-                          const BuiltScene& local, const PieceArrays& arrays) {
-  const int procs = processCount(controller);
-  const int me = controller ? controller->GetLocalProcessId() : 0;
-  const SceneDescription& d = local.description;
-  const size_t nLocal = local.patchCell.size();
-  vtkUnsignedCharArray* ghostArray = procs > 1 ? input->GetCellGhostArray() : nullptr;
-  std::vector<char> ghost(nLocal, 0);
-  if (ghostArray)
-    for (size_t j = 0; j < nLocal; ++j)
-      ghost[j] =
-          (ghostArray->GetValue(local.patchCell[j]) & vtkDataSetAttributes::DUPLICATECELL) != 0;
-  vtkDataArray* ids = globalIds(input);
-
-  // This process's message: points, triangles of its own (non-ghost) patches, patches.
-  std::vector<double> keys(nLocal * kKeyWords);
-  std::vector<uint32_t> sent(nLocal, kNoPatch);  // index among the sent patches
+// This process's piece as the message every process receives: its points,
+// the triangles of its own (non-ghost) patches and those patches (key,
+// materials, surface id, label, global id).
+struct Piece {
+  std::vector<char> ghost;        // per local patch: a copy of another process's cell
+  std::vector<double> keys;       // per local patch, kKeyWords each (ghosts too)
+  std::vector<uint32_t> sent;     // per local patch: its index among the sent ones
+  std::vector<vtkIdType> header;  // kHeader words
   std::vector<double> dbl;
   std::vector<vtkIdType> ints;
+};
+
+Piece packPiece(vtkMultiProcessController* controller, vtkPolyData* input, const BuiltScene& local,
+                const PieceArrays& arrays) {
+  const SceneDescription& d = local.description;
+  const size_t nLocal = local.patchCell.size();
+  Piece piece;
+  vtkUnsignedCharArray* ghostArray =
+      processCount(controller) > 1 ? input->GetCellGhostArray() : nullptr;
+  piece.ghost.assign(nLocal, 0);
+  if (ghostArray)
+    for (size_t j = 0; j < nLocal; ++j)
+      piece.ghost[j] =
+          (ghostArray->GetValue(local.patchCell[j]) & vtkDataSetAttributes::DUPLICATECELL) != 0;
+  vtkDataArray* ids = globalIds(input);
+  piece.keys.resize(nLocal * kKeyWords);
+  piece.sent.assign(nLocal, kNoPatch);
+  std::vector<double>& dbl = piece.dbl;
+  std::vector<vtkIdType>& ints = piece.ints;
   dbl.reserve(3 * d.points.size());
   for (const auto& p : d.points) dbl.insert(dbl.end(), {p.x, p.y, p.z});
   uint32_t nSent = 0;
   for (size_t j = 0; j < nLocal; ++j) {
     const int64_t surface = local.hasSurfaceIds ? d.surfaceId[j] : 0;
     cellKey(input, local.patchCell[j], d.reflectance[j], d.emission[j], surface,
-            &keys[j * kKeyWords]);
-    if (ghost[j]) continue;
-    sent[j] = nSent++;
+            &piece.keys[j * kKeyWords]);
+    if (!piece.ghost[j]) piece.sent[j] = nSent++;
   }
   vtkIdType nTriangles = 0;
   for (size_t t = 0; t < d.triangles.size(); ++t) {
     const uint32_t j = d.trianglePatch[t];
-    if (ghost[j]) continue;
+    if (piece.ghost[j]) continue;
     ints.insert(
         ints.end(),
         {static_cast<vtkIdType>(d.triangles[t][0]), static_cast<vtkIdType>(d.triangles[t][1]),
-         static_cast<vtkIdType>(d.triangles[t][2]), static_cast<vtkIdType>(sent[j])});
+         static_cast<vtkIdType>(d.triangles[t][2]), static_cast<vtkIdType>(piece.sent[j])});
     ++nTriangles;
   }
   for (size_t j = 0; j < nLocal; ++j) {
-    if (ghost[j]) continue;
-    dbl.insert(dbl.end(), keys.begin() + j * kKeyWords, keys.begin() + (j + 1) * kKeyWords);
+    if (piece.ghost[j]) continue;
+    const auto key = piece.keys.begin() + j * kKeyWords;
+    dbl.insert(dbl.end(), key, key + kKeyWords);
     dbl.insert(dbl.end(), {d.reflectance[j].x, d.reflectance[j].y, d.reflectance[j].z,
                            d.emission[j].x, d.emission[j].y, d.emission[j].z});
     const vtkIdType cell = local.patchCell[j];
@@ -163,18 +171,25 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
                 {static_cast<vtkIdType>(local.hasSurfaceIds ? d.surfaceId[j] : 0), cell,
                  ids ? static_cast<vtkIdType>(ids->GetComponent(cell, 0)) : 0, ids ? 1 : 0});
   }
-  const std::vector<vtkIdType> header = {static_cast<vtkIdType>(d.points.size()),
-                                         nTriangles,
-                                         nSent,
-                                         local.hasSurfaceIds ? 1 : 0,
-                                         arrays.reflectance ? 1 : 0,
-                                         arrays.emission ? 1 : 0};
-  std::vector<vtkIdType> lengths;
-  const std::vector<vtkIdType> heads = allGatherV(controller, header, lengths);
-  const std::vector<double> allDbl = allGatherV(controller, dbl, lengths);
-  const std::vector<vtkIdType> allInts = allGatherV(controller, ints, lengths);
+  piece.header = {static_cast<vtkIdType>(d.points.size()),
+                  nTriangles,
+                  nSent,
+                  local.hasSurfaceIds ? 1 : 0,
+                  arrays.reflectance ? 1 : 0,
+                  arrays.emission ? 1 : 0};
+  return piece;
+}
 
-  // The optional arrays must agree between the pieces that have patches.
+// Every process's message, in rank order.
+struct Messages {
+  std::vector<vtkIdType> heads;  // kHeader words per process
+  std::vector<double> dbl;
+  std::vector<vtkIdType> ints;
+};
+
+// The optional arrays must agree between the pieces that have patches;
+// returns whether they carry surface ids.
+bool checkPieceArrays(const std::vector<vtkIdType>& heads, int procs) {
   const char* names[3] = {"SurfaceId", "Reflectance", "Emission"};
   int first = -1;
   for (int r = 0; r < procs; ++r)
@@ -190,54 +205,61 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
                            "; every piece with cells must have the same material arrays");
         }
     }
-  const bool surfaces = first >= 0 && heads[first * kHeader + 3];
+  return first >= 0 && heads[first * kHeader + 3];
+}
 
-  // Unpack into one list of patches, in rank order, with their triangles.
-  struct Gathered {
-    const double* key;
-    vtkIdType globalId;
-    bool hasId;
-    int rank;
-    uint32_t position;
-  };
+// One gathered patch (in rank order) and what orders it.
+struct Gathered {
+  const double* key;
+  vtkIdType globalId;
+  bool hasId;
+  int rank;
+  uint32_t position;
+  glm::dvec3 rho, emission;
+  int64_t surfaceId, label;
+};
+
+// Every process's patches, in rank order, with their triangles (points go
+// straight into `g`; trianglePatch indexes `patches`).
+struct Unpacked {
   std::vector<Gathered> patches;
-  GatheredScene out;
-  SceneDescription& g = out.scene.description;
-  g.reflectanceName = d.reflectanceName;
-  g.emissionName = d.emissionName;
-  std::vector<glm::dvec3> rho, emission;
-  std::vector<int64_t> surfaceIds, labels;
   std::vector<std::array<uint32_t, 3>> triangles;
-  std::vector<uint32_t> trianglePatch;  // index into `patches` for now
+  std::vector<uint32_t> trianglePatch;
+};
+
+Unpacked unpack(const Messages& m, int procs, SceneDescription& g) {
+  Unpacked u;
   size_t dOff = 0, iOff = 0;
   for (int r = 0; r < procs; ++r) {
-    const vtkIdType* h = &heads[r * kHeader];
+    const vtkIdType* h = &m.heads[r * kHeader];
     const uint32_t pointBase = static_cast<uint32_t>(g.points.size());
-    const uint32_t patchBase = static_cast<uint32_t>(patches.size());
+    const uint32_t patchBase = static_cast<uint32_t>(u.patches.size());
     for (vtkIdType k = 0; k < h[0]; ++k, dOff += 3)
-      g.points.push_back({allDbl[dOff], allDbl[dOff + 1], allDbl[dOff + 2]});
+      g.points.push_back({m.dbl[dOff], m.dbl[dOff + 1], m.dbl[dOff + 2]});
     for (vtkIdType t = 0; t < h[1]; ++t, iOff += 4) {
-      triangles.push_back({pointBase + static_cast<uint32_t>(allInts[iOff]),
-                           pointBase + static_cast<uint32_t>(allInts[iOff + 1]),
-                           pointBase + static_cast<uint32_t>(allInts[iOff + 2])});
-      trianglePatch.push_back(patchBase + static_cast<uint32_t>(allInts[iOff + 3]));
+      u.triangles.push_back({pointBase + static_cast<uint32_t>(m.ints[iOff]),
+                             pointBase + static_cast<uint32_t>(m.ints[iOff + 1]),
+                             pointBase + static_cast<uint32_t>(m.ints[iOff + 2])});
+      u.trianglePatch.push_back(patchBase + static_cast<uint32_t>(m.ints[iOff + 3]));
     }
     for (vtkIdType j = 0; j < h[2]; ++j, dOff += kPatchDoubles, iOff += kPatchInts) {
-      const double* p = &allDbl[dOff];
-      patches.push_back(
-          {p, allInts[iOff + 2], allInts[iOff + 3] != 0, r, static_cast<uint32_t>(j)});
-      rho.push_back({p[kKeyWords], p[kKeyWords + 1], p[kKeyWords + 2]});
-      emission.push_back({p[kKeyWords + 3], p[kKeyWords + 4], p[kKeyWords + 5]});
-      surfaceIds.push_back(allInts[iOff]);
+      const double* p = &m.dbl[dOff];
+      const vtkIdType* q = &m.ints[iOff];
       // Messages and glyph ids name a cell by its global id in a parallel run
       // (when there is one), by its input cell id otherwise.
-      labels.push_back(procs > 1 && allInts[iOff + 3] ? allInts[iOff + 2] : allInts[iOff + 1]);
+      const int64_t label = procs > 1 && q[3] ? q[2] : q[1];
+      u.patches.push_back({p, q[2], q[3] != 0, r, static_cast<uint32_t>(j),
+                           glm::dvec3(p[kKeyWords], p[kKeyWords + 1], p[kKeyWords + 2]),
+                           glm::dvec3(p[kKeyWords + 3], p[kKeyWords + 4], p[kKeyWords + 5]), q[0],
+                           label});
     }
   }
+  return u;
+}
 
-  // Canonical order: key, then global id, then process and position.
-  const size_t n = patches.size();
-  std::vector<uint32_t> order(n);
+// Canonical order: key, then global id, then process and position.
+std::vector<uint32_t> canonicalOrder(const std::vector<Gathered>& patches) {
+  std::vector<uint32_t> order(patches.size());
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
     const Gathered &x = patches[a], &y = patches[b];
@@ -246,44 +268,58 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
     if (x.hasId && y.hasId && x.globalId != y.globalId) return x.globalId < y.globalId;
     return std::tie(x.rank, x.position) < std::tie(y.rank, y.position);
   });
+  return order;
+}
+
+// The patches and their triangles into `out` in canonical order; returns
+// the canonical index of every patch of `u` and fills the sorted keys.
+std::vector<uint32_t> arrange(const Unpacked& u, const std::vector<uint32_t>& order, bool surfaces,
+                              int me, GatheredScene& out, std::vector<double>& sortedKeys) {
+  const size_t n = order.size();
+  SceneDescription& g = out.scene.description;
   std::vector<uint32_t> canonical(n);
   for (uint32_t i = 0; i < n; ++i) canonical[order[i]] = i;
   out.owned.assign(n, 0);
-  std::vector<double> sortedKeys(n * kKeyWords);
+  sortedKeys.assign(n * kKeyWords, 0.0);
   for (uint32_t i = 0; i < n; ++i) {
-    const Gathered& p = patches[order[i]];
-    g.reflectance.push_back(rho[order[i]]);
-    g.emission.push_back(emission[order[i]]);
-    if (surfaces) g.surfaceId.push_back(surfaceIds[order[i]]);
-    g.patchLabel.push_back(labels[order[i]]);
-    out.scene.patchCell.push_back(static_cast<vtkIdType>(labels[order[i]]));
+    const Gathered& p = u.patches[order[i]];
+    g.reflectance.push_back(p.rho);
+    g.emission.push_back(p.emission);
+    if (surfaces) g.surfaceId.push_back(p.surfaceId);
+    g.patchLabel.push_back(p.label);
+    out.scene.patchCell.push_back(static_cast<vtkIdType>(p.label));
     out.owned[i] = p.rank == me ? 1 : 0;
     std::copy(p.key, p.key + kKeyWords, &sortedKeys[i * kKeyWords]);
   }
   // Triangles by canonical patch; a patch's triangles keep their order.
-  std::vector<uint32_t> tri(triangles.size());
+  std::vector<uint32_t> tri(u.triangles.size());
   std::iota(tri.begin(), tri.end(), 0u);
   std::stable_sort(tri.begin(), tri.end(), [&](uint32_t a, uint32_t b) {
-    return canonical[trianglePatch[a]] < canonical[trianglePatch[b]];
+    return canonical[u.trianglePatch[a]] < canonical[u.trianglePatch[b]];
   });
   for (uint32_t t : tri) {
-    g.triangles.push_back(triangles[t]);
-    g.trianglePatch.push_back(canonical[trianglePatch[t]]);
+    g.triangles.push_back(u.triangles[t]);
+    g.trianglePatch.push_back(canonical[u.trianglePatch[t]]);
   }
-  out.scene.hasSurfaceIds = surfaces;
-  out.scene.droppedCells = local.droppedCells;
+  return canonical;
+}
 
-  // This process's output cells: its own patches, and ghosts found by key.
+// This process's output cells: its own patches, and ghosts found by key.
+void mapOutputCells(const Piece& piece, const std::vector<vtkIdType>& heads, int me,
+                    const std::vector<uint32_t>& canonical, const std::vector<double>& sortedKeys,
+                    GatheredScene& out) {
+  const size_t nLocal = piece.ghost.size();
+  const uint32_t n = static_cast<uint32_t>(canonical.size());
   uint32_t myBase = 0;
   for (int r = 0; r < me; ++r) myBase += static_cast<uint32_t>(heads[r * kHeader + 2]);
   out.outputPatch.assign(nLocal, kNoPatch);
   for (size_t j = 0; j < nLocal; ++j) {
-    if (!ghost[j]) {
-      out.outputPatch[j] = canonical[myBase + sent[j]];
+    if (!piece.ghost[j]) {
+      out.outputPatch[j] = canonical[myBase + piece.sent[j]];
       continue;
     }
-    const double* key = &keys[j * kKeyWords];
-    uint32_t lo = 0, hi = static_cast<uint32_t>(n);
+    const double* key = &piece.keys[j * kKeyWords];
+    uint32_t lo = 0, hi = n;
     while (lo < hi) {
       const uint32_t mid = lo + (hi - lo) / 2;
       if (compareKeys(&sortedKeys[mid * kKeyWords], key) < 0)
@@ -296,6 +332,33 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
     else
       ++out.unmatchedGhosts;
   }
+}
+
+}  // namespace
+
+GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* input,
+                          const BuiltScene& local, const PieceArrays& arrays) {
+  const int procs = processCount(controller);
+  const int me = controller ? controller->GetLocalProcessId() : 0;
+  const Piece piece = packPiece(controller, input, local, arrays);
+  Messages all;
+  std::vector<vtkIdType> lengths;
+  all.heads = allGatherV(controller, piece.header, lengths);
+  all.dbl = allGatherV(controller, piece.dbl, lengths);
+  all.ints = allGatherV(controller, piece.ints, lengths);
+  const bool surfaces = checkPieceArrays(all.heads, procs);
+
+  GatheredScene out;
+  SceneDescription& g = out.scene.description;
+  g.reflectanceName = local.description.reflectanceName;
+  g.emissionName = local.description.emissionName;
+  const Unpacked u = unpack(all, procs, g);
+  std::vector<double> sortedKeys;
+  const std::vector<uint32_t> canonical =
+      arrange(u, canonicalOrder(u.patches), surfaces, me, out, sortedKeys);
+  out.scene.hasSurfaceIds = surfaces;
+  out.scene.droppedCells = local.droppedCells;
+  mapOutputCells(piece, all.heads, me, canonical, sortedKeys, out);
   return out;
 }
 

@@ -5,7 +5,6 @@
 #include <glm/geometric.hpp>
 #include <sstream>
 
-#include "hemirad/hemisphere_sampler.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -241,30 +240,6 @@ std::string ignoredCellsMessage(vtkIdType vertexCells, vtkIdType lineCells) {
   return "Ignored " + what +
          ": only polygons and triangle strips take part in radiosity; the output has no such "
          "cells";
-}
-
-MemoryEstimate estimateMemory(const SceneDescription& d, const MemoryPlan& plan) {
-  const double triangles = static_cast<double>(d.triangles.size());
-  const double patches = static_cast<double>(d.reflectance.size());
-  MemoryEstimate e;
-  e.scene = (116.0 + 160.0 + 16.0) * triangles + 24.0 * static_cast<double>(d.points.size()) +
-            400.0 * patches;
-  e.solver = 310.0 * patches;
-  if (!plan.hemispheres) return e;
-  // Patches that can shoot: some area (a triangle) and emission or reflectance.
-  std::vector<char> hasTriangle(d.reflectance.size(), 0);
-  for (const uint32_t p : d.trianglePatch)
-    if (p < hasTriangle.size()) hasTriangle[p] = 1;
-  uint64_t shooting = 0;
-  for (size_t p = 0; p < hasTriangle.size(); ++p)
-    shooting += hasTriangle[p] && (d.reflectance[p] != glm::dvec3(0.0) ||
-                                   (p < d.emission.size() && d.emission[p] != glm::dvec3(0.0)));
-  const uint64_t perPatch = uint64_t{1} << (2 * (std::max(0, plan.maxLevel) + 1));  // 4^(L+1)
-  const uint64_t cap = HemisphereOptions{}.maxLeaves;
-  e.leafBound = shooting > cap / perPatch ? cap : shooting * perPatch;
-  e.hemispheres = 400.0 * static_cast<double>(e.leafBound);
-  if (plan.dynamic) e.hemispheres += 8.0 * static_cast<double>(plan.raysPerBatch);
-  return e;
 }
 
 }  // namespace adapter

@@ -81,27 +81,25 @@
 #include "HemiRadFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
-/// vtkSetClampMacro that also remembers a request outside [min, max], so that
+class vtkDataSet;
+class vtkPolyData;
+
+/// A setter clamped to the range of the settings-table row `name`
+/// (hemirad/settings.h) that also remembers a request outside it, so that
 /// RequestData can say which settings it clamped (one warning listing them:
 /// requested value, used value, accepted range). Get<name>MinValue() and
-/// Get<name>MaxValue() are generated as by vtkSetClampMacro. NaN is kept (and
-/// rejected with an error by the solve), not clamped.
-#define hemiradSetClampMacro(name, type, min, max)                               \
-  virtual void Set##name(type _arg) {                                            \
-    const type used = (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg));    \
-    this->NoteClamp(#name, static_cast<double>(_arg), static_cast<double>(used), \
-                    static_cast<double>(min), static_cast<double>(max));         \
-    if (this->name != used) {                                                    \
-      this->name = used;                                                         \
-      this->Modified();                                                          \
-    }                                                                            \
-  }                                                                              \
-  virtual type Get##name##MinValue() { return (min); }                           \
-  virtual type Get##name##MaxValue() { return (max); }
-
-namespace hemirad {
-class Sampler;
-}
+/// Get<name>MaxValue() give the table's range, as vtkSetClampMacro's would.
+/// NaN is kept (and rejected with an error by the solve), not clamped.
+#define hemiradSettingMacro(name, type)                                                 \
+  virtual void Set##name(type _arg) {                                                   \
+    const type used = this->ClampToTable(#name, _arg);                                  \
+    if (this->name != used) {                                                           \
+      this->name = used;                                                                \
+      this->Modified();                                                                 \
+    }                                                                                   \
+  }                                                                                     \
+  virtual type Get##name##MinValue() { return this->TableBound(#name, false, type{}); } \
+  virtual type Get##name##MaxValue() { return this->TableBound(#name, true, type{}); }
 
 class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm {
  public:
@@ -109,8 +107,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkTypeMacro(vtkHemisphereRadiosity, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Ray-distribution strategies (ARCHITECTURE.md names; the values of the
-  /// ones not yet implemented are reserved).
+  /// Ray-distribution strategies: the values of hemirad::Strategy, the rows
+  /// of the strategy table (hemirad/strategy.h), whose names the Strategy
+  /// field data and the plugin's drop-down use.
   enum StrategyType {
     UNIFORM = 0,
     LOCAL_DENSITY = 1,
@@ -144,7 +143,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// Regular: subdivide every spherical triangle to MaxLevel and spread rays
   /// by the criterion's score. Adaptive: subdivide only where the criterion
   /// asks, then equal rays per leaf. (VisibleSurface is always adaptive.)
-  hemiradSetClampMacro(Subdivision, int, REGULAR, ADAPTIVE);
+  hemiradSettingMacro(Subdivision, int);
   vtkGetMacro(Subdivision, int);
   ///@}
 
@@ -154,64 +153,65 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// which carry little power, get rays in proportion. PerLeaf: the paper's
   /// rule as written (equal rays per leaf, or by score, whatever the cosine).
   /// Both are unbiased; they differ in variance (bench/RESULTS.md).
-  hemiradSetClampMacro(Allocation, int, PROJECTED, PER_LEAF);
+  hemiradSettingMacro(Allocation, int);
   vtkGetMacro(Allocation, int);
   ///@}
 
   ///@{
   /// Deepest subdivision level (0: the four initial spherical triangles; a
   /// level multiplies the leaves by up to 4).
-  hemiradSetClampMacro(MaxLevel, int, 0, 8);
+  hemiradSettingMacro(MaxLevel, int);
   vtkGetMacro(MaxLevel, int);
   ///@}
 
   ///@{
   /// Fraction of each patch's rays spread by projected solid angle (as plain
   /// cosine sampling would), the rest by visual complexity.
-  hemiradSetClampMacro(UniformFraction, double, 0.0, 1.0);
+  hemiradSettingMacro(UniformFraction, double);
   vtkGetMacro(UniformFraction, double);
   ///@}
 
   ///@{
   /// LocalDensity, adaptive: split a spherical triangle whose mean density
   /// (patches crossed by its vertex probes) exceeds this.
-  hemiradSetClampMacro(DensityThreshold, double, 0.0, 1e9);
+  hemiradSettingMacro(DensityThreshold, double);
   vtkGetMacro(DensityThreshold, double);
   ///@}
 
   ///@{
-  /// Total number of transport rays of the solve (>= 1).
-  hemiradSetClampMacro(Rays, vtkIdType, 1, VTK_ID_MAX);
+  /// Rays of the whole solve, in [1, 2^62]: transport rays and the
+  /// strategy's hemisphere probes (at most half) come out of this budget.
+  hemiradSettingMacro(Rays, vtkIdType);
   vtkGetMacro(Rays, vtkIdType);
   ///@}
 
   ///@{
   /// Stop when the unshot power falls below this fraction of the emitted power.
-  hemiradSetClampMacro(ConvergenceThreshold, double, 0.0, 0.999);
+  hemiradSettingMacro(ConvergenceThreshold, double);
   vtkGetMacro(ConvergenceThreshold, double);
   ///@}
 
   ///@{
   /// Upper bound on shooting iterations (per batch).
-  hemiradSetClampMacro(MaxIterations, int, 1, 16777215);
+  hemiradSettingMacro(MaxIterations, int);
   vtkGetMacro(MaxIterations, int);
   ///@}
 
   ///@{
-  /// Seed of the random streams; a seed gives bitwise-identical results.
-  hemiradSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  /// Seed of the random streams, in [0, 2^63-1]; a seed gives bitwise-identical results.
+  hemiradSettingMacro(Seed, vtkIdType);
   vtkGetMacro(Seed, vtkIdType);
   ///@}
 
   ///@{
   /// Independent solves the ray budget is split into, for RadiosityStdError.
-  hemiradSetClampMacro(Batches, int, 2, 64);
+  hemiradSettingMacro(Batches, int);
   vtkGetMacro(Batches, int);
   ///@}
 
   ///@{
   /// Worker threads; 0 uses every core. Does not change the result.
-  hemiradSetClampMacro(NumberOfThreads, int, 0, 1024);
+  hemiradSettingMacro(NumberOfThreads, int);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
@@ -234,7 +234,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   ///@{
   /// Reflectance of every patch when the input has no reflectance array.
-  hemiradSetClampMacro(DefaultReflectance, double, 0.0, 0.999);
+  hemiradSettingMacro(DefaultReflectance, double);
   vtkGetMacro(DefaultReflectance, double);
   ///@}
 
@@ -249,25 +249,25 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   ///@{
   /// Number of hemispheres drawn when GlyphPatchIds is empty.
-  hemiradSetClampMacro(GlyphCount, int, 0, 100000);
+  hemiradSettingMacro(GlyphCount, int);
   vtkGetMacro(GlyphCount, int);
   ///@}
 
   ///@{
   /// Glyph radius as a multiple of the patch size (sqrt of its area).
-  hemiradSetClampMacro(GlyphScale, double, 0.0, 1e6);
+  hemiradSettingMacro(GlyphScale, double);
   vtkGetMacro(GlyphScale, double);
   ///@}
 
   ///@{
   /// Memory the solve may use, in MiB (2^20 bytes). Before building the
   /// ray-tracing index the filter estimates, conservatively, what the solve
-  /// needs (hemirad::adapter::estimateMemory) and refuses, with an error naming the
+  /// needs (hemirad::estimateMemory) and refuses, with an error naming the
   /// estimate, the limit and what to change, when it would exceed this.
   /// 0 (default): automatic, 3/4 of this machine's physical memory (no check
   /// when that is unknown). The estimate is in the output's field data
   /// (MemoryEstimate, MiB).
-  hemiradSetClampMacro(MemoryLimit, vtkIdType, 0, VTK_ID_MAX);
+  hemiradSettingMacro(MemoryLimit, vtkIdType);
   vtkGetMacro(MemoryLimit, vtkIdType);
   ///@}
 
@@ -279,9 +279,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// (default): the 90th percentile of the non-emitting patches' luminance.
   /// WhiteBalance (default on): colours are divided by the emitters' mean
   /// colour first, so the light's own colour looks white (luminance kept).
-  hemiradSetClampMacro(Exposure, double, -30.0, 30.0);
+  hemiradSettingMacro(Exposure, double);
   vtkGetMacro(Exposure, double);
-  hemiradSetClampMacro(WhitePoint, double, 0.0, 1e300);
+  hemiradSettingMacro(WhitePoint, double);
   vtkGetMacro(WhitePoint, double);
   vtkSetMacro(WhiteBalance, bool);
   vtkGetMacro(WhiteBalance, bool);
@@ -311,10 +311,40 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   int FillInputPortInformation(int port, vtkInformation* info) override;
 
  private:
-  /// The engine's sampler for the current properties (throws for an unknown Strategy).
-  std::unique_ptr<hemirad::Sampler> MakeSampler() const;
-  /// Records (or forgets, when in range) a clamped request; see hemiradSetClampMacro.
-  void NoteClamp(const char* name, double requested, double used, double min, double max);
+  struct Property;  ///< a settings-table row bound to its member (vtkHemisphereRadiosity.cxx)
+  struct Run;       ///< the state of one RequestData (vtkHemisphereRadiosity.cxx)
+
+  // The steps of RequestData, in order; each returns false after an error.
+  /// The input's surface (the input itself when it is polydata) into run.
+  void TakeSurface(vtkDataSet* given, Run& run);
+  /// Properties -> the engine's options and sampler.
+  bool MakeSettings(Run& run);
+  /// This process's piece, every process's patches, the memory check, the Scene.
+  bool GatherScene(Run& run);
+  bool GatherPieces(Run& run);
+  bool CheckMemory(Run& run);
+  bool BuildScene(Run& run);
+  /// Collective, after the gathered scene failed with `error` on every
+  /// process: the first process whose own piece fails, and why (else `error`).
+  static std::string PieceError(const Run& run, const std::string& error);
+  void WarnAboutCells(const Run& run);
+  bool Solve(Run& run);
+  /// Port 0's cell and field arrays, port 1's glyphs.
+  void WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs);
+
+  /// The value clamped to the table's range of setting `name`; a clamped
+  /// request is recorded for the report (see hemiradSettingMacro).
+  int ClampToTable(const char* name, int value);
+  vtkIdType ClampToTable(const char* name, vtkIdType value);
+  double ClampToTable(const char* name, double value);
+  /// The table's minimum (max false) or maximum of setting `name`, as the type of the last
+  /// argument.
+  int TableBound(const char* name, bool max, int) const;
+  vtkIdType TableBound(const char* name, bool max, vtkIdType) const;
+  double TableBound(const char* name, bool max, double) const;
+  /// Records (or forgets, when not clamped) a request outside a setting's range.
+  void NoteClamp(const char* name, bool clamped, double requested, double used, double min,
+                 double max);
   /// One line listing every clamped setting, empty when none is.
   std::string ClampReport() const;
   /// Whether the user or ParaView asked to stop (AbortExecute, of this
@@ -327,30 +357,32 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   };
   std::map<std::string, Clamp> Clamped;
 
-  int Strategy{AUTO};
-  int Subdivision{ADAPTIVE};
-  int Allocation{PROJECTED};
-  int MaxLevel{3};
-  double UniformFraction{0.2};
-  double DensityThreshold{1.0};
-  vtkIdType Rays{1000000};
-  double ConvergenceThreshold{1e-3};
-  int MaxIterations{1000};
-  vtkIdType Seed{0};
-  int Batches{8};
-  int NumberOfThreads{0};
-  bool TwoSided{false};
-  std::string ReflectanceArrayName{"Reflectance"};
-  std::string EmissionArrayName{"Emission"};
-  std::string SurfaceIdArrayName{"SurfaceId"};
-  double DefaultReflectance{0.5};
+  // The properties: one per row of the settings table, in its order; the
+  // constructor sets each to the table's default.
+  int Strategy;
+  int Subdivision;
+  int Allocation;
+  int MaxLevel;
+  double UniformFraction;
+  double DensityThreshold;
+  vtkIdType Rays;
+  double ConvergenceThreshold;
+  int MaxIterations;
+  vtkIdType Seed;
+  int Batches;
+  int NumberOfThreads;
+  bool TwoSided;
+  std::string ReflectanceArrayName;
+  std::string EmissionArrayName;
+  std::string SurfaceIdArrayName;
+  double DefaultReflectance;
   std::vector<vtkIdType> GlyphPatchIds;
-  int GlyphCount{4};
-  double GlyphScale{0.5};
-  vtkIdType MemoryLimit{0};
-  double Exposure{0.0};
-  double WhitePoint{0.0};
-  bool WhiteBalance{true};
+  int GlyphCount;
+  double GlyphScale;
+  vtkIdType MemoryLimit;
+  double Exposure;
+  double WhitePoint;
+  bool WhiteBalance;
 };
 
 #endif

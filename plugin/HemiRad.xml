@@ -81,14 +81,15 @@
           region starves; the rest follows the visual complexity.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="DensityThreshold" command="SetDensityThreshold" number_of_elements="1" default_values="1" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0"/>
+        <DoubleRangeDomain name="range" min="0" max="1e9"/>
         <Documentation>LocalDensity with Adaptive subdivision: a spherical triangle whose mean
           density (patches crossed by its vertex probe rays) exceeds this is split.</Documentation>
       </DoubleVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
-        <IntRangeDomain name="range" min="1"/>
-        <Documentation>Total number of transport rays of the solve. The error of Radiosity falls
-          like 1/sqrt(Rays); the run time grows linearly with it.</Documentation>
+        <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
+        <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
+          strategy's hemisphere probe rays (at most half) come out of this budget. The error of
+          Radiosity falls like 1/sqrt(Rays); the run time grows linearly with it.</Documentation>
       </IdTypeVectorProperty>
       <DoubleVectorProperty name="ConvergenceThreshold" command="SetConvergenceThreshold" number_of_elements="1" default_values="0.001">
         <DoubleRangeDomain name="range" min="0" max="0.999"/>
@@ -101,7 +102,7 @@
         <Documentation>Upper bound on shooting iterations (bounces) of each batch.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0">
-        <IntRangeDomain name="range" min="0"/>
+        <IntRangeDomain name="range" min="0" max="9223372036854775807"/>
         <Documentation>Seed of the random streams. The same seed gives bitwise-identical results
           on any number of threads; different seeds give independent estimates.</Documentation>
       </IdTypeVectorProperty>
@@ -145,24 +146,25 @@
           output. When empty, the GlyphCount patches with the most leaves are drawn.</Documentation>
       </IdTypeVectorProperty>
       <IntVectorProperty name="GlyphCount" command="SetGlyphCount" number_of_elements="1" default_values="4">
-        <IntRangeDomain name="range" min="0"/>
+        <IntRangeDomain name="range" min="0" max="100000"/>
         <Documentation>Number of hemispheres drawn when GlyphPatchIds is empty (the most complex
           patches first).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="GlyphScale" command="SetGlyphScale" number_of_elements="1" default_values="0.5">
-        <DoubleRangeDomain name="range" min="0"/>
+        <DoubleRangeDomain name="range" min="0" max="1e6"/>
         <Documentation>Radius of a hemisphere glyph as a multiple of its patch's size (square root
           of the patch area, in input length units).</Documentation>
       </DoubleVectorProperty>
 
       <IdTypeVectorProperty name="MemoryLimit" command="SetMemoryLimit" number_of_elements="1" default_values="0" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0"/>
+        <IntRangeDomain name="range" min="0" max="9223372036854775807"/>
         <Documentation>Memory the solve may use, in MiB. Before the solve the filter estimates,
           conservatively, what it needs (scene and ray-tracing index per triangle, solver state per
           patch and, for every strategy but Uniform, up to 4^(MaxLevel+1) hemisphere leaves per
-          patch) and refuses with an error naming the estimate when it exceeds this; lower
-          MaxLevel, use Adaptive subdivision or Uniform, or raise the limit. 0: automatic, 3/4 of
-          the physical memory. The estimate is in the field data (MemoryEstimate, MiB).</Documentation>
+          patch) and refuses with an error naming the estimate and what would lower it (MaxLevel,
+          Adaptive subdivision where the strategy honours it, Uniform, a coarser mesh) when it
+          exceeds this. 0: automatic, 3/4 of the physical memory. The estimate is in the field
+          data (MemoryEstimate, MiB).</Documentation>
       </IdTypeVectorProperty>
 
       <DoubleVectorProperty name="Exposure" command="SetExposure" number_of_elements="1" default_values="0">
@@ -173,7 +175,7 @@
           with Map Scalars off to see the lit scene as an image would show it.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="WhitePoint" command="SetWhitePoint" number_of_elements="1" default_values="0" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0"/>
+        <DoubleRangeDomain name="range" min="0" max="1e300"/>
         <Documentation>Radiosity (luminance, W/m^2) shown as white in RadiosityColor; brighter
           patches saturate. 0: automatic, the 90th percentile of the luminance of the patches
           that do not emit. Set a value to compare runs with the same colour scale.</Documentation>
@@ -186,11 +188,7 @@
           everything.</Documentation>
       </IntVectorProperty>
 
-      <PropertyGroup label="Glyphs">
-        <Property name="GlyphPatchIds"/>
-        <Property name="GlyphCount"/>
-        <Property name="GlyphScale"/>
-      </PropertyGroup>
+      <!-- The groups of the settings table (hemirad/settings.h, column group). -->
       <PropertyGroup label="Sampling">
         <Property name="Strategy"/>
         <Property name="Subdivision"/>
@@ -198,27 +196,34 @@
         <Property name="MaxLevel"/>
         <Property name="UniformFraction"/>
         <Property name="DensityThreshold"/>
+      </PropertyGroup>
+      <PropertyGroup label="Solver">
         <Property name="Rays"/>
+        <Property name="ConvergenceThreshold"/>
+        <Property name="MaxIterations"/>
         <Property name="Seed"/>
         <Property name="Batches"/>
       </PropertyGroup>
-      <PropertyGroup label="Solver">
-        <Property name="ConvergenceThreshold"/>
-        <Property name="MaxIterations"/>
-        <Property name="NumberOfThreads"/>
-        <Property name="TwoSided"/>
-        <Property name="MemoryLimit"/>
-      </PropertyGroup>
-      <PropertyGroup label="Output">
-        <Property name="Exposure"/>
-        <Property name="WhitePoint"/>
-        <Property name="WhiteBalance"/>
-      </PropertyGroup>
       <PropertyGroup label="Materials">
+        <Property name="TwoSided"/>
         <Property name="ReflectanceArrayName"/>
         <Property name="EmissionArrayName"/>
         <Property name="SurfaceIdArrayName"/>
         <Property name="DefaultReflectance"/>
+      </PropertyGroup>
+      <PropertyGroup label="Glyphs">
+        <Property name="GlyphPatchIds"/>
+        <Property name="GlyphCount"/>
+        <Property name="GlyphScale"/>
+      </PropertyGroup>
+      <PropertyGroup label="Color">
+        <Property name="Exposure"/>
+        <Property name="WhitePoint"/>
+        <Property name="WhiteBalance"/>
+      </PropertyGroup>
+      <PropertyGroup label="Resources">
+        <Property name="NumberOfThreads"/>
+        <Property name="MemoryLimit"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Radiosity"/>

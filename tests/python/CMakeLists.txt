@@ -63,3 +63,5 @@ endif()
 
 # The stress corpus (tests/stress/), label stress.
 add_subdirectory(${CMAKE_SOURCE_DIR}/tests/stress ${CMAKE_BINARY_DIR}/tests/stress)
+# The plugin XML and the filter's properties against the engine's settings table.
+hemirad_python_test(python.settings_xml test_settings_xml.py)

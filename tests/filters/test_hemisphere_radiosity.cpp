@@ -1,0 +1,317 @@
+// vtkHemisphereRadiosity through its public API: empty input, a bad
+// material, the Cornell box (thread invariance, energy balance, field data,
+// RadiosityColor = the engine's tone map of Radiosity), the glyph port, the
+// clamp report, and the properties' defaults and ranges against the
+// settings table.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hemirad/settings.h"
+#include "hemirad/tone_map.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkCornellBoxSource.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkHemisphereRadiosity.h"
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
+#include "vtkUnsignedCharArray.h"
+
+namespace {
+
+/// The error and warning messages of a filter.
+struct Messages {
+  std::vector<std::string> errors, warnings;
+  std::string all(const std::vector<std::string>& v) const {
+    std::string s;
+    for (const auto& m : v) s += m + "\n";
+    return s;
+  }
+  void watch(vtkObject* o) {
+    for (const unsigned long event : {vtkCommand::ErrorEvent, vtkCommand::WarningEvent}) {
+      vtkNew<vtkCallbackCommand> cb;
+      cb->SetClientData(this);
+      cb->SetCallback([](vtkObject*, unsigned long e, void* self, void* text) {
+        auto* m = static_cast<Messages*>(self);
+        (e == vtkCommand::ErrorEvent ? m->errors : m->warnings)
+            .emplace_back(static_cast<const char*>(text));
+      });
+      o->AddObserver(event, cb);
+    }
+  }
+};
+
+/// A filter on `input` with few rays and a fixed seed, its messages watched.
+struct FilterRun {
+  vtkNew<vtkHemisphereRadiosity> filter;
+  Messages messages;
+  explicit FilterRun(vtkDataObject* input,
+                     hemirad::Strategy strategy = hemirad::Strategy::Uniform) {
+    filter->SetInputDataObject(input);
+    filter->SetStrategy(static_cast<int>(strategy));
+    filter->SetRays(60000);
+    filter->SetSeed(2024);
+    messages.watch(filter);
+  }
+  /// RequestData's return value, through the pipeline.
+  int update() { return filter->GetExecutive()->Update(); }
+  vtkPolyData* output(int port = 0) { return filter->GetOutput(port); }
+};
+
+vtkSmartPointer<vtkPolyData> cornellBox(int resolution) {
+  vtkNew<vtkCornellBoxSource> box;
+  box->SetResolution(resolution);
+  box->Update();
+  return box->GetOutput();
+}
+
+/// Two unit squares facing each other (z = 0 up, z = 1 down), the first emitting.
+vtkSmartPointer<vtkPolyData> facingSquares(double reflectance0, double reflectance1) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  const double corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (const double z : {0.0, 1.0})
+    for (const auto& xy : corners) pts->InsertNextPoint(xy[0], xy[1], z);
+  pd->SetPoints(pts);
+  vtkNew<vtkCellArray> polys;
+  const vtkIdType up[4] = {0, 1, 2, 3}, down[4] = {4, 7, 6, 5};
+  polys->InsertNextCell(4, up);
+  polys->InsertNextCell(4, down);
+  pd->SetPolys(polys);
+  vtkNew<vtkDoubleArray> rho, emission;
+  rho->SetName("Reflectance");
+  rho->InsertNextValue(reflectance0);
+  rho->InsertNextValue(reflectance1);
+  emission->SetName("Emission");
+  emission->InsertNextValue(1.0);
+  emission->InsertNextValue(0.0);
+  pd->GetCellData()->AddArray(rho);
+  pd->GetCellData()->AddArray(emission);
+  return pd;
+}
+
+glm::dvec3 tuple3(vtkDataArray* a, vtkIdType i) {
+  return {a->GetComponent(i, 0), a->GetComponent(i, 1), a->GetComponent(i, 2)};
+}
+
+double field(vtkPolyData* pd, const char* name, int component = 0) {
+  vtkDataArray* a = pd->GetFieldData()->GetArray(name);
+  return a ? a->GetComponent(0, component) : NAN;
+}
+
+/// Bytes of an array's values (data arrays) or of its strings.
+std::string bytes(vtkAbstractArray* a) {
+  if (auto* s = vtkStringArray::SafeDownCast(a)) return s->GetValue(0);
+  return std::string(static_cast<const char*>(a->GetVoidPointer(0)),
+                     a->GetDataSize() * a->GetDataTypeSize());
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(HemisphereRadiosity, EmptyInputGivesEmptyOutput) {
+  vtkNew<vtkPolyData> empty;
+  FilterRun run(empty);
+  EXPECT_EQ(run.update(), 1);
+  EXPECT_EQ(run.output()->GetNumberOfCells(), 0);
+  EXPECT_EQ(run.output(1)->GetNumberOfCells(), 0);
+  EXPECT_TRUE(run.messages.errors.empty()) << run.messages.all(run.messages.errors);
+  EXPECT_TRUE(run.messages.warnings.empty()) << run.messages.all(run.messages.warnings);
+}
+
+TEST(HemisphereRadiosity, BadReflectanceIsAnErrorNamingCellArrayAndValue) {
+  FilterRun run(facingSquares(0.5, 1.0));
+  EXPECT_EQ(run.update(), 0);
+  ASSERT_EQ(run.messages.errors.size(), 1u);
+  const std::string& e = run.messages.errors[0];
+  EXPECT_TRUE(contains(e, "cell 1") && contains(e, "Reflectance array 'Reflectance'") &&
+              contains(e, "is 1") && contains(e, "[0, 1)"))
+      << e;
+  EXPECT_EQ(run.output()->GetNumberOfCells(), 0);
+}
+
+TEST(HemisphereRadiosity, CornellBoxIsThreadInvariantBalancedAndComplete) {
+  const auto box = cornellBox(4);
+  FilterRun one(box, hemirad::Strategy::Auto), two(box, hemirad::Strategy::Auto);
+  one.filter->SetNumberOfThreads(1);
+  two.filter->SetNumberOfThreads(2);
+  ASSERT_EQ(one.update(), 1);
+  ASSERT_EQ(two.update(), 1);
+  EXPECT_TRUE(one.messages.errors.empty()) << one.messages.all(one.messages.errors);
+  vtkPolyData* a = one.output();
+  vtkPolyData* b = two.output();
+  ASSERT_EQ(a->GetNumberOfCells(), 19 * 16);
+  // Bitwise the same on 1 and 2 threads: every cell array, every field but the times.
+  ASSERT_EQ(a->GetCellData()->GetNumberOfArrays(), b->GetCellData()->GetNumberOfArrays());
+  for (int i = 0; i < a->GetCellData()->GetNumberOfArrays(); ++i) {
+    vtkAbstractArray* x = a->GetCellData()->GetAbstractArray(i);
+    SCOPED_TRACE(x->GetName());
+    vtkAbstractArray* y = b->GetCellData()->GetAbstractArray(x->GetName());
+    ASSERT_NE(y, nullptr);
+    EXPECT_EQ(bytes(x), bytes(y));
+  }
+  const char* timed[] = {"SolveSeconds", "ConvergenceHistory", "BatchHistory"};
+  for (int i = 0; i < a->GetFieldData()->GetNumberOfArrays(); ++i) {
+    vtkAbstractArray* x = a->GetFieldData()->GetAbstractArray(i);
+    if (std::find_if(std::begin(timed), std::end(timed), [&](const char* t) {
+          return std::string(t) == x->GetName();
+        }) != std::end(timed))
+      continue;
+    SCOPED_TRACE(x->GetName());
+    EXPECT_EQ(bytes(x), bytes(b->GetFieldData()->GetAbstractArray(x->GetName())));
+  }
+  // Energy: emitted = absorbed + escaped + unshot, per channel.
+  EXPECT_LT(field(a, "EnergyBalanceError"), 1e-9);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(
+        field(a, "TotalEmittedPower", c),
+        field(a, "AbsorbedPower", c) + field(a, "EscapedPower", c) + field(a, "UnshotPower", c),
+        1e-9 * field(a, "TotalEmittedPower", c));
+  for (const char* name :
+       {"TotalEmittedPower", "AbsorbedPower", "BackFacePower", "EscapedPower", "UnshotPower",
+        "EnergyBalanceError", "Iterations", "TransportRays", "SubdivisionRays", "SolveSeconds",
+        "Seed", "Converged", "Partial", "MemoryEstimate", "RadiosityColorWhitePoint",
+        "ConvergenceHistory", "BatchHistory", "MaxLevel", "Strategy"})
+    EXPECT_NE(a->GetFieldData()->GetAbstractArray(name), nullptr) << name;
+  EXPECT_EQ(bytes(a->GetFieldData()->GetAbstractArray("Strategy")), "Auto");
+  EXPECT_EQ(field(a, "Seed"), 2024);
+  EXPECT_GT(field(a, "MemoryEstimate"), 0.0);
+}
+
+TEST(HemisphereRadiosity, RadiosityColorIsTheEnginesToneMapOfRadiosity) {
+  // The engine's tone map of the output's Radiosity, Emission and cell
+  // areas. The filter sums the emitters' power in its own (canonical) patch
+  // order; only the last bits of the white balance can differ, never a byte
+  // at this scene and seed.
+  FilterRun run(cornellBox(4));
+  run.filter->SetExposure(0.5);
+  ASSERT_EQ(run.update(), 1);
+  vtkPolyData* out = run.output();
+  vtkDataArray* radiosity = out->GetCellData()->GetArray("Radiosity");
+  vtkDataArray* emission = out->GetCellData()->GetArray("Emission");
+  auto* color = vtkUnsignedCharArray::SafeDownCast(out->GetCellData()->GetArray("RadiosityColor"));
+  ASSERT_TRUE(radiosity && emission && color);
+  std::vector<hemirad::Patch> patches(out->GetNumberOfCells());
+  std::vector<glm::dvec3> b(patches.size());
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType i = 0; i < out->GetNumberOfCells(); ++i) {
+    out->GetCellPoints(i, ids);
+    double p[4][3];
+    for (int k = 0; k < 4; ++k) out->GetPoint(ids->GetId(k), p[k]);
+    auto tri = [&](int i0, int i1, int i2) {
+      const glm::dvec3 u(p[i1][0] - p[i0][0], p[i1][1] - p[i0][1], p[i1][2] - p[i0][2]);
+      const glm::dvec3 v(p[i2][0] - p[i0][0], p[i2][1] - p[i0][1], p[i2][2] - p[i0][2]);
+      const glm::dvec3 n(u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x);
+      return 0.5 * std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    };
+    patches[i].area = tri(0, 1, 2) + tri(0, 2, 3);
+    patches[i].emission = tuple3(emission, i);
+    b[i] = tuple3(radiosity, i);
+  }
+  hemirad::ToneMapOptions options;
+  options.exposure = 0.5;
+  const hemirad::ToneMap tone = hemirad::makeToneMap(patches, b, options);
+  EXPECT_NEAR(tone.whitePoint, field(out, "RadiosityColorWhitePoint"), 1e-12 * tone.whitePoint);
+  int differing = 0;
+  for (vtkIdType i = 0; i < out->GetNumberOfCells(); ++i) {
+    const auto expected = tone(b[i]);
+    for (int c = 0; c < 3; ++c) differing += color->GetTypedComponent(i, c) != expected[c];
+  }
+  EXPECT_EQ(differing, 0);
+}
+
+TEST(HemisphereRadiosity, GlyphPortHasHemispheresOnlyWhenTheStrategySubdivides) {
+  const auto box = cornellBox(2);
+  FilterRun visible(box, hemirad::Strategy::VisibleSurface),
+      uniform(box, hemirad::Strategy::Uniform);
+  visible.filter->SetMaxLevel(2);
+  ASSERT_EQ(visible.update(), 1);
+  ASSERT_EQ(uniform.update(), 1);
+  EXPECT_GT(visible.output(1)->GetNumberOfCells(), 0);
+  EXPECT_NE(visible.output(1)->GetCellData()->GetArray("Density"), nullptr);
+  EXPECT_EQ(uniform.output(1)->GetNumberOfCells(), 0);
+}
+
+TEST(HemisphereRadiosity, ClampedPropertiesAreReportedInOneWarning) {
+  FilterRun run(cornellBox(2));
+  run.filter->SetMaxLevel(20);
+  run.filter->SetBatches(1);
+  run.filter->SetSeed(-3);
+  run.filter->SetUniformFraction(1.5);
+  EXPECT_EQ(run.filter->GetMaxLevel(), 8);
+  EXPECT_EQ(run.filter->GetBatches(), 2);
+  EXPECT_EQ(run.filter->GetSeed(), 0);
+  EXPECT_EQ(run.filter->GetUniformFraction(), 1.0);
+  ASSERT_EQ(run.update(), 1);
+  std::vector<std::string> clamps;
+  for (const auto& w : run.messages.warnings)
+    if (contains(w, "clamped")) clamps.push_back(w);
+  ASSERT_EQ(clamps.size(), 1u) << run.messages.all(run.messages.warnings);
+  for (const char* item : {"MaxLevel 20 -> 8 [0, 8]", "Batches 1 -> 2 [2, 64]",
+                           "Seed -3 -> 0 [0, 2^63-1]", "UniformFraction 1.5 -> 1 [0, 1]"})
+    EXPECT_TRUE(contains(clamps[0], item)) << item << " in " << clamps[0];
+  // Back in range: forgotten.
+  run.filter->SetMaxLevel(3);
+  run.filter->SetBatches(8);
+  run.filter->SetSeed(1);
+  run.filter->SetUniformFraction(0.2);
+  run.messages.warnings.clear();
+  ASSERT_EQ(run.update(), 1);
+  for (const auto& w : run.messages.warnings) EXPECT_FALSE(contains(w, "clamped")) << w;
+  // The engine's bounds of the 64-bit settings.
+  run.filter->SetRays(VTK_ID_MAX);
+  EXPECT_EQ(run.filter->GetRays(), vtkIdType{1} << 62);
+  EXPECT_EQ(run.filter->GetRaysMaxValue(), vtkIdType{1} << 62);
+  EXPECT_EQ(run.filter->GetSeedMaxValue(), VTK_ID_MAX);
+  EXPECT_EQ(run.filter->GetMemoryLimitMaxValue(), VTK_ID_MAX);
+  EXPECT_EQ(run.filter->GetWhitePointMaxValue(), 1e300);
+  EXPECT_EQ(run.filter->GetExposureMinValue(), -30.0);
+}
+
+TEST(HemisphereRadiosity, DefaultsAndPrintSelfFollowTheSettingsTable) {
+  vtkNew<vtkHemisphereRadiosity> f;
+  std::ostringstream printed;
+  f->Print(printed);
+  const std::string text = printed.str();
+  for (const hemirad::SettingSpec& s : hemirad::kSettings) {
+    std::string value;
+    switch (s.kind) {
+      case hemirad::SettingKind::Choice:
+        value = s.choices.names[static_cast<size_t>(s.defaultValue)];
+        break;
+      case hemirad::SettingKind::Text:
+        value = s.defaultText;
+        break;
+      case hemirad::SettingKind::IdList:
+        value = "0 ids";
+        break;
+      default:
+        value = hemirad::formatSettingNumber(s.defaultValue);
+    }
+    const std::string line = std::string(s.name) + ": " + value + (*s.unit ? " " : "") + s.unit;
+    EXPECT_TRUE(contains(text, line + "\n")) << line << " in\n" << text;
+  }
+  EXPECT_EQ(f->GetStrategy(), vtkHemisphereRadiosity::AUTO);
+  EXPECT_EQ(f->GetRays(), 1000000);
+  EXPECT_EQ(f->GetSubdivision(), vtkHemisphereRadiosity::ADAPTIVE);
+  EXPECT_TRUE(f->GetWhiteBalance());
+  EXPECT_EQ(f->GetMaxLevelMaxValue(), 8);
+  EXPECT_EQ(f->GetSubdivisionMaxValue(), 1);
+}
