@@ -72,7 +72,7 @@ def run_matrix(resolutions, per_patch, tmp):
         matrix_s = time.time() - t  # the whole program: read, form factors, solve, write
         matrix_se = float(re.search(r"relative RMS standard error ([0-9.eE+-]+)", out).group(1))
         rays = n * per_patch
-        res, _ = pipeline.solve(pd, rays=rays, seed=1, threshold=1e-6)
+        res, _ = pipeline.solve(pd, rays=rays, seed=1, threshold=1e-6, strategy="Uniform")
         B = vtk_to_numpy(res.GetCellData().GetArray("Radiosity")).mean(1)
         se = vtk_to_numpy(res.GetCellData().GetArray("RadiosityStdError")).mean(1)
         f = vtkCellSizeFilter()

@@ -2,12 +2,20 @@
 
 - ``hemirad.solve(polydata, strategy=..., rays=..., seed=..., materials=...,
   **options)``: the radiosity and its statistics as a dict (see
-  :mod:`hemirad.api`);
+  :mod:`hemirad.api`; the options and their defaults: :mod:`hemirad.options`,
+  made from the engine's settings table);
 - ``from hemirad import vtkHemisphereRadiosity, vtkCornellBoxSource``: the
   VTK filters;
-- :mod:`hemirad.pipeline`: the command line's steps (read_surface,
-  write_vtu, render_png, ...); :mod:`hemirad.materials`: JSON material files;
-- ``pvpython -m hemirad --help``: the command line.
+- :mod:`hemirad.pipeline`: the command line's steps (read_surface, solve,
+  write_vtu, render_png, ...); :mod:`hemirad.readers`: mesh files and their
+  surfaces; :mod:`hemirad.materials`: JSON material files;
+  :mod:`hemirad.render`: pictures; :mod:`hemirad.parallel`: MPI runs;
+- ``pvpython -m hemirad --help``: the command line (:mod:`hemirad.__main__`).
+
+Modules import each other in one direction only (tests/python/test_imports.py
+checks there is no cycle): errors <- options, readers, render; readers <-
+materials; all of those <- pipeline <- parallel; options, pipeline <- api;
+everything <- __main__ (the command line) <- pvbatch_main.
 """
 from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity  # noqa: F401
 from .api import Solution, solve  # noqa: F401

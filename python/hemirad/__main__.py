@@ -1,32 +1,105 @@
-"""Command line: pvpython -m hemirad [SCENE] [-o OUT.vtu] [options]."""
+"""Command line: pvpython -m hemirad [SCENE] [-o OUT.vtu] [options].
+
+Every setting of the engine's table (hemirad.options.SETTINGS) is a flag:
+"--" + its keyword with '-' for '_' (--max-level), its help the table's doc
+with its unit, range and default; a boolean that is on by default is turned
+off with --no-<flag>. The other flags (input, output, pictures) are the
+command line's own. run() is the pipeline for the parsed arguments.
+"""
 import argparse
+import os
 import sys
+import time
 
-from . import pipeline
+from . import materials, options, pipeline
+from .errors import PipelineError
+from .options import Option, OptionError
+from .parallel import gather_result, parallel_context, piece_of, write_pvtu
+from .readers import cornell_box, read_surface
+from .render import CORNELL_CAMERA, plot_convergence, render_png
+
+#: Older spellings of table flags, kept working.
+ALIASES = {"glyph_patch_ids": ["--glyph-patches"]}
+
+#: The command line's own numeric options, checked as the table's are.
+CLI_OPTIONS = [
+    Option("resolution", "integer", 8, "Cornell box only: patches per face edge",
+           minimum=1, maximum=1024),
+    Option("render_size", "integer", 800, "width and height of the --render PNG in pixels",
+           minimum=16, maximum=8192),
+]
+_CLI = {o.keyword: o for o in CLI_OPTIONS}
+
+EXAMPLES = """Units: lengths are the mesh's; with metres, Emission, Radiosity and Irradiance \
+are W/m^2 and powers W.
+Examples:
+  ./run.sh                                          Cornell box -> out/
+  ./run.sh room.obj --materials room.json -o out/room.vtu --render out/room.png
+  ./run.sh --strategy VisibleSurface --glyphs out/hemispheres.vtu --render-glyphs
+  ./run.sh --rays 1e7 --memory-limit 2048           numbers as 1e7; MiB of memory at most"""
 
 
-def _ids(text):
-    try:
-        ids = [int(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError("'%s' is not a comma-separated list of cell ids" % text)
-    if any(v < 0 for v in ids):
-        raise argparse.ArgumentTypeError("cell ids are >= 0 (got '%s')" % text)
-    return ids
+# --- The parser -----------------------------------------------------------
+
+def _escape(text):
+    return text.replace("%", "%%")
+
+
+def _word(opt):
+    """argparse type= for an option: its parse(), errors as argparse's."""
+    def convert(text):
+        try:
+            return opt.parse(text)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(str(e)) from None
+    convert.__name__ = opt.kind
+    return convert
+
+
+def _add_option(group, opt, flags=None):
+    """A flag (or --no-flag) for an Option, its help from the Option."""
+    flags = flags or [opt.flag] + ALIASES.get(opt.keyword, [])
+    if opt.kind == "boolean" and opt.default:
+        group.add_argument("--no-" + opt.flag[2:], dest=opt.keyword, action="store_false",
+                           help=_escape("turns off: " + opt.help()))
+    elif opt.kind == "boolean":
+        group.add_argument(*flags, dest=opt.keyword, action="store_true",
+                           help=_escape(opt.help()))
+    else:
+        metavar = {"choice": "NAME", "ids": "ID,ID,...", "text": "NAME"}.get(opt.kind)
+        group.add_argument(*flags, dest=opt.keyword, type=_word(opt), metavar=metavar,
+                           default=None if opt.kind == "ids" else opt.default,
+                           help=_escape(opt.help()))
+
+
+def _strategies_text():
+    rows = ["  %-26s %s" % (s["name"], s["doc"]) for s in options.STRATEGY_TABLE]
+    return "Strategies (--strategy):\n" + "\n".join(rows)
 
 
 def parser():
+    """The argument parser: the command line's own flags, then every setting
+    of the engine's table in its group."""
     p = argparse.ArgumentParser(
-        prog="hemirad",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="hemirad", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Monte Carlo radiosity of a polygonal mesh. Without SCENE, solves the "
                     "Cornell box and writes out/cornell_box.vtu and out/cornell_box.png.",
-        epilog="Units: lengths are the mesh's; with metres, Emission, Radiosity and Irradiance "
-               "are W/m^2 and powers W.\nExamples:\n"
-               "  ./run.sh                                          Cornell box -> out/\n"
-               "  ./run.sh room.obj --materials room.json -o out/room.vtu --render out/room.png\n"
-               "  ./run.sh --strategy VisibleSurface --glyphs out/hemispheres.vtu --render-glyphs")
-    g = p.add_argument_group("input and output")
+        epilog=_strategies_text() + "\n\n" + EXAMPLES)
+    io = p.add_argument_group("input and output")
+    pictures = p.add_argument_group("pictures")
+    groups = {}
+    for opt in options.SETTINGS:
+        if opt.group not in groups:
+            groups[opt.group] = p.add_argument_group(opt.group.lower())
+    _add_io(io)
+    for opt in options.SETTINGS:
+        _add_option(groups[opt.group], opt)
+    _add_materials(groups["Materials"])
+    _add_pictures(pictures, groups["Glyphs"])
+    return p
+
+
+def _add_io(g):
     g.add_argument("scene", nargs="?",
                    help="mesh file: .vtp .vtu .vtk .stl .ply .obj, or a multiblock .vtm / "
                         "partitioned collection .vtpc (one surface per block); non-polygonal "
@@ -35,130 +108,57 @@ def parser():
                    help="result .vtu (default out/<scene name>.vtu); in a parallel run (pvbatch "
                         "--symmetric pvbatch_main.py) gathered on process 0, or .pvtu: one "
                         "piece per process")
-    g.add_argument("--materials", metavar="FILE.json",
-                   help="JSON material file: surface names or ids -> reflectance and emission "
-                        "(W/m^2), e.g. {\"floor\": {\"reflectance\": 0.7}, \"lamp\": "
-                        "{\"emission\": [50, 40, 30]}} (default: none; see README)")
+    _add_option(g, _CLI["resolution"])
     g.add_argument("--prepare", metavar="FILE.vtp",
                    help="write the input mesh with its SurfaceId, SurfaceNames and (after "
                         "--materials) Reflectance and Emission arrays to this .vtp and stop "
                         "without solving: open it in ParaView and apply Hemisphere Radiosity "
                         "(default: none)")
+
+
+def _add_materials(g):
+    g.add_argument(
+        "--materials", metavar="FILE.json",
+        help="JSON material file: surface names or ids -> reflectance and emission "
+             "(W/m^2), e.g. {\"floor\": {\"reflectance\": 0.7}, \"lamp\": "
+             "{\"emission\": [50, 40, 30]}} (default: none; see README)")
+
+
+def _add_pictures(g, glyphs_group):
     g.add_argument("--render", "--png", dest="render", metavar="PNG",
-                   help="render the result to this PNG, unlit, tone-mapped radiosity (needs a "
-                        "display: ./run.sh uses xvfb-run) (default: out/cornell_box.png for the "
-                        "Cornell box, none otherwise)")
+                   help="render the result's RadiosityColor to this PNG, unlit, byte for byte "
+                        "(the filter's tone map: --exposure, --white-point, "
+                        "--no-white-balance); needs a display: ./run.sh uses xvfb-run "
+                        "(default: out/cornell_box.png for the Cornell box, none otherwise)")
     g.add_argument("--no-render", "--no-png", dest="no_render", action="store_true",
                    help="do not render the Cornell box PNG (default: render it)")
-    g.add_argument("--render-size", type=int, default=800, metavar="PIXELS",
-                   help="width and height of the --render PNG in pixels (default 800)")
-    g.add_argument("--exposure", type=float, default=0.0,
-                   help="brightness of RadiosityColor (and so of the PNG) in stops: colour = "
-                        "radiosity x 2^exposure / white point, sRGB-encoded; +1 is twice as "
-                        "bright, -30..30 (default 0)")
-    g.add_argument("--white-point", type=float, default=0.0,
-                   help="radiosity (luminance, W/m^2) shown as white; 0: the 90th percentile of "
-                        "the non-emitting patches (default 0)")
-    g.add_argument("--no-white-balance", dest="white_balance", action="store_false",
-                   help="keep the light's colour instead of dividing colours by the emitters' "
-                        "mean colour (default: white balance on)")
-    g.add_argument("--glyphs", metavar="FILE.vtu",
-                   help="write the hemisphere glyphs (the Hemispheres port: leaves coloured "
-                        "by Density) to this .vtu (default: none; empty for Uniform)")
-    g.add_argument("--render-glyphs", action="store_true",
-                   help="draw the hemisphere glyphs in the --render PNG (default off)")
-    g.add_argument("--glyph-patches", type=_ids, default=None, metavar="ID,ID,...",
-                   help="cell ids whose hemispheres are drawn (default: the --glyph-count "
-                        "patches with the most leaves)")
-    g.add_argument("--glyph-count", type=int, default=4,
-                   help="number of hemispheres drawn without --glyph-patches (default 4)")
-    g.add_argument("--glyph-scale", type=float, default=0.5,
-                   help="glyph radius in units of sqrt(patch area) (default 0.5)")
+    _add_option(g, _CLI["render_size"])
     g.add_argument("--plot", metavar="PNG",
                    help="plot unshot power and the estimated error against iterations and "
-                        "time, from the result's ConvergenceHistory and BatchHistory field data "
-                        "(default: none)")
-    s = p.add_argument_group("sampling")
-    s.add_argument("--strategy", default="Auto", choices=list(pipeline.STRATEGIES),
-                   help="how rays are spread over each patch's hemisphere; Auto chooses "
-                        "Uniform or VisibleSurface per patch (default Auto)")
-    s.add_argument("--subdivision", default="Adaptive", choices=["Regular", "Adaptive"],
-                   help="hemisphere subdivision of the non-uniform strategies (default Adaptive)")
-    s.add_argument("--allocation", default="Projected", choices=["Projected", "PerLeaf"],
-                   help="ray shares of the spherical triangles: Projected (times each one's mean "
-                        "cosine) or PerLeaf (the paper's rule as written) (default Projected)")
-    s.add_argument("--max-level", type=int, default=3,
-                   help="deepest hemisphere subdivision level, 0..8 (default 3)")
-    s.add_argument("--uniform-fraction", type=float, default=0.2,
-                   help="fraction of rays spread as cosine sampling would, 0..1 (default 0.2)")
-    s.add_argument("--density-threshold", type=float, default=1.0,
-                   help="LocalDensity/GlobalDensity with Adaptive: split a spherical triangle "
-                        "whose density (patches per triangle) is above this (default 1)")
-    v = p.add_argument_group("solver")
-    v.add_argument("--rays", type=int, default=1000000,
-                   help="total rays of the solve, transport and subdivision (default 1000000); "
-                        "error ~ 1/sqrt(rays)")
-    v.add_argument("--seed", type=int, default=0,
-                   help="random seed; a seed gives bitwise the same result on any thread count "
-                        "(default 0)")
-    v.add_argument("--threshold", type=float, default=1e-3,
-                   help="stop when unshot power / emitted power falls below this, [0, 1) "
-                        "(default 0.001)")
-    v.add_argument("--max-iterations", type=int, default=1000,
-                   help="upper bound on shooting iterations per batch (default 1000)")
-    v.add_argument("--batches", type=int, default=8,
-                   help="independent solves for the standard error, 2..64 (default 8)")
-    v.add_argument("--threads", type=int, default=0,
-                   help="threads, 0 = all cores; never changes the result (default 0)")
-    m = p.add_argument_group("materials and arrays")
-    m.add_argument("--two-sided", action="store_true",
-                   help="treat every polygon as a thin two-sided sheet (default one-sided)")
-    m.add_argument("--reflectance-array", default="Reflectance",
-                   help="cell array with the reflectance, 1 or 3 components, each in [0, 1) "
-                        "(default Reflectance)")
-    m.add_argument("--emission-array", default="Emission",
-                   help="cell array with the emitted exitance in W/m^2, 1 or 3 components "
-                        "(default Emission)")
-    m.add_argument("--surface-array", default="SurfaceId",
-                   help="integer cell array of surface ids (default SurfaceId)")
-    m.add_argument("--default-reflectance", type=float, default=0.5,
-                   help="reflectance, [0, 1), where the input has no reflectance array "
-                        "and the material file sets none (default 0.5)")
-    m.add_argument("--resolution", type=int, default=8,
-                   help="Cornell box only: patches per face edge, 1..1024 (default 8)")
-    return p
+                        "time, from the result's ConvergenceHistory and BatchHistory field "
+                        "data (default: none)")
+    glyphs_group.add_argument(
+        "--glyphs", metavar="FILE.vtu",
+        help="write the hemisphere glyphs (the Hemispheres port: leaves coloured by Density) "
+             "to this .vtu (default: none; empty for Uniform)")
+    glyphs_group.add_argument("--render-glyphs", action="store_true",
+                              help="draw the hemisphere glyphs in the --render PNG (default off)")
 
 
-# (option, test, what is accepted): the filter would clamp silently.
-CHECKS = [
-    ("rays", lambda v: 1 <= v <= 2 ** 62, "an integer >= 1"),
-    ("seed", lambda v: v >= 0, "an integer >= 0"),
-    ("threshold", lambda v: 0 <= v < 1, "a number in [0, 1)"),
-    ("max_iterations", lambda v: 1 <= v <= 16777215, "an integer in [1, 16777215]"),
-    ("batches", lambda v: 2 <= v <= 64, "an integer in [2, 64]"),
-    ("threads", lambda v: v >= 0, "an integer >= 0 (0: every core)"),
-    ("default_reflectance", lambda v: 0 <= v < 1, "a number in [0, 1)"),
-    ("resolution", lambda v: 1 <= v <= 1024, "an integer in [1, 1024]"),
-    ("max_level", lambda v: 0 <= v <= 8, "an integer in [0, 8]"),
-    ("uniform_fraction", lambda v: 0 <= v <= 1, "a number in [0, 1]"),
-    ("exposure", lambda v: -30 <= v <= 30, "a number of stops in [-30, 30]"),
-    ("white_point", lambda v: 0 <= v <= 1e300, "a number >= 0 (0: automatic)"),
-    ("render_size", lambda v: 16 <= v <= 8192, "an integer in [16, 8192]"),
-    ("density_threshold", lambda v: 0 <= v <= 1e9, "a number in [0, 1e9]"),
-    ("glyph_count", lambda v: 0 <= v <= 100000, "an integer in [0, 100000]"),
-    ("glyph_scale", lambda v: 0 <= v <= 1e6, "a number in [0, 1e6]"),
-]
+# --- Checks ---------------------------------------------------------------
+
+def settings_of(args):
+    """The solve's settings (options.resolve's dict) from parsed arguments;
+    raises OptionError naming the flag, its value and its range."""
+    given = {o.keyword: o.check(getattr(args, o.keyword), o.flag) for o in options.SETTINGS}
+    for o in CLI_OPTIONS:
+        setattr(args, o.keyword, o.check(getattr(args, o.keyword), o.flag))
+    return options.resolve(given, "the command line")
 
 
-def main(argv=None):
-    p = parser()
-    args = p.parse_args(argv)
-    for name, ok, accepted in CHECKS:
-        value = getattr(args, name)
-        if not ok(value):
-            p.error("--%s is %s; it must be %s" % (name.replace("_", "-"), value, accepted))
+def _complete(p, args):
+    """Default output and PNG names; refuses inconsistent flags."""
     if args.output is None:
-        import os
         name = os.path.splitext(os.path.basename(args.scene))[0] if args.scene else "cornell_box"
         args.output = os.path.join("out", name + ".vtu")
     if args.scene is None and args.render is None and not args.no_render:
@@ -169,11 +169,172 @@ def main(argv=None):
         value = getattr(args, name)
         if value and not value.lower().endswith(ext):
             p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
+
+
+def main(argv=None):
+    """Parses, checks and runs; returns the exit status (2: bad input or options)."""
+    p = parser()
+    args = p.parse_args(argv)
     try:
-        return pipeline.run(args)
-    except pipeline.PipelineError as e:
+        settings = settings_of(args)
+    except OptionError as e:
+        p.error(str(e))
+    _complete(p, args)
+    try:
+        return run(args, settings)
+    except PipelineError as e:
         print("error: %s" % e, file=sys.stderr)
         return 2
+
+
+# --- The run --------------------------------------------------------------
+
+class ProgressBar:
+    """A one-line progress bar on stderr (only when it is a terminal)."""
+
+    def __init__(self, stream=sys.stderr):
+        self.stream = stream
+        self.enabled = stream.isatty()
+        self.last = -1
+
+    def __call__(self, fraction, text):
+        if not self.enabled:
+            return
+        pct = int(100 * fraction)
+        if pct == self.last:
+            return
+        self.last = pct
+        bar = "#" * (pct // 4)
+        self.stream.write("\r[%-25s] %3d%% %s" % (bar, pct, text or ""))
+        self.stream.flush()
+
+    def done(self):
+        if self.enabled and self.last >= 0:
+            self.stream.write("\n")
+
+
+def run(args, settings):
+    """Runs the pipeline for parsed arguments and their settings; returns the
+    exit status.
+
+    Under MPI (pvbatch --symmetric) every process solves its piece of the
+    scene; -o X.vtu gathers the result on process 0, -o X.pvtu writes one
+    piece per process.
+    """
+    start = time.time()
+    controller, rank, size = parallel_context()
+    surface, camera = _scene(args, settings, rank)
+    if args.prepare:
+        if rank == 0:
+            pipeline.write_vtp(surface, args.prepare)
+            print("wrote %s (%d cells, not solved)" % (args.prepare, surface.GetNumberOfCells()))
+        return 0
+    piece = piece_of(surface, rank, size) if controller else surface
+    bar = ProgressBar() if rank == 0 else None
+    result, glyphs, warnings = pipeline.run_filter(piece, dict(settings, progress=bar))
+    if bar:
+        bar.done()
+    if rank == 0:
+        for w in warnings:
+            print("warning: " + w, file=sys.stderr)
+    result = _write_result(args, controller, surface, result)
+    if result is None:
+        return 0
+    status = _pictures(args, settings, controller, result, glyphs, camera)
+    print(pipeline.summary(result, time.time() - start) +
+          (" (%d processes)" % size if controller else ""))
+    return 1 if _non_finite(result) else status
+
+
+def _scene(args, settings, rank):
+    """(surface with the material file applied, camera or None)."""
+    if args.scene:
+        surface, camera = read_surface(args.scene, settings["surface_array"]), None
+    else:
+        surface, camera = cornell_box(args.resolution), CORNELL_CAMERA
+    if args.materials:
+        try:
+            counts = pipeline.apply_materials(surface, args.materials, settings)
+        except materials.MaterialError as e:
+            raise PipelineError(str(e)) from None
+        if rank == 0:
+            print("materials: " + ", ".join("%s (%d cells)" % kv for kv in counts.items()))
+    return surface, camera
+
+
+def _write_result(args, controller, surface, result):
+    """Writes -o (.vtu gathered on process 0, or .pvtu pieces); returns the
+    result to report on, None on the processes that have nothing more to do."""
+    if args.output.lower().endswith(".pvtu"):
+        write_pvtu(result, args.output, controller)
+        if controller and controller.GetLocalProcessId() != 0:
+            return None
+    else:
+        if controller:
+            result = gather_result(controller, surface, result)
+            if result is None:  # not process 0: its piece is on process 0 now
+                return None
+        pipeline.write_vtu(result, args.output)
+    print("wrote " + args.output)
+    return result
+
+
+def _pictures(args, settings, controller, result, glyphs, camera):
+    """--glyphs, --render and --plot (serial only, but --plot); returns the status."""
+    if args.glyphs:
+        _write_glyphs(args, settings, controller, glyphs)
+    if args.render and controller:
+        print("warning: no PNG in a parallel run (render the written file)", file=sys.stderr)
+    elif args.render:
+        n = args.render_size
+        render_png(result, args.render, size=(n, n), camera=camera,
+                   glyphs=glyphs if args.render_glyphs else None,
+                   cull_back=not settings["two_sided"])
+        print("wrote " + args.render)
+    if args.plot:
+        try:
+            plot_convergence(result, args.plot)
+            print("wrote " + args.plot)
+        except PipelineError as e:
+            print("error: %s" % e, file=sys.stderr)
+            return 2
+    return 0
+
+
+def _write_glyphs(args, settings, controller, glyphs):
+    if controller:
+        print("warning: no glyph file in a parallel run (run serially for the hemispheres)",
+              file=sys.stderr)
+        return
+    if glyphs.GetNumberOfCells() == 0:
+        print("warning: the glyph file is empty: the %s strategy subdivides no hemisphere"
+              % settings["strategy"], file=sys.stderr)
+    pipeline.write_vtu(glyphs, args.glyphs)
+    print("wrote %s (%d hemispheres)" % (args.glyphs, _count_patches(glyphs)))
+
+
+def _non_finite(result):
+    """Says (on stderr) which result arrays have NaN or infinite values."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
+    bad = []
+    for name in ("Radiosity", "Irradiance", "RadiosityStdError"):
+        arr = result.GetCellData().GetArray(name)
+        # GetRange skips NaN: look at every value.
+        if arr is not None and not numpy.isfinite(vtk_to_numpy(arr)).all():
+            bad.append(name)
+    if bad:
+        print("error: non-finite values in " + ", ".join(bad), file=sys.stderr)
+    return bool(bad)
+
+
+def _count_patches(glyphs):
+    ids = glyphs.GetCellData().GetArray("PatchId")
+    if ids is None or ids.GetNumberOfTuples() == 0:
+        return 0
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
+    return len(numpy.unique(vtk_to_numpy(ids)))
 
 
 if __name__ == "__main__":

@@ -1,25 +1,9 @@
-"""Surfaces and materials for users' meshes.
+"""Material files: a small JSON file giving each surface of a mesh a material.
 
 A mesh from a file has geometry but usually no ``Reflectance`` / ``Emission``
-cell arrays. This module finds the surfaces of the mesh and gives each one a
-material from a small JSON file.
-
-Surfaces (the ``SurfaceId`` cell array, names in the field array
-``SurfaceNames``, index = surface id):
-
-- ``.obj``: the ``usemtl`` materials, in order of first use (faces before the
-  first ``usemtl`` are ``NO_MATERIAL``); without ``usemtl``, the ``g`` groups.
-  (ParaView 5.11's vtkOBJReader also writes ``MaterialIds``/``MaterialNames``,
-  but it names the first material wrongly when no face precedes the first
-  ``usemtl``; the file's own statements are used instead.)
-- multiblock (``.vtm``) and partitioned-dataset-collection (``.vtpc``)
-  files: every leaf block (every partitioned data set) is one surface, named
-  by its block name (``block<N>`` when it has none); the blocks are merged
-  into one vtkPolyData.
-- ``.vtp``/``.vtu``/``.vtk``: a ``SurfaceId`` cell array when the file has one
-  (names from a ``SurfaceNames`` field array, if any).
-- ``.stl``/``.ply`` and files without any of these: no surfaces; only the
-  ``"*"`` entry applies.
+cell arrays. Its surfaces (the ``SurfaceId`` cell array with names in the
+field array ``SurfaceNames``) come from the file (see :mod:`hemirad.readers`);
+this module reads a material file and writes the material arrays.
 
 The material file maps surface names or surface ids (as strings) to
 materials; ``"*"`` is every surface (or cell) not listed::
@@ -46,184 +30,15 @@ import os
 import numpy as np
 
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkIntArray, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkPolyData
+
+from .readers import surface_names
 
 
 class MaterialError(ValueError):
     """A mistake in a material file or in applying it (the message says where)."""
 
 
-SURFACE_NAMES = "SurfaceNames"
 PROPERTIES = ("reflectance", "emission")
-
-
-# --- Surfaces -------------------------------------------------------------
-
-def set_surfaces(polydata, ids, names, surface_array="SurfaceId"):
-    """Adds the integer cell array `surface_array` (one id per cell) and the
-    field array SurfaceNames (names[i] is surface i's name)."""
-    ids = np.asarray(ids, dtype=np.int32)
-    if len(ids) != polydata.GetNumberOfCells():
-        raise MaterialError("%d surface ids for %d cells" % (len(ids), polydata.GetNumberOfCells()))
-    arr = numpy_to_vtk(ids, deep=1, array_type=vtkIntArray().GetDataType())
-    arr.SetName(surface_array)
-    polydata.GetCellData().AddArray(arr)
-    s = vtkStringArray()
-    s.SetName(SURFACE_NAMES)
-    for n in names:
-        s.InsertNextValue(n)
-    polydata.GetFieldData().AddArray(s)
-
-
-def surface_names(polydata):
-    """The SurfaceNames field array as a list ([] when absent)."""
-    a = polydata.GetFieldData().GetAbstractArray(SURFACE_NAMES)
-    if a is None or not a.IsA("vtkStringArray"):
-        return []
-    return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
-
-
-def _obj_statements(path):
-    """(material name or None, group name or None) of each face ('f' line) of
-    an OBJ file, in order, with '\\' line continuations joined."""
-    faces = []
-    material, group = None, None
-    with open(path, "r", errors="replace") as f:
-        pending = ""
-        for raw in f:
-            line = pending + raw.rstrip("\r\n")
-            if line.endswith("\\"):
-                pending = line[:-1] + " "
-                continue
-            pending = ""
-            words = line.split()
-            if not words:
-                continue
-            if words[0] == "usemtl":
-                material = " ".join(words[1:]) or "NO_MATERIAL"
-            elif words[0] == "g":
-                group = " ".join(words[1:]) or "default"
-            elif words[0] == "f":
-                faces.append((material, group))
-    return faces
-
-
-def obj_surfaces(polydata, path, surface_array="SurfaceId"):
-    """SurfaceId and SurfaceNames from an OBJ file's usemtl (or else g)
-    statements; returns the names, or [] when the file has neither (or when
-    its faces do not match the reader's polygons, which is then left alone)."""
-    faces = _obj_statements(path)
-    nv, nl = polydata.GetNumberOfVerts(), polydata.GetNumberOfLines()
-    if not faces or len(faces) != polydata.GetNumberOfPolys() or polydata.GetNumberOfStrips():
-        return []
-    if any(m is not None for m, _ in faces):
-        keys = [m or "NO_MATERIAL" for m, _ in faces]
-    elif len({g for _, g in faces}) > 1:
-        keys = [g or "default" for _, g in faces]
-    else:
-        return []
-    names = list(dict.fromkeys(keys))
-    index = {n: i for i, n in enumerate(names)}
-    # Vertex and line cells come first in a vtkPolyData; the filter drops them.
-    ids = [-1] * (nv + nl) + [index[k] for k in keys]
-    set_surfaces(polydata, ids, names, surface_array)
-    return names
-
-
-def obj_reader_surfaces(polydata, surface_array="SurfaceId"):
-    """SurfaceId and SurfaceNames from vtkOBJReader's MaterialIds cell array
-    and MaterialNames field array, when the file itself is not at hand.
-
-    ParaView 5.11's reader misnames the first material when no face comes
-    before the first usemtl: its faces get id 1, whose name is NO_MATERIAL,
-    while the name is at index 0 (which later uses of it get). Ids 1 are
-    then renumbered 0. Returns the names ([] without those arrays)."""
-    ids = polydata.GetCellData().GetArray("MaterialIds")
-    names = polydata.GetFieldData().GetAbstractArray("MaterialNames")
-    if ids is None or names is None or not names.IsA("vtkStringArray"):
-        return []
-    names = [names.GetValue(i) for i in range(names.GetNumberOfValues())]
-    values = vtk_to_numpy(ids).reshape(-1).astype(np.int32)
-    if len(names) > 1 and names[1] == "NO_MATERIAL" and names[0] != "NO_MATERIAL":
-        values = np.where(values == 1, 0, values)
-    set_surfaces(polydata, values, names, surface_array)
-    return names
-
-
-def _leaves(data, name, out):
-    """(name, data set) of every leaf of a composite data set, depth first."""
-    it = data.NewIterator()
-    it.UnRegister(None)
-    it.InitTraversal()
-    while not it.IsDoneWithTraversal():
-        leaf = it.GetCurrentDataObject()
-        info = it.GetCurrentMetaData() if it.HasCurrentMetaData() else None
-        label = info.Get(vtkCompositeDataSet.NAME()) if info is not None and \
-            info.Has(vtkCompositeDataSet.NAME()) else None
-        out.append((label, it.GetCurrentFlatIndex(), leaf))
-        it.GoToNextItem()
-    return out
-
-
-def merge_blocks(data, surface_array="SurfaceId"):
-    """One vtkPolyData from a multiblock or partitioned data set collection:
-    every block is a surface (SurfaceId = its index, SurfaceNames its name);
-    a partitioned data set's partitions are one surface. Non-polygonal blocks
-    contribute their outer surface. Arrays not on every block are dropped
-    (vtkAppendPolyData)."""
-    from vtkmodules.vtkFiltersCore import vtkAppendPolyData
-    from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
-
-    blocks = []  # (name, [data sets])
-    if data.IsA("vtkPartitionedDataSetCollection"):
-        for b in range(data.GetNumberOfPartitionedDataSets()):
-            pds = data.GetPartitionedDataSet(b)
-            info = data.GetMetaData(b) if data.HasMetaData(b) else None
-            label = info.Get(vtkCompositeDataSet.NAME()) if info is not None and \
-                info.Has(vtkCompositeDataSet.NAME()) else None
-            parts = [pds.GetPartition(p) for p in range(pds.GetNumberOfPartitions())]
-            blocks.append((label or "block%d" % b, [p for p in parts if p is not None]))
-    else:
-        for label, flat, leaf in _leaves(data, None, []):
-            blocks.append((label or "block%d" % flat, [leaf]))
-    names = [n for n, _ in blocks]
-    seen = {}
-    for i, n in enumerate(names):
-        if n in seen:
-            raise MaterialError("blocks %d and %d are both named \"%s\": block names must be "
-                                "unique to select materials by name" % (seen[n], i, n))
-        seen[n] = i
-    append = vtkAppendPolyData()
-    count = 0
-    for sid, (_, parts) in enumerate(blocks):
-        for part in parts:
-            if not part.IsA("vtkDataSet") or part.GetNumberOfCells() == 0:
-                continue
-            if part.IsA("vtkPolyData"):
-                pd = vtkPolyData()
-                pd.ShallowCopy(part)
-            else:
-                s = vtkDataSetSurfaceFilter()
-                s.SetInputData(part)
-                s.Update()
-                pd = s.GetOutput()
-            ids = numpy_to_vtk(np.full(pd.GetNumberOfCells(), sid, dtype=np.int32), deep=1,
-                               array_type=vtkIntArray().GetDataType())
-            ids.SetName(surface_array)
-            pd.GetCellData().AddArray(ids)
-            append.AddInputData(pd)
-            count += 1
-    merged = vtkPolyData()
-    if count:
-        append.Update()
-        merged.ShallowCopy(append.GetOutput())
-    s = vtkStringArray()
-    s.SetName(SURFACE_NAMES)
-    for n in names:
-        s.InsertNextValue(n)
-    merged.GetFieldData().AddArray(s)
-    return merged
 
 
 # --- The material file ----------------------------------------------------

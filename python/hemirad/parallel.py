@@ -1,17 +1,11 @@
-"""Parallel runs of the pipeline under MPI. Re-exported by hemirad.pipeline."""
+"""Parallel runs of the command line under MPI: each process's piece of the
+scene, the result gathered on process 0 or written as one .pvtu."""
 import os
 
 from vtkmodules.vtkCommonDataModel import vtkPolyData
 
-
-def _error(message):
-    from .pipeline import PipelineError
-    return PipelineError(message)
-
-
-def _grid(polydata):
-    from .pipeline import to_unstructured_grid
-    return to_unstructured_grid(polydata)
+from .errors import PipelineError
+from .pipeline import to_unstructured_grid
 
 
 # Parallel runs (mpiexec -n K pvbatch --symmetric .../pvbatch_main.py) -----
@@ -39,7 +33,7 @@ def parallel_context():
         from paraview.modules.vtkRemotingCore import vtkProcessModule
         pm = vtkProcessModule.GetProcessModule()
         if pm is not None and not pm.GetSymmetricMPIMode():
-            raise _error("a parallel run of the pipeline needs every process to run it: "
+            raise PipelineError("a parallel run of the pipeline needs every process to run it: "
                                 "use pvbatch --symmetric")
     except ImportError:
         pass
@@ -95,7 +89,7 @@ def piece_of(surface, rank, size):
     for i in range(cd.GetNumberOfArrays()):
         a = cd.GetArray(i)
         if a is None:
-            raise _error("cell array '%s' is not numeric: a parallel run cannot split it"
+            raise PipelineError("cell array '%s' is not numeric: a parallel run cannot split it"
                                 % cd.GetAbstractArray(i).GetName())
         piece.GetCellData().AddArray(
             _rows([(a, nv + nl + p0, p1 - p0), (a, nv + nl + npo + s0, s1 - s0)], a))
@@ -137,7 +131,7 @@ def write_pvtu(result, path, controller=None):
     size = controller.GetNumberOfProcesses() if controller else 1
     writer = vtkXMLPUnstructuredGridWriter()
     writer.SetFileName(path)
-    writer.SetInputData(_grid(result))
+    writer.SetInputData(to_unstructured_grid(result))
     writer.SetNumberOfPieces(size)
     writer.SetStartPiece(rank)
     writer.SetEndPiece(rank)
@@ -146,4 +140,4 @@ def write_pvtu(result, path, controller=None):
     writer.SetDataModeToBinary()
     writer.SetCompressorTypeToZLib()
     if not writer.Write():
-        raise _error("cannot write '%s'" % path)
+        raise PipelineError("cannot write '%s'" % path)

@@ -1,51 +1,25 @@
-"""Pictures of a result: tone-mapped PNG renderings (with hemisphere glyphs)
-and the convergence plot. Re-exported by hemirad.pipeline."""
+"""Pictures of a result: PNG renderings of RadiosityColor (with hemisphere
+glyphs) and the convergence plot.
+
+The one tone map is the filter's: RadiosityColor (its Exposure, WhitePoint
+and WhiteBalance) is drawn byte for byte, unlit, as the GUI shows it with
+Map Scalars off.
+"""
 import os
 
-from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
-from vtkmodules.vtkCommonDataModel import vtkPolyData
+from .errors import PipelineError
+
+COLORS = "RadiosityColor"
 
 
-def _error(message):
-    from .pipeline import PipelineError
-    return PipelineError(message)
+def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_back=True):
+    """Renders the filter's RadiosityColor to a PNG (needs a display: use xvfb-run).
 
-
-def tone_map(polydata, exposure=None):
-    """sRGB colours (unsigned char, 3 components) of Radiosity.
-
-    exposure None: radiosity is scaled so that the 90th percentile of the
-    non-emitting patches' luminance maps to 0.8, then gamma-encoded.
-    """
-    rad = polydata.GetCellData().GetArray("Radiosity")
-    emi = polydata.GetCellData().GetArray("Emission")
-    n = rad.GetNumberOfTuples()
-    if exposure is None:
-        lum = sorted(sum(rad.GetTuple3(i)) / 3.0 for i in range(n)
-                     if emi is None or max(emi.GetTuple3(i)) == 0.0)
-        ref = lum[int(0.9 * (len(lum) - 1))] if lum else 0.0
-        exposure = 0.8 / ref if ref > 0 else 1.0
-    colors = vtkUnsignedCharArray()
-    colors.SetName("RadiosityColor")
-    colors.SetNumberOfComponents(3)
-    colors.SetNumberOfTuples(n)
-    for i in range(n):
-        rgb = []
-        for c in rad.GetTuple3(i):
-            v = min(1.0, max(0.0, c * exposure))
-            v = 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
-            rgb.append(int(round(255 * v)))
-        colors.SetTuple3(i, *rgb)
-    return colors
-
-
-def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyphs=None,
-               cull_back=True):
-    """Renders the radiosity colours to a PNG (needs a display: use xvfb-run).
-
-    Colours: the filter's RadiosityColor (its Exposure, WhitePoint and
-    WhiteBalance), as the GUI shows it with Map Scalars off; without that
-    array, or with `exposure` (a multiplier of W/m^2), tone_map's.
+    Each cell's pixels are its RadiosityColor bytes exactly: unlit (ambient
+    1, diffuse 0, no specular), flat, direct scalars (Map Scalars off), no
+    anti-aliasing, no tone mapping, sRGB bytes written as they are. Raises
+    PipelineError when `polydata` has no RadiosityColor (it is the filter's
+    output array; its Exposure, WhitePoint and WhiteBalance set the colours).
 
     camera: dict(position=, focal_point=, view_up=, view_angle=) or None for
     a camera that frames the whole surface from 30 degrees to the side and
@@ -55,37 +29,48 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
     on), so a closed room seen from outside shows its inside, cut away; off
     for two-sided scenes.
     """
-    from vtkmodules.vtkIOImage import vtkPNGWriter
-    from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
-                                             vtkRenderWindow, vtkWindowToImageFilter)
+    from vtkmodules.vtkRenderingCore import vtkRenderer
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL backend)
 
-    shown = vtkPolyData()
-    shown.ShallowCopy(polydata)
-    colors = polydata.GetCellData().GetArray("RadiosityColor")
-    if colors is None or exposure is not None:
-        shown.GetCellData().ShallowCopy(polydata.GetCellData())
-        shown.GetCellData().AddArray(tone_map(polydata, exposure))
-    shown.GetCellData().SetActiveScalars("RadiosityColor")
-    mapper = vtkPolyDataMapper()
-    mapper.SetInputData(shown)
-    mapper.SetScalarModeToUseCellData()
-    mapper.SetColorModeToDirectScalars()
-    actor = vtkActor()
-    actor.SetMapper(mapper)
-    # Radiosity is the exitance itself: show it unlit.
-    actor.GetProperty().LightingOff()
-    if cull_back:
-        actor.GetProperty().BackfaceCullingOn()
     ren = vtkRenderer()
-    ren.AddActor(actor)
+    ren.AddActor(_color_actor(polydata, cull_back))
     if glyphs is not None and glyphs.GetNumberOfCells() > 0:
         ren.AddActor(_glyph_actor(glyphs))
     ren.SetBackground(0.0, 0.0, 0.0)
-    win = vtkRenderWindow()
-    win.SetOffScreenRendering(1)
-    win.SetSize(*size)
-    win.AddRenderer(ren)
+    ren.UseFXAAOff()  # and no render passes: no tone mapping pass either
+    _place_camera(ren, camera)
+    _write_png(ren, size, path)
+
+
+def _color_actor(polydata, cull_back):
+    """An actor drawing each cell in its RadiosityColor bytes, unlit."""
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+    if polydata.GetCellData().GetArray(COLORS) is None:
+        raise PipelineError("no %s cell array to render: it is vtkHemisphereRadiosity's "
+                            "output (render the filter's result)" % COLORS)
+    mapper = vtkPolyDataMapper()
+    mapper.SetInputData(polydata)
+    mapper.SetScalarModeToUseCellFieldData()
+    mapper.SelectColorArray(COLORS)
+    mapper.SetColorModeToDirectScalars()
+    mapper.ScalarVisibilityOn()
+    actor = vtkActor()
+    actor.SetMapper(mapper)
+    # Radiosity is the exitance itself: the colour is the pixel, unlit.
+    prop = actor.GetProperty()
+    prop.LightingOff()
+    prop.SetAmbient(1.0)
+    prop.SetDiffuse(0.0)
+    prop.SetSpecular(0.0)
+    prop.SetInterpolationToFlat()
+    if cull_back:
+        prop.BackfaceCullingOn()
+    return actor
+
+
+def _place_camera(ren, camera):
+    """The camera of `camera` (a dict), or 30 degrees to the side and 20
+    above the +z view of everything."""
     cam = ren.GetActiveCamera()
     if camera:
         cam.SetPosition(*camera["position"])
@@ -99,6 +84,17 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
         cam.Elevation(20.0)
         cam.OrthogonalizeViewUp()
         ren.ResetCamera()
+
+
+def _write_png(ren, size, path):
+    """Renders `ren` off screen at `size` pixels, without multisampling, to a PNG."""
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkWindowToImageFilter
+    win = vtkRenderWindow()
+    win.SetOffScreenRendering(1)
+    win.SetMultiSamples(0)
+    win.SetSize(*size)
+    win.AddRenderer(ren)
     win.Render()
     grab = vtkWindowToImageFilter()
     grab.SetInput(win)
@@ -109,6 +105,7 @@ def render_png(polydata, path, size=(800, 800), camera=None, exposure=None, glyp
     writer.SetFileName(path)
     writer.SetInputConnection(grab.GetOutputPort())
     writer.Write()
+    win.Finalize()
 
 
 def _glyph_actor(glyphs):
@@ -153,7 +150,7 @@ def plot_convergence(result, path):
     fd = result.GetFieldData()
     hist = fd.GetArray(HISTORY)
     if hist is None or hist.GetNumberOfComponents() < 5 or hist.GetNumberOfTuples() == 0:
-        raise _error(
+        raise PipelineError(
             "no convergence plot: the result has no %s field array (per-iteration unshot "
             "power and time); it comes from vtkHemisphereRadiosity's output (a file from an "
             "older HemiRad, or data passed through a filter that drops field data, has none)"
@@ -164,7 +161,7 @@ def plot_convergence(result, path):
     import matplotlib.pyplot as plt
     h = vtk_to_numpy(hist).reshape(hist.GetNumberOfTuples(), -1)
     if not np.isfinite(h[:, :4]).all():
-        raise _error("%s has non-finite values" % HISTORY)
+        raise PipelineError("%s has non-finite values" % HISTORY)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     for i, b in enumerate(np.unique(h[:, 0])):
         m = h[:, 0] == b

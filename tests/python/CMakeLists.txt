@@ -29,6 +29,12 @@ hemirad_python_test(python.progress test_progress.py)
 hemirad_python_test(python.limits test_limits.py)
 hemirad_python_test(python.materials test_materials.py)
 hemirad_python_test(python.api test_api.py)
+# One options table (hemirad.options) behind hemirad.solve and the command line.
+hemirad_python_test(python.options test_options.py)
+# The package's modules import each other without a cycle.
+hemirad_python_test(python.imports test_imports.py)
+# The PNG is RadiosityColor byte for byte (runs itself under xvfb-run).
+hemirad_python_test(python.render test_render.py)
 # python/examples/, each a smoke test with few rays (cornell_box renders under xvfb-run).
 foreach(example cornell_box user_mesh_with_materials strategy_sweep)
   hemirad_python_test(python.example.${example} test_examples.py ARGS ${example})

@@ -91,7 +91,7 @@ try:
     hemirad.solve(scene, strategy="Best")
     check(False, "an unknown strategy raises")
 except pipeline.PipelineError as e:
-    check("unknown strategy 'Best'" in str(e), "an unknown strategy: %s" % e)
+    check("strategy is 'Best'; it must be one of Uniform" in str(e), "an unknown strategy: %s" % e)
 try:
     hemirad.solve(None)
     check(False, "None raises")

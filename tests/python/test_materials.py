@@ -1,4 +1,4 @@
-"""Material files and surfaces of users' meshes (hemirad.materials, read_surface).
+"""Material files and surfaces of users' meshes (hemirad.materials, hemirad.readers).
 
 Real files written here: an .obj with two material groups, an .stl, a
 multiblock .vtm and a partitioned collection .vtpc; the arrays they produce,
@@ -13,7 +13,7 @@ import tempfile
 import numpy as np
 
 import hemirad
-from hemirad import materials, pipeline
+from hemirad import materials, pipeline, readers
 from testing import cell_array, check, finish, polydata
 from vtkmodules.vtkCommonDataModel import (vtkCompositeDataSet, vtkMultiBlockDataSet,
                                            vtkPartitionedDataSet, vtkPolyData,
@@ -52,18 +52,18 @@ check(mesh.GetNumberOfPolys() == 2, "the .obj reads as 2 polygons")
 check(cell_array(mesh, "SurfaceId") is not None and
       cell_array(mesh, "SurfaceId").tolist() == [0, 1],
       "OBJ materials give SurfaceId [0, 1] (%s)" % cell_array(mesh, "SurfaceId"))
-check(materials.surface_names(mesh) == ["lamp", "floor"],
+check(readers.surface_names(mesh) == ["lamp", "floor"],
       "SurfaceNames are the usemtl names in order, the first one right (ParaView 5.11's "
-      "MaterialNames misnames it): %s" % materials.surface_names(mesh))
+      "MaterialNames misnames it): %s" % readers.surface_names(mesh))
 
 # A material reused later and faces before any usemtl.
 obj3 = write("three.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
              "f 1 2 3\nusemtl red\nf 1 3 4\nusemtl white\nf 1 2 4\nusemtl red\nf 2 3 4\n")
 m3 = pipeline.read_surface(obj3)
 check(cell_array(m3, "SurfaceId").tolist() == [0, 1, 2, 1] and
-      materials.surface_names(m3) == ["NO_MATERIAL", "red", "white"],
+      readers.surface_names(m3) == ["NO_MATERIAL", "red", "white"],
       "faces before usemtl are NO_MATERIAL, a reused material keeps its id (%s %s)"
-      % (cell_array(m3, "SurfaceId"), materials.surface_names(m3)))
+      % (cell_array(m3, "SurfaceId"), readers.surface_names(m3)))
 # Read by vtkOBJReader itself (MaterialIds, misnamed first material): hemirad.solve
 # corrects it and gives the result of read_surface's own parsing, bitwise.
 from vtkmodules.vtkIOGeometry import vtkOBJReader  # noqa: E402
@@ -75,7 +75,7 @@ rd.Update()
 raw = rd.GetOutput()
 fixed = vtkPolyData()
 fixed.DeepCopy(raw)
-names = materials.obj_reader_surfaces(fixed)
+names = readers.obj_reader_surfaces(fixed)
 check([names[i] for i in cell_array(fixed, "SurfaceId")] == ["lamp", "floor", "floor", "lamp"],
       "obj_reader_surfaces corrects the reader's misnamed first material (%s, %s)"
       % (cell_array(fixed, "SurfaceId").tolist(), names))
@@ -90,7 +90,7 @@ check(np.array_equal(cell_array(a, "Radiosity"), cell_array(b, "Radiosity")) and
 # Groups (g) when there is no usemtl.
 objg = write("groups.obj", SQUARES_V + "g top\nf 5 8 7 6\ng bottom\nf 1 2 3 4\n")
 mg = pipeline.read_surface(objg)
-check(materials.surface_names(mg) == ["top", "bottom"] and
+check(readers.surface_names(mg) == ["top", "bottom"] and
       cell_array(mg, "SurfaceId").tolist() == [0, 1], "without usemtl the g groups are the surfaces")
 plain = pipeline.read_surface(write("plain.obj", SQUARES_V + "f 1 2 3 4\nf 5 8 7 6\n"))
 check(cell_array(plain, "SurfaceId") is None, "an .obj without usemtl or groups gets no SurfaceId")
@@ -167,8 +167,8 @@ mw.Write()
 merged = pipeline.read_surface(vtm)
 check(merged.GetNumberOfCells() == 3 and cell_array(merged, "SurfaceId").tolist() == [0, 1, 1],
       "the .vtm merges into 3 cells with SurfaceId [0, 1, 1] (%s)" % cell_array(merged, "SurfaceId"))
-check(materials.surface_names(merged) == ["ceiling lamp", "floor"],
-      "block names are the surface names: %s" % materials.surface_names(merged))
+check(readers.surface_names(merged) == ["ceiling lamp", "floor"],
+      "block names are the surface names: %s" % readers.surface_names(merged))
 vmat = write("vtm.json", '{"ceiling lamp": {"emission": 5, "reflectance": 0},\n'
              ' "floor": {"reflectance": 0.6}}\n')
 sol = hemirad.solve(merged, strategy="Uniform", rays=100000, seed=2, materials=vmat)
@@ -195,9 +195,9 @@ pdc.SetPartitionedDataSet(0, p0)
 pdc.SetPartitionedDataSet(1, p1)
 pdc.GetMetaData(0).Set(vtkCompositeDataSet.NAME(), "lamp")
 pdc.GetMetaData(1).Set(vtkCompositeDataSet.NAME(), "floor")
-mpdc = materials.merge_blocks(pdc)
+mpdc = readers.merge_blocks(pdc)
 check(cell_array(mpdc, "SurfaceId").tolist() == [0, 1, 1, 1, 1] and
-      materials.surface_names(mpdc) == ["lamp", "floor"],
+      readers.surface_names(mpdc) == ["lamp", "floor"],
       "a partitioned collection: one surface per partitioned data set (%s)"
       % cell_array(mpdc, "SurfaceId"))
 try:
@@ -218,13 +218,13 @@ dup.SetNumberOfBlocks(2)
 for i in range(2):
     dup.SetBlock(i, obj_lamp)
     dup.GetMetaData(i).Set(vtkCompositeDataSet.NAME(), "same")
-msg = error_of(materials.merge_blocks, dup)
+msg = error_of(readers.merge_blocks, dup)
 check(msg is not None and "blocks 0 and 1 are both named \"same\"" in msg, "duplicate block names: %s" % msg)
 
 # --- A SurfaceId array in a .vtp selects by id; unlisted cells keep the mesh's own. ---
 pd = polydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], [(0, 1, 2), (0, 2, 3)],
               reflectance=[0.1, 0.2])
-materials.set_surfaces(pd, [4, 7], [])
+readers.set_surfaces(pd, [4, 7], [])
 materials.apply(pd, {"7": {"reflectance": 0.9}})
 check(np.array_equal(cell_array(pd, "Reflectance"), [[0.1] * 3, [0.9] * 3]),
       "key \"7\" sets SurfaceId 7, the other cell keeps its Reflectance")
@@ -284,7 +284,7 @@ p = subprocess.run([PVPYTHON, "-m", "hemirad", obj, "--materials", mat, "--prepa
 check(p.returncode == 0 and "wrote %s (2 cells, not solved)" % prep in p.stdout,
       "--prepare writes the mesh without solving (%s)" % (p.stdout + p.stderr)[-200:])
 back = pipeline.read_surface(prep)
-check(materials.surface_names(back) == ["lamp", "floor"] and
+check(readers.surface_names(back) == ["lamp", "floor"] and
       np.array_equal(cell_array(back, "Emission"), [[10, 8, 6], [0, 0, 0]]) and
       cell_array(back, "Radiosity") is None,
       "the prepared .vtp has SurfaceNames, the materials and no result")

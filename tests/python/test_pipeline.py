@@ -7,6 +7,7 @@ import tempfile
 import numpy as np
 
 from hemirad import pipeline, vtkCornellBoxSource
+from hemirad.__main__ import ProgressBar, parser
 from testing import cell_array, check, field, finish, polydata
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
@@ -50,7 +51,7 @@ check(code == 0 and "wrote res.vtu" in out, "CLI on a .vtp exits 0 (%s)" % err.s
 check("304 patches" in out and "energy balance error" in out and "iterations" in out,
       "CLI prints the summary line: %s" % out.strip().splitlines()[-1:])
 grid = read_vtu(os.path.join(work, "res.vtu"))
-direct, warnings = pipeline.solve(scene, rays=100000, seed=3)
+direct, warnings = pipeline.solve(scene, rays=100000, seed=3, strategy="Uniform")
 same = grid.GetNumberOfCells() == direct.GetNumberOfCells() == 304
 for name in ("Radiosity", "Irradiance", "RadiosityStdError", "Emission", "Reflectance",
              "SurfaceId", "TransportRays"):
@@ -109,7 +110,8 @@ check(code == 0 and read_vtu(os.path.join(work, "empty_out.vtu")).GetNumberOfCel
       "only vertex cells: exit 0 and an empty VTU (%s)" % err.strip()[-200:])
 check("Ignored 2 vertex cells: " in err, "only vertex cells: the warning says they were ignored")
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
-check(code == 2 and "--seed is -5" in err and ">= 0" in err, "a negative seed is refused, not clamped")
+check(code == 2 and "--seed is -5; it must be an integer in [0, 2^63 - 1]" in err,
+      "a negative seed is refused, not clamped")
 code, out, err = cli(vtp, "-o", "x.vtu", "--batches", "1")
 check(code == 2 and "--batches is 1" in err, "batches out of range is refused")
 code, out, err = cli(vtp, "-o", "vs.vtu", "--rays", 50000, "--strategy", "VisibleSurface",
@@ -118,7 +120,6 @@ check(code == 0 and "strategy VisibleSurface" in out, "CLI runs --strategy Visib
       % (out.strip().splitlines() or [""])[-1])
 code, out, err = cli("--help")
 check(code == 0 and "--rays" in out and "--seed" in out, "--help lists the options")
-from hemirad.__main__ import parser  # noqa: E402
 for action in parser()._actions:
     if not action.option_strings or action.dest == "help":
         continue
@@ -133,7 +134,7 @@ for action in parser()._actions:
                                                                      action.default))
 for option, unit in (("--emission-array", "W/m^2"), ("--exposure", "stops"),
                      ("--white-point", "W/m^2"),
-                     ("--glyph-scale", "sqrt(patch area)"), ("--materials", "W/m^2")):
+                     ("--glyph-scale", "sqrt of its area"), ("--materials", "W/m^2")):
     action = [a for a in parser()._actions if option in a.option_strings][0]
     check(unit in action.help, "%s gives its unit (%s)" % (option, unit))
 
@@ -209,7 +210,7 @@ class Tty:
 
 
 tty = Tty()
-bar = pipeline.ProgressBar(tty)
+bar = ProgressBar(tty)
 for k in range(0, 101, 10):
     bar(k / 100.0, "Shooting, batch 1 of 8")
 bar.done()
@@ -217,7 +218,7 @@ check(tty.text.count("\r[") == 11 and "[#########################] 100% Shooting
       and tty.text.endswith("\n"), "the progress bar draws 0..100% on a terminal")
 quiet = Tty()
 quiet.isatty = lambda: False
-bar = pipeline.ProgressBar(quiet)
+bar = ProgressBar(quiet)
 bar(0.5, "x")
 bar.done()
 check(quiet.text == "", "no progress bar when stderr is not a terminal")

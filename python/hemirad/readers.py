@@ -1,0 +1,314 @@
+"""Meshes for the filter: mesh files, the Cornell box, and their surfaces.
+
+Surfaces (for material files, see :mod:`hemirad.materials`) are the integer
+cell array ``SurfaceId`` with their names in the field array
+``SurfaceNames`` (index = surface id):
+
+- ``.obj``: the ``usemtl`` materials, in order of first use (faces before the
+  first ``usemtl`` are ``NO_MATERIAL``); without ``usemtl``, the ``g`` groups.
+  (ParaView 5.11's vtkOBJReader also writes ``MaterialIds``/``MaterialNames``,
+  but it names the first material wrongly when no face precedes the first
+  ``usemtl``; the file's own statements are used instead.)
+- multiblock (``.vtm``) and partitioned-dataset-collection (``.vtpc``)
+  files: every leaf block (every partitioned data set) is one surface, named
+  by its block name (``block<N>`` when it has none); the blocks are merged
+  into one vtkPolyData.
+- ``.vtp``/``.vtu``/``.vtk``: a ``SurfaceId`` cell array when the file has one
+  (names from a ``SurfaceNames`` field array, if any).
+- ``.stl``/``.ply`` and files without any of these: no surfaces.
+"""
+import os
+
+import numpy as np
+
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand, vtkIntArray, vtkStringArray
+from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkPolyData
+
+from .HemiRadFilters import vtkCornellBoxSource
+from .errors import PipelineError, collect, strip_vtk_prefix
+
+READERS = {
+    ".vtp": ("vtkmodules.vtkIOXML", "vtkXMLPolyDataReader"),
+    ".vtu": ("vtkmodules.vtkIOXML", "vtkXMLUnstructuredGridReader"),
+    ".vtk": ("vtkmodules.vtkIOLegacy", "vtkDataSetReader"),
+    ".stl": ("vtkmodules.vtkIOGeometry", "vtkSTLReader"),
+    ".ply": ("vtkmodules.vtkIOPLY", "vtkPLYReader"),
+    ".obj": ("vtkmodules.vtkIOGeometry", "vtkOBJReader"),
+    ".vtm": ("vtkmodules.vtkIOXML", "vtkXMLMultiBlockDataReader"),
+    ".vtpc": ("vtkmodules.vtkIOXML", "vtkXMLPartitionedDataSetCollectionReader"),
+}
+SURFACE_NAMES = "SurfaceNames"
+
+
+# --- Files and sources ----------------------------------------------------
+
+def read_surface(path, surface_array="SurfaceId"):
+    """Reads a mesh file and returns its surface as vtkPolyData.
+
+    Surfaces for materials: an .obj file's usemtl materials (or g groups)
+    and a multiblock (.vtm) or partitioned data set collection's (.vtpc)
+    blocks become the integer cell array `surface_array` with their names in
+    the field array SurfaceNames; blocks are merged into one vtkPolyData.
+    Other data sets: their outer surface. Raises PipelineError for a file
+    that is missing, of an unknown kind or unreadable.
+    """
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in READERS:
+        raise PipelineError("cannot read '%s': the extension must be one of %s"
+                            % (path, " ".join(sorted(READERS))))
+    if not os.path.isfile(path):
+        raise PipelineError("no such file: '%s'" % path)
+    data = _read(path, ext)
+    if data.IsA("vtkCompositeDataSet"):
+        try:
+            return merge_blocks(data, surface_array)
+        except PipelineError as e:
+            raise PipelineError("'%s': %s" % (path, e)) from None
+    if isinstance(data, vtkPolyData) and ext == ".obj":
+        obj_surfaces(data, path, surface_array)
+    return as_surface(data, surface_array)
+
+
+def _read(path, ext):
+    """The data object of a mesh file (PipelineError with the reader's message)."""
+    module, cls = READERS[ext]
+    reader = getattr(__import__(module, fromlist=[cls]), cls)()
+    reader.SetFileName(path)
+    errors = collect(reader, vtkCommand.ErrorEvent)
+    reader.Update()
+    data = reader.GetOutputDataObject(0)
+    if errors or data is None:
+        hint = ""
+        if ext in (".vtp", ".vtu") and _has_appended_data(path):
+            hint = (" (a known problem of ParaView 5.11 with Debian 12's expat: XML files with"
+                    " appended data do not parse; save the file with binary or ascii data mode)")
+        raise PipelineError("cannot read '%s': %s%s" % (
+            path, strip_vtk_prefix(errors[-1]) if errors else "no data", hint))
+    return data
+
+
+def _has_appended_data(path):
+    with open(path, "rb") as f:
+        return b"<AppendedData" in f.read(1 << 20)
+
+
+def cornell_box(resolution=8):
+    """The Cornell box (vtkCornellBoxSource) with `resolution` patches per face edge."""
+    src = vtkCornellBoxSource()
+    src.SetResolution(resolution)
+    src.Update()
+    return src.GetOutput()
+
+
+def as_surface(data, surface_array="SurfaceId"):
+    """A vtkPolyData for the filter: polydata as is, composite data merged
+    (one surface per block), other data sets' outer surface."""
+    if data is None:
+        raise PipelineError("no input data (None)")
+    if isinstance(data, vtkPolyData):
+        return data
+    if data.IsA("vtkCompositeDataSet"):
+        return merge_blocks(data, surface_array)
+    if data.IsA("vtkDataSet"):
+        return _outer_surface(data)
+    raise PipelineError("cannot solve a %s: give a vtkPolyData, another data set or a "
+                        "multiblock of them" % data.GetClassName())
+
+
+def _outer_surface(data):
+    from vtkmodules.vtkFiltersGeometry import vtkDataSetSurfaceFilter
+    s = vtkDataSetSurfaceFilter()
+    s.SetInputData(data)
+    s.Update()
+    return s.GetOutput()
+
+
+# --- Surfaces -------------------------------------------------------------
+
+def set_surfaces(polydata, ids, names, surface_array="SurfaceId"):
+    """Adds the integer cell array `surface_array` (one id per cell) and the
+    field array SurfaceNames (names[i] is surface i's name)."""
+    ids = np.asarray(ids, dtype=np.int32)
+    if len(ids) != polydata.GetNumberOfCells():
+        raise PipelineError("%d surface ids for %d cells" % (len(ids), polydata.GetNumberOfCells()))
+    arr = numpy_to_vtk(ids, deep=1, array_type=vtkIntArray().GetDataType())
+    arr.SetName(surface_array)
+    polydata.GetCellData().AddArray(arr)
+    polydata.GetFieldData().AddArray(_names_array(names))
+
+
+def _names_array(names):
+    s = vtkStringArray()
+    s.SetName(SURFACE_NAMES)
+    for n in names:
+        s.InsertNextValue(n)
+    return s
+
+
+def surface_names(polydata):
+    """The SurfaceNames field array as a list ([] when absent)."""
+    a = polydata.GetFieldData().GetAbstractArray(SURFACE_NAMES)
+    if a is None or not a.IsA("vtkStringArray"):
+        return []
+    return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
+
+
+def _obj_statements(path):
+    """(material name or None, group name or None) of each face ('f' line) of
+    an OBJ file, in order, with '\\' line continuations joined."""
+    faces = []
+    material, group = None, None
+    with open(path, "r", errors="replace") as f:
+        pending = ""
+        for raw in f:
+            line = pending + raw.rstrip("\r\n")
+            if line.endswith("\\"):
+                pending = line[:-1] + " "
+                continue
+            pending = ""
+            words = line.split()
+            if not words:
+                continue
+            if words[0] == "usemtl":
+                material = " ".join(words[1:]) or "NO_MATERIAL"
+            elif words[0] == "g":
+                group = " ".join(words[1:]) or "default"
+            elif words[0] == "f":
+                faces.append((material, group))
+    return faces
+
+
+def obj_surfaces(polydata, path, surface_array="SurfaceId"):
+    """SurfaceId and SurfaceNames from an OBJ file's usemtl (or else g)
+    statements; returns the names, or [] when the file has neither (or when
+    its faces do not match the reader's polygons, which is then left alone)."""
+    faces = _obj_statements(path)
+    nv, nl = polydata.GetNumberOfVerts(), polydata.GetNumberOfLines()
+    if not faces or len(faces) != polydata.GetNumberOfPolys() or polydata.GetNumberOfStrips():
+        return []
+    if any(m is not None for m, _ in faces):
+        keys = [m or "NO_MATERIAL" for m, _ in faces]
+    elif len({g for _, g in faces}) > 1:
+        keys = [g or "default" for _, g in faces]
+    else:
+        return []
+    names = list(dict.fromkeys(keys))
+    index = {n: i for i, n in enumerate(names)}
+    # Vertex and line cells come first in a vtkPolyData; the filter drops them.
+    ids = [-1] * (nv + nl) + [index[k] for k in keys]
+    set_surfaces(polydata, ids, names, surface_array)
+    return names
+
+
+def obj_reader_surfaces(polydata, surface_array="SurfaceId"):
+    """SurfaceId and SurfaceNames from vtkOBJReader's MaterialIds cell array
+    and MaterialNames field array, when the file itself is not at hand.
+
+    ParaView 5.11's reader misnames the first material when no face comes
+    before the first usemtl: its faces get id 1, whose name is NO_MATERIAL,
+    while the name is at index 0 (which later uses of it get). Ids 1 are
+    then renumbered 0. Returns the names ([] without those arrays)."""
+    ids = polydata.GetCellData().GetArray("MaterialIds")
+    names = polydata.GetFieldData().GetAbstractArray("MaterialNames")
+    if ids is None or names is None or not names.IsA("vtkStringArray"):
+        return []
+    names = [names.GetValue(i) for i in range(names.GetNumberOfValues())]
+    values = vtk_to_numpy(ids).reshape(-1).astype(np.int32)
+    if len(names) > 1 and names[1] == "NO_MATERIAL" and names[0] != "NO_MATERIAL":
+        values = np.where(values == 1, 0, values)
+    set_surfaces(polydata, values, names, surface_array)
+    return names
+
+
+def is_obj_reader_output(polydata, surface_array="SurfaceId"):
+    """True for vtkOBJReader output not read by read_surface: MaterialIds and
+    MaterialNames, but no `surface_array`."""
+    return (polydata.GetCellData().GetArray(surface_array) is None and
+            polydata.GetCellData().GetArray("MaterialIds") is not None and
+            polydata.GetFieldData().GetAbstractArray("MaterialNames") is not None)
+
+
+# --- Composite data -------------------------------------------------------
+
+def _block_name(info):
+    if info is not None and info.Has(vtkCompositeDataSet.NAME()):
+        return info.Get(vtkCompositeDataSet.NAME())
+    return None
+
+
+def _leaves(data):
+    """(name or None, flat index, data set) of every leaf of a composite
+    data set, depth first."""
+    out = []
+    it = data.NewIterator()
+    it.UnRegister(None)
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        info = it.GetCurrentMetaData() if it.HasCurrentMetaData() else None
+        out.append((_block_name(info), it.GetCurrentFlatIndex(), it.GetCurrentDataObject()))
+        it.GoToNextItem()
+    return out
+
+
+def _blocks(data):
+    """[(surface name, [data sets])]: a partitioned data set collection's
+    partitioned data sets, or a multiblock's leaves."""
+    if not data.IsA("vtkPartitionedDataSetCollection"):
+        return [(label or "block%d" % flat, [leaf]) for label, flat, leaf in _leaves(data)]
+    blocks = []
+    for b in range(data.GetNumberOfPartitionedDataSets()):
+        pds = data.GetPartitionedDataSet(b)
+        label = _block_name(data.GetMetaData(b) if data.HasMetaData(b) else None)
+        parts = [pds.GetPartition(p) for p in range(pds.GetNumberOfPartitions())]
+        blocks.append((label or "block%d" % b, [p for p in parts if p is not None]))
+    return blocks
+
+
+def _check_unique(names):
+    seen = {}
+    for i, n in enumerate(names):
+        if n in seen:
+            raise PipelineError("blocks %d and %d are both named \"%s\": block names must be "
+                                "unique to select materials by name" % (seen[n], i, n))
+        seen[n] = i
+
+
+def _tagged_polydata(part, sid, surface_array):
+    """A block's polydata (its outer surface if not polygonal) with every
+    cell's `surface_array` = sid."""
+    if part.IsA("vtkPolyData"):
+        pd = vtkPolyData()
+        pd.ShallowCopy(part)
+    else:
+        pd = _outer_surface(part)
+    ids = numpy_to_vtk(np.full(pd.GetNumberOfCells(), sid, dtype=np.int32), deep=1,
+                       array_type=vtkIntArray().GetDataType())
+    ids.SetName(surface_array)
+    pd.GetCellData().AddArray(ids)
+    return pd
+
+
+def merge_blocks(data, surface_array="SurfaceId"):
+    """One vtkPolyData from a multiblock or partitioned data set collection:
+    every block is a surface (SurfaceId = its index, SurfaceNames its name);
+    a partitioned data set's partitions are one surface. Non-polygonal blocks
+    contribute their outer surface. Arrays not on every block are dropped
+    (vtkAppendPolyData). Raises PipelineError for two blocks of one name."""
+    from vtkmodules.vtkFiltersCore import vtkAppendPolyData
+    blocks = _blocks(data)
+    names = [n for n, _ in blocks]
+    _check_unique(names)
+    append = vtkAppendPolyData()
+    count = 0
+    for sid, (_, parts) in enumerate(blocks):
+        for part in parts:
+            if part.IsA("vtkDataSet") and part.GetNumberOfCells() > 0:
+                append.AddInputData(_tagged_polydata(part, sid, surface_array))
+                count += 1
+    merged = vtkPolyData()
+    if count:
+        append.Update()
+        merged.ShallowCopy(append.GetOutput())
+    merged.GetFieldData().AddArray(_names_array(names))
+    return merged
