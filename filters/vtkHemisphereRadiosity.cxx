@@ -37,16 +37,6 @@ using hemirad::Setting;
 using hemirad::SettingKind;
 using hemirad::SettingSpec;
 
-// The public enumerations are the tables' values.
-static_assert(vtkHemisphereRadiosity::UNIFORM == static_cast<int>(hemirad::Strategy::Uniform) &&
-                  vtkHemisphereRadiosity::AUTO == static_cast<int>(hemirad::Strategy::Auto) &&
-                  vtkHemisphereRadiosity::AUTO + 1 == std::size(hemirad::kStrategies),
-              "StrategyType follows the strategy table");
-static_assert(vtkHemisphereRadiosity::ADAPTIVE == static_cast<int>(hemirad::Subdivision::Adaptive),
-              "SubdivisionType follows the Subdivision choices");
-static_assert(vtkHemisphereRadiosity::PER_LEAF == static_cast<int>(hemirad::Allocation::PerLeaf),
-              "AllocationType follows the Allocation choices");
-
 // ---------------------------------------------------------------------------
 // Properties: each row of the settings table bound to its member.
 

@@ -107,21 +107,10 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkTypeMacro(vtkHemisphereRadiosity, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Ray-distribution strategies: the values of hemirad::Strategy, the rows
-  /// of the strategy table (hemirad/strategy.h), whose names the Strategy
-  /// field data and the plugin's drop-down use.
-  enum StrategyType {
-    UNIFORM = 0,
-    LOCAL_DENSITY = 1,
-    GLOBAL_DENSITY = 2,
-    GLOBAL_DENSITY_DYNAMIC = 3,
-    VISIBLE_SURFACE = 4,
-    VISIBLE_SURFACE_NEIGHBOURS = 5,
-    VISIBLE_SURFACE_DYNAMIC = 6,
-    AUTO = 7
-  };
-  enum SubdivisionType { REGULAR = 0, ADAPTIVE = 1 };
-  enum AllocationType { PROJECTED = 0, PER_LEAF = 1 };
+  // Strategy, Subdivision and Allocation take the values of the engine's
+  // tables (hemirad::Strategy: the rows of hemirad/strategy.h; the choices
+  // of the Subdivision and Allocation settings, hemirad/settings.h); the
+  // filter restates none of them.
 
   ///@{
   /// How rays are spread over each patch's hemisphere. Uniform: plain

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "hemirad/criteria.h"
 #include "hemirad/settings.h"
 #include "hemirad/tone_map.h"
 #include "vtkCallbackCommand.h"
@@ -308,9 +309,9 @@ TEST(HemisphereRadiosity, DefaultsAndPrintSelfFollowTheSettingsTable) {
     const std::string line = std::string(s.name) + ": " + value + (*s.unit ? " " : "") + s.unit;
     EXPECT_TRUE(contains(text, line + "\n")) << line << " in\n" << text;
   }
-  EXPECT_EQ(f->GetStrategy(), vtkHemisphereRadiosity::AUTO);
+  EXPECT_EQ(f->GetStrategy(), static_cast<int>(hemirad::Strategy::Auto));
   EXPECT_EQ(f->GetRays(), 1000000);
-  EXPECT_EQ(f->GetSubdivision(), vtkHemisphereRadiosity::ADAPTIVE);
+  EXPECT_EQ(f->GetSubdivision(), static_cast<int>(hemirad::Subdivision::Adaptive));
   EXPECT_TRUE(f->GetWhiteBalance());
   EXPECT_EQ(f->GetMaxLevelMaxValue(), 8);
   EXPECT_EQ(f->GetSubdivisionMaxValue(), 1);
