@@ -72,7 +72,7 @@ MemoryEstimate estimateMemory(const SceneDescription& d, const MemoryPlan& plan)
   const uint64_t perPatch = uint64_t{1} << (2 * (std::max(0, plan.maxLevel) + 1));  // 4^(L+1)
   const uint64_t cap = plan.maxLeaves;
   e.leafBound = shooting > cap / perPatch ? cap : shooting * perPatch;
-  e.hemispheres = 400.0 * static_cast<double>(e.leafBound);
+  e.hemispheres = kBytesPerLeaf * static_cast<double>(e.leafBound);
   if (plan.dynamic) {
     e.rayLog = 8.0 * static_cast<double>(plan.raysPerBatch);
     e.hemispheres += e.rayLog;

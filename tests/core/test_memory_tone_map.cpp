@@ -55,13 +55,14 @@ TEST(Memory, EstimateOfAHandCountedScene) {
   // VisibleSurface at MaxLevel 1: 4^2 leaves for each of the 2 patches that can shoot.
   const MemoryEstimate vs = estimateMemory(d, plan(Strategy::VisibleSurface, 1));
   EXPECT_EQ(vs.leafBound, 32u);
-  EXPECT_EQ(vs.hemispheres, 400.0 * 32);
+  EXPECT_EQ(vs.hemispheres, kBytesPerLeaf * 32);
+  EXPECT_GE(kBytesPerLeaf, sizeof(HemisphereRegion) + sizeof(TriangleSampler) + 32);
   EXPECT_EQ(vs.rayLog, 0.0);
-  EXPECT_EQ(vs.total(), 2936.0 + 1240.0 + 12800.0);
+  EXPECT_EQ(vs.total(), 2936.0 + 1240.0 + kBytesPerLeaf * 32);
   // The Dynamic variant also logs 8 B per ray of an iteration: 1000 / 4 + 1.
   const MemoryEstimate dyn = estimateMemory(d, plan(Strategy::VisibleSurfaceDynamic, 1));
   EXPECT_EQ(dyn.rayLog, 8.0 * 251);
-  EXPECT_EQ(dyn.hemispheres, 12800.0 + 8.0 * 251);
+  EXPECT_EQ(dyn.hemispheres, kBytesPerLeaf * 32 + 8.0 * 251);
   // The sampler's leaf cap bounds the leaves.
   MemoryPlan capped = plan(Strategy::Auto, 1);
   capped.maxLeaves = 20;
@@ -87,17 +88,19 @@ TEST(Memory, PlanFollowsTheStrategyTable) {
 
 TEST(Memory, RefusalNamesTheEstimateTheLimitAndOnlyUsefulAdvice) {
   const SceneDescription d = fourPatches();
-  // MaxLevel 8: 2 x 4^9 leaves = 524288 x 400 B = 200 MiB.
+  // MaxLevel 8: 2 x 4^9 leaves = 524288 x kBytesPerLeaf (480 B: 240 MiB).
   const MemoryPlan vs = plan(Strategy::VisibleSurface, 8);
   const MemoryEstimate e = estimateMemory(d, vs);
-  EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{}), "");     // no limit
-  EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{201}), "");  // fits
+  const double mib = kBytesPerLeaf * 524288 / (1 << 20);
+  EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{}), "");                                // no limit
+  EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{static_cast<uint64_t>(mib) + 1}), "");  // fits
   const std::string m = memoryRefusal(e, vs, MemoryLimit{100});
-  EXPECT_EQ(m,
-            "the solve would need about 200.0 MiB (estimate: scene and ray-tracing index 0.0 "
-            "MiB, solver 0.0 MiB, hemispheres 200.0 MiB for up to 524288 leaves at MaxLevel 8), "
-            "more than MemoryLimit 100 MiB; lower MaxLevel, use the Uniform strategy or raise "
-            "MemoryLimit");
+  const std::string need = formatMiB(kBytesPerLeaf * 524288);
+  EXPECT_EQ(m, "the solve would need about " + need +
+                   " (estimate: scene and ray-tracing index 0.0 MiB, solver 0.0 MiB, hemispheres " +
+                   need +
+                   " for up to 524288 leaves at MaxLevel 8), more than MemoryLimit 100 MiB; lower "
+                   "MaxLevel, use the Uniform strategy or raise MemoryLimit");
   // VisibleSurface is always adaptive, so Regular does not make Adaptive advice right.
   const MemoryPlan vsRegular = plan(Strategy::VisibleSurface, 8, Subdivision::Regular);
   EXPECT_FALSE(has(memoryRefusal(e, vsRegular, MemoryLimit{100}), "Adaptive"));

@@ -40,13 +40,20 @@ MemoryPlan memoryPlan(Strategy strategy, const CriterionOptions& criterion,
 ///   point, 16 B per triangle) and 400 B per patch (patch record, materials,
 ///   output arrays);
 /// - solver: 310 B per patch (per-batch and result state);
-/// - hemispheres (strategies that subdivide): 400 B per leaf (spherical
-///   triangle, its sampler, allocation and stratification data) for at most
+/// - hemispheres (strategies that subdivide): kBytesPerLeaf per leaf
+///   (spherical triangle, its sampler, allocation and stratification data) for at most
 ///   4^(MaxLevel+1) leaves per patch that can shoot (canShoot: a triangle,
 ///   and emission or reflectance; degenerate triangles count, which only
 ///   overestimates), capped at the sampler's leaf limit; the *Dynamic
 ///   strategies also log 8 B per ray of an iteration (at most Rays / Batches).
 /// Regular subdivision reaches the leaf bound; adaptive usually stays below.
+/// What one hemisphere leaf costs: its region, its TriangleSampler and the
+/// samplers' per-leaf arrays (cumulative shares, mixture, ray density, the
+/// dynamic ratio), rounded up to 16 bytes; from the types themselves, so it
+/// stays true when they change (480 B with g++ 12 on x86_64).
+inline constexpr double kBytesPerLeaf = static_cast<double>(
+    (sizeof(HemisphereRegion) + sizeof(TriangleSampler) + 4 * sizeof(double) + 15) / 16 * 16);
+
 struct MemoryEstimate {
   double scene = 0.0, solver = 0.0;
   double hemispheres = 0.0;  ///< leaves and, for *Dynamic, the ray log
