@@ -93,8 +93,8 @@ def micro_kernels(path):
         data = json.load(f)
     ctx = data.get("context", {})
     print("`hemirad_bench_micro_kernels` (bench/micro_kernels.cpp): CPU time per call, one thread.")
-    print("Leaves: large = a level-0 quarter, horizon = the level-3 leaf along the horizon that")
-    print("the automatic method gives to Arvo, small = a level-5 leaf at the pole. Hemisphere")
+    print("Leaves: large = a level-0 quarter, horizon = the level-3 leaf with the lowest largest")
+    print("cosine (thin, along the horizon), small = a level-5 leaf at the pole. Hemisphere")
     print("builds and HemisphereSampler: one floor patch of a Cornell-like room (16 x 16 patches a")
     print("wall, two boxes), MaxLevel 3. Load average during the run: "
           f"{', '.join(f'{x:.1f}' for x in ctx.get('load_avg', []))}"
