@@ -29,11 +29,14 @@ void tessellate(const SphericalTriangle& t, int levels, std::vector<SphericalTri
 }
 }  // namespace
 
-std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
-                        const std::vector<vtkIdType>& patchCell, const GlyphRequest& request,
-                        vtkPolyData* out) {
-  std::string warning;
-  // Patches to show: the requested cells, or the most complex patches.
+namespace {
+
+// The patches to draw: the requested cells, or the GlyphCount most complex
+// patches; only this process's in a parallel run. `warning` names requested
+// cells that have no subdivided hemisphere.
+std::vector<uint32_t> chooseGlyphPatches(const Scene& scene, const HemisphereSampler& sampler,
+                                         const std::vector<vtkIdType>& patchCell,
+                                         const GlyphRequest& request, std::string& warning) {
   std::vector<uint32_t> chosen;
   if (!request.cellIds.empty()) {
     std::map<vtkIdType, uint32_t> patchOf;
@@ -64,56 +67,77 @@ std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
     chosen.erase(
         std::remove_if(chosen.begin(), chosen.end(), [&](uint32_t p) { return !request.owned[p]; }),
         chosen.end());
+  return chosen;
+}
 
+/// The glyph polydata under construction: points, triangles, cell arrays.
+struct GlyphArrays {
   vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
   vtkNew<vtkCellArray> polys;
   vtkNew<vtkIdTypeArray> patchId;
   vtkNew<vtkIntArray> level;
   vtkNew<vtkDoubleArray> density, rays, solid, projected;
   vtkNew<vtkTypeInt64Array> surface;
-  patchId->SetName("PatchId");
-  level->SetName("Level");
-  density->SetName("Density");
-  rays->SetName("Rays");
-  solid->SetName("SolidAngle");
-  projected->SetName("ProjectedSolidAngle");
-  surface->SetName("VisibleSurfaceId");
+  GlyphArrays() {
+    points->SetDataTypeToDouble();
+    patchId->SetName("PatchId");
+    level->SetName("Level");
+    density->SetName("Density");
+    rays->SetName("Rays");
+    solid->SetName("SolidAngle");
+    projected->SetName("ProjectedSolidAngle");
+    surface->SetName("VisibleSurfaceId");
+  }
+};
+
+// Patch p's hemisphere, each leaf tessellated to kSmoothLevel, on a sphere of
+// GlyphScale x sqrt(area) about the patch centroid.
+void drawHemisphere(const Scene& scene, const HemisphereSampler& sampler, uint32_t p,
+                    vtkIdType cell, double scale, GlyphArrays& g) {
+  const Patch& P = scene.patch(p);
+  const Frame frame(P.normal);
+  const glm::dvec3 centre = P.centroid + scene.center();
+  const double radius = scale * std::sqrt(P.area);
+  const auto& leaves = sampler.hemisphere(p).leaves;
+  const auto& total = sampler.totalLeafRays(p);
   std::vector<SphericalTriangle> pieces;
-  for (uint32_t p : chosen) {
-    const Patch& P = scene.patch(p);
-    const Frame frame(P.normal);
-    const glm::dvec3 centre = P.centroid + scene.center();
-    const double radius = request.scale * std::sqrt(P.area);
-    const auto& leaves = sampler.hemisphere(p).leaves;
-    const auto& total = sampler.totalLeafRays(p);
-    for (size_t k = 0; k < leaves.size(); ++k) {
-      const HemisphereRegion& leaf = leaves[k];
-      pieces.clear();
-      tessellate(leaf.triangle, std::max(0, kSmoothLevel - leaf.level), pieces);
-      for (const auto& t : pieces) {
-        vtkIdType ids[3];
-        const glm::dvec3 v[3] = {t.a, t.b, t.c};
-        for (int i = 0; i < 3; ++i) {
-          const glm::dvec3 x = centre + radius * frame.toWorld(v[i]);
-          ids[i] = points->InsertNextPoint(x.x, x.y, x.z);
-        }
-        polys->InsertNextCell(3, ids);
-        patchId->InsertNextValue(patchCell[p]);
-        level->InsertNextValue(leaf.level);
-        density->InsertNextValue(leaf.density);
-        rays->InsertNextValue(k < total.size() ? total[k] : 0.0);
-        solid->InsertNextValue(leaf.solidAngle);
-        projected->InsertNextValue(leaf.projected);
-        surface->InsertNextValue(leaf.visibleSurface == kSkySurface ? -1 : leaf.visibleSurface);
+  for (size_t k = 0; k < leaves.size(); ++k) {
+    const HemisphereRegion& leaf = leaves[k];
+    pieces.clear();
+    tessellate(leaf.triangle, std::max(0, kSmoothLevel - leaf.level), pieces);
+    for (const auto& t : pieces) {
+      vtkIdType ids[3];
+      const glm::dvec3 v[3] = {t.a, t.b, t.c};
+      for (int i = 0; i < 3; ++i) {
+        const glm::dvec3 x = centre + radius * frame.toWorld(v[i]);
+        ids[i] = g.points->InsertNextPoint(x.x, x.y, x.z);
       }
+      g.polys->InsertNextCell(3, ids);
+      g.patchId->InsertNextValue(cell);
+      g.level->InsertNextValue(leaf.level);
+      g.density->InsertNextValue(leaf.density);
+      g.rays->InsertNextValue(k < total.size() ? total[k] : 0.0);
+      g.solid->InsertNextValue(leaf.solidAngle);
+      g.projected->InsertNextValue(leaf.projected);
+      g.surface->InsertNextValue(leaf.visibleSurface == kSkySurface ? -1 : leaf.visibleSurface);
     }
   }
-  out->SetPoints(points);
-  out->SetPolys(polys);
+}
+
+}  // namespace
+
+std::string buildGlyphs(const Scene& scene, const HemisphereSampler& sampler,
+                        const std::vector<vtkIdType>& patchCell, const GlyphRequest& request,
+                        vtkPolyData* out) {
+  std::string warning;
+  GlyphArrays g;
+  for (uint32_t p : chooseGlyphPatches(scene, sampler, patchCell, request, warning))
+    drawHemisphere(scene, sampler, p, patchCell[p], request.scale, g);
+  out->SetPoints(g.points);
+  out->SetPolys(g.polys);
   vtkCellData* cd = out->GetCellData();
-  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{patchId, level, density, rays, solid,
-                                                              projected, surface})
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{g.patchId, g.level, g.density, g.rays,
+                                                              g.solid, g.projected, g.surface})
     cd->AddArray(a);
   cd->SetActiveScalars("Density");
   return warning;
