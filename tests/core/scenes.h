@@ -2,11 +2,14 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "hemirad/sampling.h"
 #include "hemirad/scene.h"
 #include "hemirad/solver.h"
+#include "hemirad/spherical_triangle.h"
 
 namespace hemirad::test {
 
@@ -166,6 +169,17 @@ inline SceneDescription openBox() {
   d.emission[3 * m * m + 4] = V(20.0, 15.0, 10.0);
   d.emission[3 * m * m + 1] = V(5.0);
   return d;
+}
+
+/// Every spherical triangle of the regular subdivision at `level` (4^(level+1)).
+inline std::vector<SphericalTriangle> regularLeaves(int level) {
+  std::vector<SphericalTriangle> out;
+  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
+    if (l == level) return out.push_back(t);
+    for (const auto& c : t.children()) go(c, l + 1);
+  };
+  for (const auto& t : initialHemisphere()) go(t, 0);
+  return out;
 }
 
 }  // namespace hemirad::test

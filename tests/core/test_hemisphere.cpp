@@ -10,25 +10,14 @@
 #include "hemirad/rng.h"
 #include "hemirad/sampling.h"
 #include "hemirad/spherical_triangle.h"
+#include "scenes.h"
 
 using namespace hemirad;
-
-namespace {
-std::vector<SphericalTriangle> regular(int level) {
-  std::vector<SphericalTriangle> out;
-  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
-    if (l == level) return out.push_back(t);
-    for (const auto& c : t.children()) go(c, l + 1);
-  };
-  for (const auto& t : initialHemisphere()) go(t, 0);
-  return out;
-}
-}  // namespace
 
 TEST(SphericalTriangle, RegularLevelsSumToTwoPiAndPi) {
   for (int level = 0; level <= 6; ++level) {
     double omega = 0.0, phi = 0.0;
-    for (const auto& t : regular(level)) {
+    for (const auto& t : test::regularLeaves(level)) {
       omega += t.solidAngle();
       phi += t.projectedSolidAngle();
       ASSERT_GT(glm::dot(t.a, glm::cross(t.b, t.c)), 0.0) << "orientation kept";
@@ -64,7 +53,7 @@ TEST(SphericalTriangle, AdaptiveLeavesSumToTwoPiAndPi) {
 
 TEST(SphericalTriangle, ProjectedSolidAngleOfSmallTriangles) {
   // For a small triangle, Phi ~ cos(centre) * Omega.
-  for (const auto& t : regular(6)) {
+  for (const auto& t : test::regularLeaves(6)) {
     const double approx = t.centroidDirection().z * t.solidAngle();
     ASSERT_NEAR(t.projectedSolidAngle(), approx, 2e-3 * t.solidAngle());
   }
@@ -72,7 +61,7 @@ TEST(SphericalTriangle, ProjectedSolidAngleOfSmallTriangles) {
 
 TEST(SphericalTriangle, MaxCosineBoundsTheTriangle) {
   const Philox4x32 gen(2);
-  for (const auto& t : regular(3)) {
+  for (const auto& t : test::regularLeaves(3)) {
     const double top = t.maxCosine();
     EXPECT_GE(top, std::max({t.a.z, t.b.z, t.c.z}) - 1e-15);
     for (uint32_t i = 0; i < 200; ++i) {
@@ -88,7 +77,7 @@ TEST(SphericalTriangle, MaxCosineIsTight) {
   // each great-circle arc finely and compare (a loose bound would pass the
   // test above but slow the rejection samplers down).
   for (int level : {1, 3, 5}) {
-    for (const auto& t : regular(level)) {
+    for (const auto& t : test::regularLeaves(level)) {
       if (t.contains(glm::dvec3(0, 0, 1))) continue;
       double walked = -1.0;
       const glm::dvec3 v[3] = {t.a, t.b, t.c};
@@ -134,7 +123,7 @@ void checkDensity(const SphericalTriangle& t, bool cosine) {
 }  // namespace
 
 TEST(SphericalTriangle, SamplingMatchesItsDensity) {
-  const auto level3 = regular(3);
+  const auto level3 = test::regularLeaves(3);
   // An initial triangle, one at the pole, one at the horizon.
   const SphericalTriangle cases[] = {initialHemisphere()[1], level3[0], level3[level3.size() / 2],
                                      level3.back()};
@@ -155,7 +144,7 @@ TEST(CentroidTree, CountsEqualBruteForce) {
   }
   const CentroidTree tree(pts, ids);
   const glm::dvec3 apex(0.1, -0.2, 0.05);
-  for (const auto& t : regular(3)) {
+  for (const auto& t : test::regularLeaves(3)) {
     // Rotate the hemisphere so that the pyramids point every way.
     const Frame f(glm::normalize(glm::dvec3(0.3, -0.5, 0.8)));
     const glm::dvec3 a = f.toWorld(t.a), b = f.toWorld(t.b), c = f.toWorld(t.c);
@@ -203,9 +192,9 @@ void checkNeighbours(const std::vector<SphericalTriangle>& tris) {
 }  // namespace
 
 TEST(Neighbours, RegularSubdivisionsAreSymmetricAndComplete) {
-  for (int level = 0; level <= 4; ++level) checkNeighbours(regular(level));
+  for (int level = 0; level <= 4; ++level) checkNeighbours(test::regularLeaves(level));
   // Level 0: each initial triangle has its two neighbours across the pole edges.
-  const auto nb = findEdgeNeighbours(regular(0));
+  const auto nb = findEdgeNeighbours(test::regularLeaves(0));
   for (const auto& n : nb) EXPECT_EQ(n.size(), 2u);
 }
 

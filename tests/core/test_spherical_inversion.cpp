@@ -13,20 +13,11 @@
 #include "hemirad/rng.h"
 #include "hemirad/sampling.h"
 #include "hemirad/spherical_triangle.h"
+#include "scenes.h"
 
 using namespace hemirad;
 
 namespace {
-
-std::vector<SphericalTriangle> regular(int level) {
-  std::vector<SphericalTriangle> out;
-  std::function<void(const SphericalTriangle&, int)> go = [&](const SphericalTriangle& t, int l) {
-    if (l == level) return out.push_back(t);
-    for (const auto& c : t.children()) go(c, l + 1);
-  };
-  for (const auto& t : initialHemisphere()) go(t, 0);
-  return out;
-}
 
 SphericalTriangle descend(SphericalTriangle t, int which, int levels) {
   for (int k = 0; k < levels; ++k) t = t.children()[(which + k) % 4];
@@ -72,7 +63,7 @@ std::vector<SphericalTriangle> cases() {
   const auto init = initialHemisphere();
   std::vector<SphericalTriangle> out(init.begin(), init.end());
   for (int l = 1; l <= 6; ++l) {
-    const auto tris = regular(l);
+    const auto tris = test::regularLeaves(l);
     for (size_t k : {size_t{0}, tris.size() / 3 + 1, tris.size() / 2, tris.size() - 1})
       out.push_back(tris[k]);
     out.push_back(lowest(tris));
@@ -146,7 +137,7 @@ TEST(SphericalInversion, MomentReferencesSumOverTheHemisphere) {
   for (int level : {0, 3}) {
     double zz = 0.0, zx = 0.0;
     glm::dvec3 w(0.0);
-    for (const auto& t : regular(level)) {
+    for (const auto& t : test::regularLeaves(level)) {
       zz += cosineMoment(t, glm::dvec3(0, 0, 1));
       zx += cosineMoment(t, glm::dvec3(1, 0, 0));
       w += firstMoment(t);
