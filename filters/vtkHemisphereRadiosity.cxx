@@ -212,6 +212,8 @@ void vtkHemisphereRadiosity::SetGlyphPatchId(int i, vtkIdType id) {
   this->Modified();
 }
 
+double vtkHemisphereRadiosity::GetBytesPerLeaf() { return hemirad::kBytesPerLeaf; }
+
 const char* vtkHemisphereRadiosity::GetSettingsTable() {
   static const std::string table = hemirad::settingsTableJson();
   return table.c_str();

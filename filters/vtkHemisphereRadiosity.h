@@ -283,6 +283,10 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// line are made from it.
   static const char* GetSettingsTable();
 
+  /// Bytes the memory estimate counts per hemisphere leaf
+  /// (hemirad::kBytesPerLeaf, from the engine's types).
+  static double GetBytesPerLeaf();
+
   /// The memory limit in MiB that applies (MemoryLimit, or the automatic
   /// one); 0 when none does.
   vtkIdType GetEffectiveMemoryLimit() const;

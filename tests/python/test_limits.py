@@ -3,7 +3,8 @@ vtkHemisphereRadiosity (issue #5 parts 5 and 6).
 
 Memory estimate (documented in HemiRadSceneBuilder.h and the plugin XML), in
 bytes: 292 per triangle + 24 per point + 710 per patch, plus for hemisphere
-strategies 400 per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
+strategies GetBytesPerLeaf() (hemirad::kBytesPerLeaf, from the engine's types:
+480 with g++ 12 on x86_64) per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
 (capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows that
 formula; a limit just above it runs, just below it refuses with one error
 naming the estimate, the limit and what to change; the automatic limit is
@@ -45,11 +46,13 @@ out, msgs, _ = run()
 check(not msgs.errors and abs(field(out, "MemoryEstimate") - base) < 1e-9,
       "Uniform: MemoryEstimate %.4f MiB = 292 B/triangle + 24 B/point + 710 B/patch (%.4f)"
       % (field(out, "MemoryEstimate"), base))
-leaves = 400.0 * patches * 4 ** 4 / MIB  # every Cornell box patch reflects: all shoot
+per_leaf = vtkHemisphereRadiosity.GetBytesPerLeaf()
+check(per_leaf >= 400.0 and per_leaf % 16 == 0, "%g B per leaf" % per_leaf)
+leaves = per_leaf * patches * 4 ** 4 / MIB  # every Cornell box patch reflects: all shoot
 out, msgs, _ = run(Strategy=4, MaxLevel=3)
 vs3 = field(out, "MemoryEstimate")
 check(not msgs.errors and abs(vs3 - base - leaves) < 1e-9,
-      "VisibleSurface, MaxLevel 3: + 400 B x 4^4 leaves per patch (%.3f MiB)" % vs3)
+      "VisibleSurface, MaxLevel 3: + %g B x 4^4 leaves per patch (%.3f MiB)" % (per_leaf, vs3))
 
 # --- The limit: just above runs, just below refuses. -----------------------------
 out, msgs, _ = run(Strategy=4, MaxLevel=3, MemoryLimit=math.ceil(vs3))
