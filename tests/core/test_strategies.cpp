@@ -178,12 +178,12 @@ TEST(Strategies, SubdivisionIsDeterministicAndCounted) {
   }
 }
 
-TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
-  // The paper's figure 5: an emitter faces a wall; behind the wall, a cluster
-  // of small patches. Probe rays towards the wall cross the wall and the
-  // clutter (high local density) but see one surface (the wall). The share
-  // of rays LocalDensity (regular) sends towards the wall is larger than
-  // VisibleSurface's; both stay unbiased (the wall's irradiance agrees).
+namespace {
+
+// The paper's figure 5: an emitter faces a wall; behind the wall, a cluster
+// of small patches. Probe rays towards the wall cross the wall and the
+// clutter (high local density) but see one surface (the wall).
+SceneDescription wallHidingClutter() {
   using V = glm::dvec3;
   SceneDescription d;
   hemirad::test::addQuad(d, V(-1, -1, 0), V(1, -1, 0), V(1, 1, 0), V(-1, 1, 0), 1, V(0), V(1), 0);
@@ -198,80 +198,97 @@ TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
                          V(-1.0, -0.8, 2.0), 6, V(0.5), V(0), 3);
   // Every small square of both clusters is an object (surface) of its own.
   for (size_t i = 2; i < d.surfaceId.size(); ++i) d.surfaceId[i] = static_cast<int64_t>(10 + i);
-  Scene scene(d);
-  // Rays per steradian into leaves whose centre sees the wall, relative to
-  // the hemisphere's average.
-  auto wallShare = [&](const Config& c) {
-    auto s = makeSampler(c, 3);
-    const PhiloxPoints gen(5);
-    s->prepare(scene);
-    s->beginIteration(std::vector<uint64_t>(scene.patchCount(), 100000), 0, gen);
-    const auto rays = hemi(s).expectedLeafRays(0);
-    const auto& leaves = hemi(s).hemisphere(0).leaves;
-    const Frame f(scene.patch(0).normal);
-    auto onWall = [&](const glm::dvec3& local) {
-      return scene.trace(scene.probeOrigin(0), f.toWorld(local), 0).patch == 1;
-    };
-    double wallRays = 0.0, wallOmega = 0.0, total = 0.0;
-    for (size_t k = 0; k < leaves.size(); ++k) {
-      const auto& t = leaves[k].triangle;
-      total += rays[k];
-      if (onWall(t.centroidDirection())) {
-        wallRays += rays[k];
-        wallOmega += leaves[k].solidAngle;
-      }
-    }
-    return (wallRays / wallOmega) / (total / (2 * kPi));
+  return d;
+}
+
+// Rays per steradian into leaves whose centre sees the wall, relative to
+// the hemisphere's average.
+double wallShare(const Scene& scene, const Config& c) {
+  auto s = makeSampler(c, 3);
+  const PhiloxPoints gen(5);
+  s->prepare(scene);
+  s->beginIteration(std::vector<uint64_t>(scene.patchCount(), 100000), 0, gen);
+  const auto rays = hemi(s).expectedLeafRays(0);
+  const auto& leaves = hemi(s).hemisphere(0).leaves;
+  const Frame f(scene.patch(0).normal);
+  auto onWall = [&](const glm::dvec3& local) {
+    return scene.trace(scene.probeOrigin(0), f.toWorld(local), 0).patch == 1;
   };
-  // One iteration of the emitter's rays, traced for real, fed to observe();
-  // returns the share of the next iteration's rays that go towards the wall.
-  auto shareAfterOneIteration = [&](const Config& c) {
-    auto s = makeSampler(c, 3);
-    const PhiloxPoints gen(5);
-    s->prepare(scene);
-    s->beginBatch();
-    std::vector<uint64_t> counts(scene.patchCount(), 0);
-    counts[0] = 20000;
-    s->beginIteration(counts, 0, gen);
-    std::vector<DirectionSample> dirs(counts[0]);
-    s->sample(0, counts[0], 0, counts[0], gen, 0, dirs.data());
-    const Frame f(scene.patch(0).normal);
-    std::vector<uint32_t> region(counts[0]), hit(counts[0]);
-    for (size_t r = 0; r < dirs.size(); ++r) {
-      region[r] = dirs[r].region;
-      hit[r] = scene.trace(scene.probeOrigin(0), f.toWorld(dirs[r].local), 0).patch;
+  double wallRays = 0.0, wallOmega = 0.0, total = 0.0;
+  for (size_t k = 0; k < leaves.size(); ++k) {
+    const auto& t = leaves[k].triangle;
+    total += rays[k];
+    if (onWall(t.centroidDirection())) {
+      wallRays += rays[k];
+      wallOmega += leaves[k].solidAngle;
     }
-    std::vector<uint64_t> offsets(scene.patchCount() + 1, counts[0]);
-    offsets[0] = 0;
-    IterationRays view;
-    view.rayOffset = offsets.data();
-    view.region = region.data();
-    view.hitPatch = hit.data();
-    view.patchCount = scene.patchCount();
-    if (s->observes()) s->observe(view);
-    s->beginIteration(counts, 1, gen);
-    const auto rays = hemi(s).expectedLeafRays(0);
-    const auto& leaves = hemi(s).hemisphere(0).leaves;
-    double toWall = 0.0, total = 0.0;
-    for (size_t k = 0; k < rays.size(); ++k) {
-      const Hit h =
-          scene.trace(scene.probeOrigin(0), f.toWorld(leaves[k].triangle.centroidDirection()), 0);
-      total += rays[k];
-      if (h.patch == 1) toWall += rays[k];
-    }
-    return toWall / total;
-  };
+  }
+  return (wallRays / wallOmega) / (total / (2 * kPi));
+}
+
+// One iteration of the emitter's rays, traced for real, fed to observe();
+// returns the share of the next iteration's rays that go towards the wall.
+double shareAfterOneIteration(const Scene& scene, const Config& c) {
+  auto s = makeSampler(c, 3);
+  const PhiloxPoints gen(5);
+  s->prepare(scene);
+  s->beginBatch();
+  std::vector<uint64_t> counts(scene.patchCount(), 0);
+  counts[0] = 20000;
+  s->beginIteration(counts, 0, gen);
+  std::vector<DirectionSample> dirs(counts[0]);
+  s->sample(0, counts[0], 0, counts[0], gen, 0, dirs.data());
+  const Frame f(scene.patch(0).normal);
+  std::vector<uint32_t> region(counts[0]), hit(counts[0]);
+  for (size_t r = 0; r < dirs.size(); ++r) {
+    region[r] = dirs[r].region;
+    hit[r] = scene.trace(scene.probeOrigin(0), f.toWorld(dirs[r].local), 0).patch;
+  }
+  std::vector<uint64_t> offsets(scene.patchCount() + 1, counts[0]);
+  offsets[0] = 0;
+  IterationRays view;
+  view.rayOffset = offsets.data();
+  view.region = region.data();
+  view.hitPatch = hit.data();
+  view.patchCount = scene.patchCount();
+  if (s->observes()) s->observe(view);
+  s->beginIteration(counts, 1, gen);
+  const auto rays = hemi(s).expectedLeafRays(0);
+  const auto& leaves = hemi(s).hemisphere(0).leaves;
+  double toWall = 0.0, total = 0.0;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    const Hit h =
+        scene.trace(scene.probeOrigin(0), f.toWorld(leaves[k].triangle.centroidDirection()), 0);
+    total += rays[k];
+    if (h.patch == 1) toWall += rays[k];
+  }
+  return toWall / total;
+}
+
+}  // namespace
+
+TEST(Strategies, DynamicSteeringSendsFewerRaysTowardsAWallThatHidesClutter) {
+  const Scene scene(wallHidingClutter());
   // Same UniformFraction (0.2): only the dynamic ratio differs.
-  const double staticShare = shareAfterOneIteration(kConfigs[5]);
-  const double dynamicShare = shareAfterOneIteration(kConfigs[7]);
+  const double staticShare = shareAfterOneIteration(scene, kConfigs[5]);
+  const double dynamicShare = shareAfterOneIteration(scene, kConfigs[7]);
   EXPECT_GT(staticShare, 0.0);
   EXPECT_LT(dynamicShare, 0.8 * staticShare) << dynamicShare << " vs " << staticShare;
+}
 
-  const double density = wallShare(kConfigs[1]);  // LocalDensity regular, UF 0
-  const double visible = wallShare(kConfigs[4]);  // VisibleSurface, UF 0
+TEST(Strategies, AWallHidingClutterFoolsDensityNotVisibleSurface) {
+  // The share of rays LocalDensity (regular) sends towards the wall is
+  // larger than VisibleSurface's.
+  const Scene scene(wallHidingClutter());
+  const double density = wallShare(scene, kConfigs[1]);  // LocalDensity regular, UF 0
+  const double visible = wallShare(scene, kConfigs[4]);  // VisibleSurface, UF 0
   EXPECT_GT(density, 1.3 * visible)
       << "rays per sr on the wall, LocalDensity " << density << " vs VisibleSurface " << visible;
+}
 
+TEST(Strategies, DensityAndVisibleSurfaceAgreeOnTheWallBehindClutter) {
+  // Both stay unbiased: the wall's irradiance agrees with Uniform's.
+  const Scene scene(wallHidingClutter());
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, 400000, 6);
   for (const Config& c : {kConfigs[1], kConfigs[4]}) {

@@ -8,7 +8,7 @@ import numpy as np
 
 from hemirad import pipeline, vtkCornellBoxSource
 from hemirad.__main__ import ProgressBar, parser
-from testing import cell_array, check, field, finish, polydata
+from testing import cell_array, check, field, finish, png_pixels, polydata
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
@@ -249,14 +249,6 @@ if os.path.isfile(png):
 
 
 # --render (and the old --png) on a user mesh, with the hemispheres drawn.
-def png_pixels(path):
-    r = vtkPNGReader()
-    r.SetFileName(path)
-    r.Update()
-    img = r.GetOutput()
-    nx, ny, _ = img.GetDimensions()
-    return vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[:, :, :3].astype(float)
-
 
 p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
                     "-o", "r.vtu", "--rays", "50000", "--strategy", "VisibleSurface",
@@ -266,7 +258,7 @@ rpng = os.path.join(work, "r.png")
 check(p.returncode == 0 and os.path.isfile(rpng) and "wrote r.png" in p.stdout,
       "--render PNG with --render-glyphs (%s)" % p.stderr.strip()[-200:])
 if os.path.isfile(rpng):
-    px = png_pixels(rpng)
+    px = png_pixels(rpng).astype(float)
     check(px.std() > 20 and (px.sum(axis=2) > 30).mean() > 0.05,
           "the rendered user mesh is not blank (std %.1f)" % px.std())
 p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
@@ -279,7 +271,7 @@ p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", 
                    cwd=work, capture_output=True, text=True, timeout=300)
 dark, old = os.path.join(work, "dark.png"), os.path.join(work, "old.png")
 if os.path.isfile(dark) and os.path.isfile(old):
-    d, b = png_pixels(dark), png_pixels(old)
+    d, b = png_pixels(dark).astype(float), png_pixels(old).astype(float)
     lit = b.sum(axis=2) > 30
     check(d[lit].mean() < 0.8 * b[lit].mean(),
           "--exposure -2 renders darker (%.0f vs %.0f)" % (d[lit].mean(), b[lit].mean()))

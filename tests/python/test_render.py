@@ -26,26 +26,15 @@ if not os.environ.get("HEMIRAD_RENDER_CHILD"):
 
 import hemirad  # noqa: E402
 from hemirad import pipeline, render  # noqa: E402
-from testing import build_dir, cell_array, check, finish  # noqa: E402
+from testing import build_dir, cell_array, check, finish, png_pixels as pixels  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkIdList, vtkPoints  # noqa: E402
 from vtkmodules.vtkFiltersGeneral import vtkOBBTree  # noqa: E402
-from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
 from vtkmodules.vtkRenderingCore import vtkCamera  # noqa: E402
 
 SIZE = 240
 MARGIN = 3.0  # pixels between a sampled centre and its patch's projected edges
 work = tempfile.mkdtemp(prefix="hemirad-render-")
-
-
-def pixels(path):
-    """The PNG as rows from the bottom (VTK's display y), RGB."""
-    r = vtkPNGReader()
-    r.SetFileName(path)
-    r.Update()
-    img = r.GetOutput()
-    nx, ny, _ = img.GetDimensions()
-    return vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[:, :, :3]
 
 
 def projector(camera, size):

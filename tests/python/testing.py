@@ -92,3 +92,15 @@ def build_dir():
 
 def source_dir():
     return os.environ["HEMIRAD_SOURCE"]
+
+
+def png_pixels(path):
+    """A PNG's pixels as a (rows, columns, RGB) uint8 array, rows from the
+    bottom (VTK's display y)."""
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    r = vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    img = r.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    return vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[:, :, :3]
