@@ -24,6 +24,7 @@ struct BatchRunner::State {
   uint64_t done = 0;               ///< rays this process traced in the batch
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
+  std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
   Deposits deposits;
   std::vector<RayRecord> records;
   std::vector<uint32_t> regionLog, hitLog;  ///< for samplers that observe()
@@ -89,7 +90,8 @@ void BatchRunner::start(State& s, BatchOutput& out) const {
 bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) {
   const size_t n = scene_.patchCount();
   IterationPlan& p = s.plan;
-  std::vector<double> weights(n);
+  std::vector<double>& weights = s.weights;
+  weights.resize(n);
   p.unshotSum = 0.0;
   for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = sum3(s.unshot[i]));
   // Patches holding power now (ignoring rounding residues of shot power).
