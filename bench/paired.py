@@ -51,8 +51,33 @@ FULL = [
     ("room_opening", ["Auto", "VisibleSurface"], [1600000]),
     ("open_scene", ["Auto", "VisibleSurface"], [1600000]),
 ]
-QUICK = [("furnace_4", ["Auto"], [100000]), ("cornell_r4", ["Auto"], [100000])]
+QUICK = [("furnace_4", ["Auto", "Uniform+Sobol+Bidirectional"], [100000]),
+         ("cornell_r4", ["Auto", "Uniform+Sobol+Bidirectional"], [100000])]
+# Issue 13: each variance-reduction option alone and combined, and the
+# hemisphere strategies on top of them, against the pseudo-random shooting
+# baseline ("Uniform"), on every bench scene at three budgets
+# (--plan variance).
+VARIANTS = ["Uniform+Sobol", "Uniform+Bidirectional", "Uniform+Sobol+Bidirectional",
+            "Auto+Sobol+Bidirectional", "VisibleSurface+Sobol+Bidirectional"]
+VARIANCE = [(name, VARIANTS, [100000, 400000, 1600000])
+            for name in ("furnace_8", "sphere", "cornell_r2", "cornell_r4", "wall_clutter",
+                         "flat_wall_vs_clutter", "room_opening", "open_scene")]
 CONFIG = {c[0]: c[1:] for c in strategies.CONFIGS}
+# Label suffixes: the point set and the estimator (the baseline's are
+# PseudoRandom and Shooting).
+OPTIONS = {"Sobol": ("points", "Sobol"), "Bidirectional": ("estimator", "Bidirectional")}
+
+
+def solve_options(label):
+    """hemirad.solve keywords of a label "Strategy[+Sobol][+Bidirectional]"."""
+    base, *extras = label.split("+")
+    strategy, subdivision, allocation = CONFIG[base]
+    kw = dict(strategy=strategy, subdivision=subdivision, allocation=allocation,
+              points="PseudoRandom", estimator="Shooting")
+    for e in extras:
+        key, value = OPTIONS[e]
+        kw[key] = value
+    return kw
 BOOTSTRAP = 2000
 
 
@@ -64,9 +89,8 @@ def seed_pairs(rays, quick):
 
 
 def solve(pd, label, rays, seed):
-    strategy, subdivision, allocation = CONFIG[label]
-    out, _ = pipeline.solve(pd, rays=rays, seed=seed, threshold=1e-5, strategy=strategy,
-                            subdivision=subdivision, allocation=allocation, max_level=3)
+    out, _ = pipeline.solve(pd, rays=rays, seed=seed, threshold=1e-5, max_level=3,
+                            **solve_options(label))
     B = vtk_to_numpy(out.GetCellData().GetArray("Radiosity")).astype(float)
     return B, pipeline.field_value(out, "SolveSeconds")
 
@@ -109,9 +133,13 @@ def main():
     ap.add_argument("--seeds", type=int, default=None,
                     help="seed pairs per point (default: 1e8 / rays, 16 to 512; quick 4)")
     ap.add_argument("--scenes", help="comma-separated subset of the plan's scenes")
+    ap.add_argument("--plan", choices=["strategies", "variance"], default="strategies",
+                    help="strategies: hemisphere strategies against Uniform (issue 4); variance: "
+                         "the point sets and estimators, alone and combined (issue 13)")
+    ap.add_argument("--name", default="paired", help="output files DIR/NAME.csv and DIR/NAME.md")
     ap.add_argument("--rays", help="comma-separated budgets instead of the plan's")
     args = ap.parse_args()
-    plan = QUICK if args.quick else FULL
+    plan = QUICK if args.quick else (VARIANCE if args.plan == "variance" else FULL)
     if args.scenes:
         plan = [p for p in plan if p[0] in args.scenes.split(",")]
     if args.rays:
@@ -138,7 +166,7 @@ def main():
                           name, label, rays, row["strategy_rmse"], row["uniform_rmse"], row["mse_ratio"],
                           row["time_ratio"], row["time_to_error_ratio"], row["low95"], row["high95"]),
                       flush=True)
-    write_rows(os.path.join(args.out, "paired.csv"), rows)
+    write_rows(os.path.join(args.out, args.name + ".csv"), rows)
     lines = ["Seed pairs per point in the table, Uniform and the strategy back to back at equal rays. "
              "Time to equal error = (time ratio) x (MSE ratio), both strategy / Uniform "
              "(< 1: the strategy is faster); 95% bootstrap interval over the seed pairs.", "",
@@ -148,7 +176,7 @@ def main():
         lines.append("| %s | %s | %g | %d | %.4f / %.4f | %.3f | %.3f | %.3f [%.3f, %.3f] |" % (
             r["scene"], r["strategy"], r["rays"], r["seeds"], r["uniform_rmse"], r["strategy_rmse"], r["mse_ratio"],
             r["time_ratio"], r["time_to_error_ratio"], r["low95"], r["high95"]))
-    with open(os.path.join(args.out, "paired.md"), "w") as f:
+    with open(os.path.join(args.out, args.name + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
 

@@ -8,11 +8,13 @@ add_library(hemirad_core STATIC
   src/hemisphere_sampler.cpp
   src/memory.cpp
   src/philox_points.cpp
+  src/sobol_points.cpp
   src/ray_plan.cpp
   src/sampling.cpp
   src/scene.cpp
   src/settings.cpp
   src/shooting_estimator.cpp
+  src/bidirectional_estimator.cpp
   src/solver.cpp
   src/spherical_triangle.cpp
   src/strategy.cpp

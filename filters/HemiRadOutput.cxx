@@ -178,6 +178,7 @@ void writeFieldData(const SolverResult& r, const RunRecord& record, vtkFieldData
   addField(fd, "BackFacePower", r.energy.backFace);
   addField(fd, "EscapedPower", r.energy.escaped);
   addField(fd, "UnshotPower", r.energy.unshot);
+  addField(fd, "GatheringSurplusPower", r.energy.gatheringSurplus);
   addField(fd, "EnergyBalanceError", r.energy.balanceError());
   addField(fd, "Iterations", static_cast<int64_t>(r.iterations));
   addField(fd, "TransportRays", static_cast<int64_t>(r.transportRayCount));

@@ -54,6 +54,8 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::MaxLevel, &Self::MaxLevel},
              {Setting::UniformFraction, &Self::UniformFraction},
              {Setting::DensityThreshold, &Self::DensityThreshold},
+             {Setting::PointSet, &Self::PointSet},
+             {Setting::Estimator, &Self::Estimator},
              {Setting::Rays, &Self::Rays},
              {Setting::ConvergenceThreshold, &Self::ConvergenceThreshold},
              {Setting::MaxIterations, &Self::MaxIterations},
@@ -320,6 +322,8 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.criterion.densityThreshold = this->DensityThreshold;
   run.hemisphere.uniformFraction = this->UniformFraction;
   run.hemisphere.allocation = static_cast<hemirad::Allocation>(this->Allocation);
+  run.solver.points = static_cast<hemirad::PointSetKind>(this->PointSet);
+  run.solver.estimator = static_cast<hemirad::EstimatorKind>(this->Estimator);
   run.solver.rays = static_cast<uint64_t>(this->Rays);
   run.solver.convergenceThreshold = this->ConvergenceThreshold;
   run.solver.maxIterations = static_cast<uint32_t>(this->MaxIterations);

@@ -168,6 +168,21 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
+  /// Where the rays' numbers come from (hemirad::PointSetKind, the rows of
+  /// hemirad/points.h): PseudoRandom, or Sobol (Owen-scrambled Sobol'
+  /// points, randomised quasi-Monte Carlo).
+  hemiradSettingMacro(PointSet, int);
+  vtkGetMacro(PointSet, int);
+  ///@}
+
+  ///@{
+  /// How traced rays become received power (hemirad::EstimatorKind, the
+  /// rows of hemirad/estimator.h).
+  hemiradSettingMacro(Estimator, int);
+  vtkGetMacro(Estimator, int);
+  ///@}
+
+  ///@{
   /// Rays of the whole solve, in [1, 2^62]: transport rays and the
   /// strategy's hemisphere probes (at most half) come out of this budget.
   hemiradSettingMacro(Rays, vtkIdType);
@@ -358,6 +373,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   int MaxLevel;
   double UniformFraction;
   double DensityThreshold;
+  int PointSet;
+  int Estimator;
   vtkIdType Rays;
   double ConvergenceThreshold;
   int MaxIterations;

@@ -85,6 +85,29 @@
         <Documentation>LocalDensity with Adaptive subdivision: a spherical triangle whose mean
           density (patches crossed by its vertex probe rays) exceeds this is split.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="PointSet" command="SetPointSet" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="PseudoRandom"/>
+          <Entry value="1" text="Sobol"/>
+        </EnumerationDomain>
+        <Documentation>Where the rays' origins and directions come from. PseudoRandom: independent
+          points (Philox). Sobol: Owen-scrambled Sobol' points (randomised quasi-Monte Carlo): each
+          patch's rays of an iteration fill its area and hemisphere evenly, with a fresh scramble
+          per batch, iteration and patch, so the result stays unbiased and RadiosityStdError an
+          honest error bar.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Estimator" command="SetEstimator" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Shooting"/>
+          <Entry value="1" text="Bidirectional"/>
+        </EnumerationDomain>
+        <Documentation>How traced rays become received power. Shooting: a ray's power is received
+          where it lands (stochastic Jacobi shooting). Bidirectional: a ray between two patches
+          also brings the unshot power of the patch it reaches back to the patch it left, the two
+          weighted so that the estimate stays unbiased (multiple importance sampling of lines);
+          energy is then conserved in expectation, and the field GatheringSurplusPower shows by
+          how much this solve's gathering differed from what shooting held back.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
         <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
@@ -196,8 +219,10 @@
         <Property name="MaxLevel"/>
         <Property name="UniformFraction"/>
         <Property name="DensityThreshold"/>
+        <Property name="PointSet"/>
       </PropertyGroup>
       <PropertyGroup label="Solver">
+        <Property name="Estimator"/>
         <Property name="Rays"/>
         <Property name="ConvergenceThreshold"/>
         <Property name="MaxIterations"/>

@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 
 add_executable(hemirad_core_tests
   core/test_sampling.cpp
+  core/test_points.cpp
+  core/test_variance_reduction.cpp
   core/test_scene.cpp
   core/test_solver.cpp
   core/test_hemisphere.cpp

@@ -24,7 +24,10 @@ struct BatchRunner::State {
   uint64_t done = 0;               ///< rays this process traced in the batch
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
-  std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
+  std::vector<double> weights;       ///< the plan's: unshot power per patch, all channels
+  std::vector<double> shootingArea;  ///< m^2 per patch: area times the faces that shoot
+  std::vector<uint8_t> cosine;       ///< per patch: the sampler's rays are cosine-distributed
+  IterationView view;                ///< the plan, as the estimator sees it
   Deposits deposits;
   std::vector<RayRecord> records;
   std::vector<uint32_t> regionLog, hitLog;  ///< for samplers that observe()
@@ -71,9 +74,11 @@ void BatchRunner::start(State& s, BatchOutput& out) const {
   out.received.assign(n, glm::dvec3(0.0));
   out.rays.assign(n, 0);
   s.unshot.resize(n);
+  s.shootingArea.resize(n);
   double areaSum = 0.0, rhoArea = 0.0;
   const double faces = scene_.options().twoSided ? 2.0 : 1.0;
   for (size_t i = 0; i < n; ++i) {
+    s.shootingArea[i] = faces * patches[i].area;
     s.unshot[i] = patches[i].emission * (faces * patches[i].area);
     out.energy.emitted += s.unshot[i];
     areaSum += patches[i].area;
@@ -121,6 +126,10 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
     p.offsets[i + 1] = p.offsets[i] + p.traced[i];
     p.share[i] = p.counts[i] > 0 ? s.unshot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
   }
+  s.cosine.resize(n);
+  for (uint32_t i = 0; i < n; ++i) s.cosine[i] = sampler_.cosineDistributed(i) ? 1 : 0;
+  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), s.shootingArea.data(),
+            s.cosine.data()};
   s.deposits.reset(n);
   return true;
 }
@@ -212,7 +221,7 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
     while (offsets[p + 1] <= a) ++p;
     const uint64_t segEnd = std::min<uint64_t>(end, offsets[p + 1]);
     const RayRecord* first = s.records.data() + (a - begin);
-    estimator_.deposit(p, s.plan.share[p], first, segEnd - a, s.deposits);
+    estimator_.deposit(s.view, p, first, segEnd - a, s.deposits);
     out.rays[p] += segEnd - a;
     if (sampler_.observes())
       for (uint64_t q = a; q < segEnd; ++q) {
@@ -232,6 +241,7 @@ void BatchRunner::bookkeeping(State& s, BatchOutput& out) {
   out.energy.escaped += s.deposits.escaped;
   out.energy.absorbed += s.deposits.backFace;
   out.energy.backFace += s.deposits.backFace;
+  out.energy.gatheringSurplus += s.deposits.gatheringSurplus;
   const double nextSum = moveShotPower(s, out);
   if (sampler_.observes() && !out.aborted) {
     IterationRays view;

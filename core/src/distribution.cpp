@@ -98,7 +98,7 @@ bool checkDistribution(const Scene& scene, const Sampler& sampler, const SolverO
 
 bool exchangeDeposits(const Distribution& dist, Deposits& d, bool stopped) {
   const size_t n = d.received.size();
-  std::vector<double> message(4 * n + 7, 0.0);
+  std::vector<double> message(4 * n + 10, 0.0);
   for (size_t i = 0; i < n; ++i) {
     message[3 * i] = d.received[i].x;
     message[3 * i + 1] = d.received[i].y;
@@ -108,8 +108,9 @@ bool exchangeDeposits(const Distribution& dist, Deposits& d, bool stopped) {
   for (int c = 0; c < 3; ++c) {
     message[4 * n + c] = d.escaped[c];
     message[4 * n + 3 + c] = d.backFace[c];
+    message[4 * n + 6 + c] = d.gatheringSurplus[c];
   }
-  message[4 * n + 6] = stopped ? 1.0 : 0.0;
+  message[4 * n + 9] = stopped ? 1.0 : 0.0;
   dist.sumOverProcesses(message.data(), message.size());
   for (size_t i = 0; i < n; ++i) {
     d.received[i] = {message[3 * i], message[3 * i + 1], message[3 * i + 2]};
@@ -118,8 +119,9 @@ bool exchangeDeposits(const Distribution& dist, Deposits& d, bool stopped) {
   for (int c = 0; c < 3; ++c) {
     d.escaped[c] = message[4 * n + c];
     d.backFace[c] = message[4 * n + 3 + c];
+    d.gatheringSurplus[c] = message[4 * n + 6 + c];
   }
-  return message[4 * n + 6] > 0.0;
+  return message[4 * n + 9] > 0.0;
 }
 
 void sumRaysOverProcesses(const Distribution& dist, std::vector<uint64_t>& rays) {

@@ -5,8 +5,9 @@
 
 namespace hemirad {
 
-void ShootingEstimator::deposit(uint32_t shooter, const glm::dvec3& share, const RayRecord* records,
-                                size_t count, Deposits& out) const {
+void ShootingEstimator::deposit(const IterationView& view, uint32_t shooter,
+                                const RayRecord* records, size_t count, Deposits& out) const {
+  const glm::dvec3 share = view.share[shooter];
   double& weights = out.weightSum[shooter];
   for (size_t r = 0; r < count; ++r) {
     const RayRecord& rec = records[r];

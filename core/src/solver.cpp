@@ -27,7 +27,7 @@ double EnergyTotals::balanceError() const {
   for (int c = 0; c < 3; ++c) {
     if (!(emitted[c] > 0.0)) continue;
     const double rest = absorbed[c] + escaped[c] + unshot[c];
-    worst = std::max(worst, std::abs(emitted[c] - rest) / emitted[c]);
+    worst = std::max(worst, std::abs(emitted[c] + gatheringSurplus[c] - rest) / emitted[c]);
   }
   return worst;
 }
@@ -251,6 +251,7 @@ void Solve::merge(uint32_t batch, const BatchOutput& o) {
   res_.energy.backFace += o.energy.backFace;
   res_.energy.escaped += o.energy.escaped;
   res_.energy.unshot += o.energy.unshot;
+  res_.energy.gatheringSurplus += o.energy.gatheringSurplus;
 }
 
 // Means over the merged batches, the standard error, counts and warnings.
@@ -265,7 +266,7 @@ void Solve::finish() {
   }
   const double k = std::max<uint32_t>(done_, 1);
   for (glm::dvec3* e : {&res_.energy.emitted, &res_.energy.absorbed, &res_.energy.backFace,
-                        &res_.energy.escaped, &res_.energy.unshot})
+                        &res_.energy.escaped, &res_.energy.unshot, &res_.energy.gatheringSurplus})
     *e /= k;
   for (size_t i = 0; i < patches.size(); ++i) {
     // With one batch there is no spread to measure: report the value itself

@@ -70,7 +70,11 @@ uint64_t checksumOf(const Case& c) {
   h = fnvVector(h, r.radiosityStdError);
   h = fnvVector(h, r.transportRays);
   h = fnvVector(h, r.complexity);
-  h = fnv(h, &r.energy, sizeof r.energy);
+  // The totals recorded then (gatheringSurplus came later: 0 when shooting).
+  for (const glm::dvec3* e : {&r.energy.emitted, &r.energy.absorbed, &r.energy.backFace,
+                              &r.energy.escaped, &r.energy.unshot})
+    h = fnv(h, e, sizeof *e);
+  EXPECT_EQ(r.energy.gatheringSurplus, glm::dvec3(0.0));
   h = fnv(h, &r.iterations, sizeof r.iterations);
   h = fnv(h, &r.subdivisionRayCount, sizeof r.subdivisionRayCount);
   h = fnv(h, &r.transportRayCount, sizeof r.transportRayCount);

@@ -30,8 +30,14 @@ std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
   return hemirad::makeSampler(strategyNamed(strategy), co, HemisphereOptions{});
 }
 
+// The point set and estimator of every solve below (a test may change them).
+PointSetKind gPoints = PointSetKind::PseudoRandom;
+EstimatorKind gEstimator = EstimatorKind::Shooting;
+
 SolverOptions baseOptions() {
   SolverOptions o;
+  o.points = gPoints;
+  o.estimator = gEstimator;
   o.rays = 200000;
   o.batches = 4;
   o.seed = 11;
@@ -169,6 +175,7 @@ void expectEqualsSerial(const SolverResult& serial, const SolverResult& r) {
     EXPECT_LT(relDiff(serial.energy.escaped[c], r.energy.escaped[c], e), 1e-12);
     EXPECT_LT(relDiff(serial.energy.backFace[c], r.energy.backFace[c], e), 1e-12);
     EXPECT_LT(relDiff(serial.energy.unshot[c], r.energy.unshot[c], e), 1e-12);
+    EXPECT_LT(relDiff(serial.energy.gatheringSurplus[c], r.energy.gatheringSurplus[c], e), 1e-12);
   }
   EXPECT_LT(r.energy.balanceError(), 1e-9);
 }
@@ -330,4 +337,31 @@ TEST(Determinism, EveryStrategyIsBitwiseIdenticalOnOneAndTwoThreads) {
     EXPECT_EQ(one.subdivisionRayCount, two.subdivisionRayCount);
     EXPECT_EQ(one.iterations, two.iterations);
   }
+}
+
+TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
+  const SceneDescription d = test::openBox();
+  for (const auto& points : kPointSets)
+    for (const auto& estimator : kEstimators) {
+      gPoints = points.id;
+      gEstimator = estimator.id;
+      SCOPED_TRACE(std::string(points.name) + "/" + estimator.name);
+      for (const char* strategy : {"Uniform", "Auto", "VisibleSurface"}) {
+        SCOPED_TRACE(strategy);
+        const SolverResult serial = runSerial(d, strategy);
+        const auto runs =
+            runRanks(3, d, strategy, [](uint32_t i) { return static_cast<int>(scramble(i) % 3); });
+        for (const auto& run : runs) {
+          ASSERT_EQ(run.error, "");
+          expectEqualsSerial(serial, run.result);
+        }
+        expectRanksIdentical(runs);
+        const SolverResult two = runSerial(d, strategy, 2);
+        EXPECT_EQ(0, std::memcmp(serial.radiosity.data(), two.radiosity.data(),
+                                 serial.radiosity.size() * sizeof(glm::dvec3)));
+        EXPECT_EQ(0, std::memcmp(&serial.energy, &two.energy, sizeof serial.energy));
+      }
+    }
+  gPoints = PointSetKind::PseudoRandom;
+  gEstimator = EstimatorKind::Shooting;
 }

@@ -11,6 +11,8 @@
 #include <memory>
 #include <vector>
 
+#include "hemirad/table.h"
+
 namespace hemirad {
 
 enum class RayOutcome : uint8_t {
@@ -38,22 +40,38 @@ struct Deposits {
   std::vector<double> weightSum;
   glm::dvec3 escaped{0.0};
   glm::dvec3 backFace{0.0};
+  /// Estimators that gather (a line also brings the power of the patch it
+  /// reached back to its shooter): what they gathered minus what their
+  /// shooting held back for it. Zero in expectation; 0 for Shooting.
+  glm::dvec3 gatheringSurplus{0.0};
   void reset(size_t patches) {
     received.assign(patches, glm::dvec3(0.0));
     weightSum.assign(patches, 0.0);
-    escaped = backFace = glm::dvec3(0.0);
+    escaped = backFace = gatheringSurplus = glm::dvec3(0.0);
   }
+};
+
+/// What an estimator knows of the iteration, per patch; the same on every
+/// process (the plan's).
+struct IterationView {
+  const glm::dvec3* share = nullptr;     ///< W per unit weight of a shooter's rays (0: no rays)
+  const glm::dvec3* unshot = nullptr;    ///< W, before the iteration
+  const uint64_t* counts = nullptr;      ///< rays each patch shoots, all processes
+  const double* shootingArea = nullptr;  ///< m^2: area times the faces that shoot
+  const uint8_t* cosine = nullptr;       ///< 1: the patch's rays are plain cosine-distributed
 };
 
 class Estimator {
  public:
   virtual ~Estimator() = default;
   /// Records of `count` consecutive rays of patch `shooter` (serially, in ray
-  /// order), each carrying `share` (W per unit weight: the shooter's unshot
-  /// power over its ray count) times its weight. Must keep the balance
-  /// exact: everything a shooter sends lands in exactly one of received,
-  /// escaped and backFace, and weightSum[shooter] grows by the weights.
-  virtual void deposit(uint32_t shooter, const glm::dvec3& share, const RayRecord* records,
+  /// order), each carrying view.share[shooter] (W per unit weight: the
+  /// shooter's unshot power over its ray count) times its weight. Must keep
+  /// the balance exact: everything a shooter sends lands in exactly one of
+  /// received, escaped, backFace and (held back for gathering)
+  /// gatheringSurplus, whatever is gathered is added to both received and
+  /// gatheringSurplus, and weightSum[shooter] grows by the weights.
+  virtual void deposit(const IterationView& view, uint32_t shooter, const RayRecord* records,
                        size_t count, Deposits& out) const = 0;
 };
 
@@ -61,12 +79,31 @@ class Estimator {
 /// for any sampler honouring sampler.h's weighting contract.
 class ShootingEstimator final : public Estimator {
  public:
-  void deposit(uint32_t shooter, const glm::dvec3& share, const RayRecord* records, size_t count,
+  void deposit(const IterationView& view, uint32_t shooter, const RayRecord* records, size_t count,
+               Deposits& out) const override;
+};
+
+/// Bidirectional transfers (multiple importance sampling of lines, after
+/// Bekaert's stochastic Jacobi): a line from patch i to patch j could have
+/// been drawn from either end. With N rays from a patch of shooting area a
+/// (cosine-distributed), the density of such lines is N_i / a_i from i's
+/// side and N_j / a_j from j's; with the balance heuristic each line moves
+///     to j:  (unshot_i / a_i) / (N_i / a_i + N_j / a_j)   (shooting)
+///     to i:  (unshot_j / a_j) / (N_i / a_i + N_j / a_j)   (gathering)
+/// which is unbiased for both transfers, and never noisier than shooting
+/// alone per pair. Used for pairs of cosine-distributed patches that both
+/// shoot in the iteration (a patch without rays keeps its power for the
+/// next, as in shooting); every other line is pure shooting. Energy is
+/// conserved in expectation, not ray by ray: the difference is
+/// Deposits::gatheringSurplus.
+class BidirectionalEstimator final : public Estimator {
+ public:
+  void deposit(const IterationView& view, uint32_t shooter, const RayRecord* records, size_t count,
                Deposits& out) const override;
 };
 
 /// Values are stable (SolverOptions::estimator).
-enum class EstimatorKind : uint8_t { Shooting = 0 };
+enum class EstimatorKind : uint8_t { Shooting = 0, Bidirectional = 1 };
 
 struct EstimatorSpec {
   EstimatorKind id;
@@ -76,12 +113,20 @@ struct EstimatorSpec {
 };
 
 std::unique_ptr<Estimator> makeShootingEstimator();
+std::unique_ptr<Estimator> makeBidirectionalEstimator();
 
 /// The estimator table, in the order of the EstimatorKind values.
 inline constexpr EstimatorSpec kEstimators[] = {
     {EstimatorKind::Shooting, "Shooting", &makeShootingEstimator,
      "a ray's power is received where it lands (stochastic Jacobi shooting)"},
+    {EstimatorKind::Bidirectional, "Bidirectional", &makeBidirectionalEstimator,
+     "a ray also brings the unshot power of the patch it reaches back to its shooter, weighted "
+     "against shooting (multiple importance sampling)"},
 };
+
+static_assert(detail::rowsInOrder(kEstimators), "kEstimators rows follow the EstimatorKind values");
+/// The names, by EstimatorKind value.
+inline constexpr auto kEstimatorNames = detail::tableNames(kEstimators);
 
 /// The estimator of a kind (throws std::invalid_argument for an unknown one).
 std::unique_ptr<Estimator> makeEstimator(EstimatorKind kind);

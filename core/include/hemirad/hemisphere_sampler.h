@@ -93,6 +93,10 @@ class HemisphereSampler : public Sampler {
               uint32_t stream, DirectionSample* out) const override;
   /// Number of leaves of the patch's hemisphere (0: not subdivided).
   double complexity(uint32_t patch) const override;
+  /// Patches left without a subdivision shoot plain cosine directions.
+  bool cosineDistributed(uint32_t patch) const override {
+    return patch >= hemispheres_.size() || hemispheres_[patch].leaves.empty();
+  }
 
   const PatchHemisphere& hemisphere(uint32_t patch) const { return hemispheres_[patch]; }
   /// Expected rays of each leaf of `patch` in the current iteration (its

@@ -4,9 +4,9 @@
 // a PointSet for the coordinates of a ray's point, dimension by dimension
 // (RayDimension). A point is a pure function of (stream, patch, ray index),
 // so results do not depend on threads or on the order rays are traced in.
-// PhiloxPoints is the counter-based pseudo-random set; a (randomised)
-// quasi-random set slots in by implementing the same interface, without
-// touching any sampler. The samplers map each coordinate with a direct,
+// PhiloxPoints is the counter-based pseudo-random set; SobolPoints the
+// randomised quasi-random one, in the same interface, so no sampler knows
+// which it is given. The samplers map each coordinate with a direct,
 // monotone map (no rejection), so stratification of the points survives
 // into the directions.
 #pragma once
@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "hemirad/rng.h"
+#include "hemirad/table.h"
 
 namespace hemirad {
 
@@ -64,8 +65,38 @@ class PhiloxPoints final : public PointSet {
 
 std::unique_ptr<PointSet> makePhiloxPoints(uint64_t seed);
 
+/// Randomised quasi-Monte Carlo: the first kRayDimensions dimensions of the
+/// Sobol' sequence (Joe and Kuo's direction numbers), each Owen-scrambled
+/// (nested uniform scrambling by a hash, Burley 2020) with a scramble drawn
+/// from (seed, stream, patch, dimension). A patch's n rays of an iteration
+/// are the sequence's points 0..n-1: every point is uniform on [0, 1)^6 (so
+/// every estimate stays unbiased), while together they fill the unit cube
+/// far more evenly than independent points. Streams (batches, iterations)
+/// and patches have independent scrambles, so batches stay independent
+/// replicates and RadiosityStdError an honest error bar. The direction
+/// takes Sobol' dimensions 0 and 1 (a (0,2)-sequence: every power-of-two
+/// prefix stratifies the hemisphere's square), the origin 2 and 3.
+class SobolPoints final : public PointSet {
+ public:
+  explicit SobolPoints(uint64_t seed);
+  void get(const PointKey& key, uint32_t first, uint32_t count, double* out) const override;
+  double offset(uint32_t stream, uint32_t patch) const override;
+  /// Sobol' dimension `dim` (< kRayDimensions) of point `index`, unscrambled,
+  /// as a 32-bit fraction (for the tests of the net properties).
+  static uint32_t sobol(uint32_t dim, uint32_t index);
+  /// Owen scrambling of a 32-bit fraction by a 32-bit scramble (bijective;
+  /// digit k of the result depends on digits 1..k of x only).
+  static uint32_t owenScramble(uint32_t x, uint32_t scramble);
+
+ private:
+  uint64_t seed_;
+  PhiloxPoints offsets_;
+};
+
+std::unique_ptr<PointSet> makeSobolPoints(uint64_t seed);
+
 /// Values are stable (SolverOptions::points).
-enum class PointSetKind : uint8_t { PseudoRandom = 0 };
+enum class PointSetKind : uint8_t { PseudoRandom = 0, Sobol = 1 };
 
 struct PointSetSpec {
   PointSetKind id;
@@ -78,7 +109,14 @@ struct PointSetSpec {
 inline constexpr PointSetSpec kPointSets[] = {
     {PointSetKind::PseudoRandom, "PseudoRandom", &makePhiloxPoints,
      "Philox4x32-10 counter-based pseudo-random numbers"},
+    {PointSetKind::Sobol, "Sobol", &makeSobolPoints,
+     "Owen-scrambled Sobol' points (randomised quasi-Monte Carlo), a fresh scramble per batch, "
+     "iteration and patch"},
 };
+
+static_assert(detail::rowsInOrder(kPointSets), "kPointSets rows follow the PointSetKind values");
+/// The names, by PointSetKind value.
+inline constexpr auto kPointSetNames = detail::tableNames(kPointSets);
 
 /// The point set of a kind for a seed (throws std::invalid_argument for an unknown kind).
 std::unique_ptr<PointSet> makePointSet(PointSetKind kind, uint64_t seed);

@@ -98,6 +98,15 @@ class Sampler {
   virtual void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
                       const PointSet& points, uint32_t stream, DirectionSample* out) const = 0;
 
+  /// Whether every ray of this patch is plain cosine-distributed (density
+  /// cos/pi over the whole hemisphere, weight 1), so that an estimator can
+  /// evaluate the density of a line from this patch's side (bidirectional
+  /// transfers). False unless a sampler says so.
+  virtual bool cosineDistributed(uint32_t patch) const {
+    (void)patch;
+    return false;
+  }
+
   /// Whether observe() wants the rays of each iteration (costs 8 bytes a ray).
   virtual bool observes() const { return false; }
   /// After each complete iteration (serially): what the rays hit.
@@ -126,6 +135,7 @@ class UniformSampler final : public Sampler {
   UniformSampler() : Sampler(Strategy::Uniform) {}
   void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const PointSet& points,
               uint32_t stream, DirectionSample* out) const override;
+  bool cosineDistributed(uint32_t) const override { return true; }
 };
 
 }  // namespace hemirad

@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "hemirad/estimator.h"
+#include "hemirad/points.h"
 #include "hemirad/strategy.h"
 
 namespace hemirad {
@@ -52,6 +54,8 @@ enum class Setting : uint8_t {
   MaxLevel,
   UniformFraction,
   DensityThreshold,
+  PointSet,
+  Estimator,
   Rays,
   ConvergenceThreshold,
   MaxIterations,
@@ -127,6 +131,15 @@ inline constexpr SettingSpec kSettings[] = {
                    "Sampling", true, "",
                    "LocalDensity/GlobalDensity, adaptive: split a triangle whose density exceeds "
                    "this"),
+    detail::choice(
+        "PointSet", "points", detail::choices(kPointSetNames),
+        static_cast<double>(PointSetKind::PseudoRandom), "Sampling", false,
+        "where the rays' origins and directions come from: PseudoRandom (independent "
+        "points) or Sobol (scrambled quasi-random points: fewer rays for the same error)"),
+    detail::choice("Estimator", "estimator", detail::choices(kEstimatorNames),
+                   static_cast<double>(EstimatorKind::Shooting), "Solver", false,
+                   "how traced rays become received power: Shooting (where a ray lands) or "
+                   "Bidirectional (a ray also brings the power of the patch it reaches back)"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),

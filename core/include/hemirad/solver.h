@@ -96,7 +96,12 @@ struct EnergyTotals {
   glm::dvec3 backFace{0.0};  ///< absorbed on back faces of one-sided patches
   glm::dvec3 escaped{0.0};   ///< left the scene
   glm::dvec3 unshot{0.0};    ///< still to be shot when the solve stopped
-  /// max over channels of |emitted - absorbed - escaped - unshot| / emitted
+  /// Bidirectional transfers: the power gathering brought in minus what
+  /// shooting held back for it (zero in expectation, 0 for Shooting). The
+  /// power accounted for is emitted + gatheringSurplus.
+  glm::dvec3 gatheringSurplus{0.0};
+  /// max over channels of |emitted + gatheringSurplus - absorbed - escaped -
+  /// unshot| / emitted: rounding only, for every estimator
   double balanceError() const;
 };
 

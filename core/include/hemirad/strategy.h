@@ -11,6 +11,8 @@
 #include <string_view>
 #include <utility>
 
+#include "hemirad/table.h"
+
 namespace hemirad {
 
 class Criterion;
@@ -91,23 +93,10 @@ inline constexpr StrategySpec kStrategies[] = {
      "cosine sampling"},
 };
 
-namespace detail {
-template <size_t N, size_t... I>
-constexpr std::array<const char*, N> strategyNames(const StrategySpec (&t)[N],
-                                                   std::index_sequence<I...>) {
-  return {t[I].name...};
-}
-constexpr bool strategiesInOrder() {
-  for (size_t i = 0; i < std::size(kStrategies); ++i)
-    if (static_cast<size_t>(kStrategies[i].id) != i) return false;
-  return true;
-}
-}  // namespace detail
-static_assert(detail::strategiesInOrder(), "kStrategies rows follow the Strategy values");
+static_assert(detail::rowsInOrder(kStrategies), "kStrategies rows follow the Strategy values");
 
 /// The names, by Strategy value.
-inline constexpr std::array<const char*, std::size(kStrategies)> kStrategyNames =
-    detail::strategyNames(kStrategies, std::make_index_sequence<std::size(kStrategies)>{});
+inline constexpr auto kStrategyNames = detail::tableNames(kStrategies);
 
 constexpr const StrategySpec& strategySpec(Strategy s) {
   return kStrategies[static_cast<size_t>(s)];

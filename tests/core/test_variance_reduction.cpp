@@ -1,0 +1,147 @@
+// The variance-reduction options (issue 13) on the analytic cases: every
+// point set and estimator, alone and combined, must stay unbiased (furnace,
+// form factors between two shooting patches, sphere interior), keep the
+// energy balance to rounding, and report a calibrated standard error.
+// PseudoRandom/Shooting, the baseline, is covered by test_solver.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "hemirad/sampler.h"
+#include "hemirad/solver.h"
+#include "scenes.h"
+
+using namespace hemirad;
+
+namespace {
+
+struct Variant {
+  PointSetKind points;
+  EstimatorKind estimator;
+  std::string name() const {
+    return std::string(kPointSetNames[static_cast<size_t>(points)]) + "/" +
+           kEstimatorNames[static_cast<size_t>(estimator)];
+  }
+};
+
+const Variant kVariants[] = {
+    {PointSetKind::Sobol, EstimatorKind::Shooting},
+    {PointSetKind::PseudoRandom, EstimatorKind::Bidirectional},
+    {PointSetKind::Sobol, EstimatorKind::Bidirectional},
+};
+
+SolverResult run(const Variant& v, const SceneDescription& d, uint64_t rays, uint64_t seed,
+                 double threshold = 1e-6) {
+  Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = rays;
+  o.seed = seed;
+  o.convergenceThreshold = threshold;
+  o.points = v.points;
+  o.estimator = v.estimator;
+  return solve(scene, sampler, o);
+}
+
+// Mean and standard error of the mean of a sample.
+struct Sample {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  void add(double x) {
+    sum += x;
+    sum2 += x * x;
+    ++n;
+  }
+  double mean() const { return sum / n; }
+  double sd() const { return std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))); }
+  double se() const { return sd() / std::sqrt(n); }
+};
+
+}  // namespace
+
+TEST(VarianceReduction, FurnaceIsUnbiasedAndItsErrorBarCalibrated) {
+  // B = 2 everywhere. Over 24 seeds: the mean (over patches) of B is within
+  // 5 standard errors of 2 (P < 1e-6 to fail if unbiased); the error is at
+  // most the baseline's prediction rho sqrt(P / N) (verification.md), and
+  // the reported standard error matches the actual error within 20% (the
+  // ratio of two RMS over 24 x 96 patch values: accurate to about 3%).
+  const SceneDescription d = test::furnace(4, 0.5, 1.0);
+  const Scene scene(d);
+  const uint64_t rays = 60000;
+  for (const Variant& v : kVariants) {
+    SCOPED_TRACE(v.name());
+    Sample mean;
+    double err2 = 0.0, se2 = 0.0;
+    for (uint64_t seed = 0; seed < 24; ++seed) {
+      const SolverResult r = run(v, d, rays, 1000 + seed);
+      EXPECT_LT(r.energy.balanceError(), 1e-9);
+      double m = 0.0;
+      for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+        m += r.radiosity[i].y / scene.patchCount();
+        err2 += std::pow(r.radiosity[i].y - 2.0, 2);
+        se2 += std::pow(r.radiosityStdError[i].y, 2);
+      }
+      mean.add(m);
+    }
+    EXPECT_NEAR(mean.mean(), 2.0, 5.0 * mean.se() + 1e-5);
+    const double rmse = std::sqrt(err2 / (24.0 * scene.patchCount())) / 2.0;
+    EXPECT_LT(rmse, 0.5 * std::sqrt(96.0 / rays));
+    EXPECT_GT(std::sqrt(err2 / se2), 0.8);
+    EXPECT_LT(std::sqrt(err2 / se2), 1.2);
+  }
+}
+
+TEST(VarianceReduction, FormFactorBetweenTwoShootingPatchesIsUnbiased) {
+  // Both unit squares emit 1 and are black: each one's irradiance is F, and
+  // bidirectional transfers mix both ends of every line between them.
+  for (const bool perpendicular : {false, true}) {
+    SceneDescription d = perpendicular ? test::perpendicularSquares() : test::parallelSquares(1.0);
+    d.emission[1] = glm::dvec3(1.0);
+    const double F = perpendicular ? 0.200044 : test::parallelRectanglesF(1, 1, 1);
+    for (const Variant& v : kVariants) {
+      SCOPED_TRACE(v.name() + (perpendicular ? " perpendicular" : " parallel"));
+      for (const uint64_t rays : {2000ull, 50000ull}) {
+        // Shooting alone: a binomial proportion, variance F (1 - F) / (rays / 2).
+        const double binomial = std::sqrt(F * (1 - F) / (rays / 2.0));
+        Sample s0, s1;
+        for (int seed = 0; seed < 100; ++seed) {
+          const SolverResult r = run(v, d, rays, 300 + seed);
+          ASSERT_LT(r.energy.balanceError(), 1e-9);
+          s0.add(r.irradiance[0].x - F);
+          s1.add(r.irradiance[1].x - F);
+        }
+        // Unbiased within 5 standard errors; never noisier than shooting
+        // alone (the sample sd of 100 values is accurate to 7%).
+        for (const Sample* s : {&s0, &s1}) {
+          EXPECT_LT(std::abs(s->mean()), 5.0 * s->se() + 1e-12) << rays;
+          EXPECT_LT(s->sd(), 1.25 * binomial) << rays;
+        }
+      }
+    }
+  }
+}
+
+TEST(VarianceReduction, SphereInteriorMatchesAnalytic) {
+  // As SphereInterior.MatchesAnalyticUpToFacets: noise (the reported
+  // standard error) plus at most 0.005 of facet error; the mean, exact for
+  // shooting in a closed enclosure, is within the noise of the total for
+  // bidirectional transfers (energy conserved in expectation).
+  const double rho = 0.6, E = 5.0;
+  const SceneDescription d = test::sphereInterior(24, 48, rho, 0.7, E);
+  const Scene scene(d);
+  for (const Variant& v : kVariants) {
+    SCOPED_TRACE(v.name());
+    const SolverResult r = run(v, d, 2000000, 5);
+    const auto cmp = test::compareWithSphere(scene, r, rho);
+    EXPECT_LT(cmp.se, 0.03);
+    EXPECT_LT(cmp.rmse, 1.5 * cmp.se + 0.005);
+    EXPECT_NEAR(cmp.meanB, cmp.exactMean,
+                3.0 * cmp.se * cmp.exactMean / std::sqrt(1152.0) + 1e-5 * cmp.exactMean);
+    EXPECT_LT(r.energy.balanceError(), 1e-9);
+    if (v.estimator == EstimatorKind::Shooting)
+      EXPECT_EQ(r.energy.gatheringSurplus, glm::dvec3(0.0));
+    else
+      EXPECT_NE(r.energy.gatheringSurplus.x, 0.0);
+  }
+}
