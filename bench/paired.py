@@ -136,12 +136,16 @@ def main():
     ap.add_argument("--plan", choices=["strategies", "variance"], default="strategies",
                     help="strategies: hemisphere strategies against Uniform (issue 4); variance: "
                          "the point sets and estimators, alone and combined (issue 13)")
+    ap.add_argument("--variants", help="comma-separated subset of the plan's labels")
     ap.add_argument("--name", default="paired", help="output files DIR/NAME.csv and DIR/NAME.md")
     ap.add_argument("--rays", help="comma-separated budgets instead of the plan's")
     args = ap.parse_args()
     plan = QUICK if args.quick else (VARIANCE if args.plan == "variance" else FULL)
     if args.scenes:
         plan = [p for p in plan if p[0] in args.scenes.split(",")]
+    if args.variants:
+        keep = args.variants.split(",")
+        plan = [(n, [l for l in labels if l in keep], b) for n, labels, b in plan]
     if args.rays:
         plan = [(n, l, [int(float(b)) for b in args.rays.split(",")]) for n, l, _ in plan]
     builders = {name: (build, exact) for name, build, exact in scene_lib.all_scenes(False)}

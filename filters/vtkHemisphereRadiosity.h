@@ -114,11 +114,11 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   ///@{
   /// How rays are spread over each patch's hemisphere. Uniform: plain
-  /// cosine-weighted sampling. LocalDensity: by the number of patches probe
+  /// cosine-weighted sampling (the default). LocalDensity: by the number of patches probe
   /// rays cross. GlobalDensity: by the number of patch centroids inside each
   /// spherical triangle's pyramid. VisibleSurface: subdivided where probe
   /// rays see different surfaces; VisibleSurfaceNeighbours: where a zone's
-  /// surface differs from an edge neighbour's. Auto (default): a five-ray
+  /// surface differs from an edge neighbour's. Auto: a five-ray
   /// pilot per patch; patches that look mostly at the sky or at patches 16x
   /// apart in area are subdivided as by VisibleSurface with rays spread by
   /// importance, the others keep cosine sampling. *Dynamic: the allocation is steered

@@ -22,7 +22,7 @@
       <OutputPort name="Radiosity" index="0"/>
       <OutputPort name="Hemispheres" index="1"/>
 
-      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="7">
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Uniform"/>
           <Entry value="1" text="LocalDensity"/>
@@ -33,13 +33,14 @@
           <Entry value="6" text="VisibleSurfaceDynamic"/>
           <Entry value="7" text="Auto"/>
         </EnumerationDomain>
-        <Documentation>How each patch's rays are spread over its hemisphere. Uniform: plain
-          cosine-weighted directions. LocalDensity: the hemisphere is split into spherical
+        <Documentation>How each patch's rays are spread over its hemisphere. Uniform (default):
+          plain cosine-weighted directions, which measured best on every bench scene once
+          combined with Sobol points and bidirectional transfers (bench/RESULTS.md). LocalDensity: the hemisphere is split into spherical
           triangles scored by the number of patches their vertex probe rays cross. GlobalDensity:
           scored by the number of patch centroids inside each triangle's pyramid (no probe rays).
           VisibleSurface: triangles are split while their vertex probes see different surfaces,
           then every leaf gets the same rays; VisibleSurfaceNeighbours splits a triangle whose
-          surface (seen at its centre) differs from an edge neighbour's. Auto (default): five pilot
+          surface (seen at its centre) differs from an edge neighbour's. Auto: five pilot
           rays per patch; a patch that looks mostly at the sky, or at patches 16x apart in area,
           is subdivided as by VisibleSurface with rays spread by importance (denser towards small
           patches, fewer into the sky); every other patch keeps plain cosine sampling, so a
@@ -85,24 +86,24 @@
         <Documentation>LocalDensity with Adaptive subdivision: a spherical triangle whose mean
           density (patches crossed by its vertex probe rays) exceeds this is split.</Documentation>
       </DoubleVectorProperty>
-      <IntVectorProperty name="PointSet" command="SetPointSet" number_of_elements="1" default_values="0">
+      <IntVectorProperty name="PointSet" command="SetPointSet" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="PseudoRandom"/>
           <Entry value="1" text="Sobol"/>
         </EnumerationDomain>
         <Documentation>Where the rays' origins and directions come from. PseudoRandom: independent
-          points (Philox). Sobol: Owen-scrambled Sobol' points (randomised quasi-Monte Carlo): each
+          points (Philox), the textbook baseline. Sobol (default): Owen-scrambled Sobol' points (randomised quasi-Monte Carlo): each
           patch's rays of an iteration fill its area and hemisphere evenly, with a fresh scramble
           per batch, iteration and patch, so the result stays unbiased and RadiosityStdError an
           honest error bar.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="Estimator" command="SetEstimator" number_of_elements="1" default_values="0">
+      <IntVectorProperty name="Estimator" command="SetEstimator" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Shooting"/>
           <Entry value="1" text="Bidirectional"/>
         </EnumerationDomain>
         <Documentation>How traced rays become received power. Shooting: a ray's power is received
-          where it lands (stochastic Jacobi shooting). Bidirectional: a ray between two patches
+          where it lands (stochastic Jacobi shooting), the textbook baseline. Bidirectional (default): a ray between two patches
           also brings the unshot power of the patch it reaches back to the patch it left, the two
           weighted so that the estimate stays unbiased (multiple importance sampling of lines);
           energy is then conserved in expectation, and the field GatheringSurplusPower shows by

@@ -12,7 +12,7 @@ from hemirad import pipeline
 p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 p.add_argument("--rays", type=int, default=2000000, help="transport rays (default 2000000)")
 p.add_argument("--resolution", type=int, default=8, help="patches per face edge (default 8)")
-p.add_argument("--strategy", default="Auto", help="sampling strategy (default Auto)")
+p.add_argument("--strategy", default="Uniform", help="sampling strategy (default Uniform)")
 p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
 p.add_argument("--out", default="out", help="output directory (default out)")
 p.add_argument("--render", action="store_true", help="also write cornell_box.png (needs a display)")

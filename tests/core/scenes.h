@@ -182,4 +182,13 @@ inline std::vector<SphericalTriangle> regularLeaves(int level) {
   return out;
 }
 
+/// Solver options of the baseline the analytic tests were derived for:
+/// pseudo-random points and pure shooting (whatever the defaults are).
+inline SolverOptions baselineOptions() {
+  SolverOptions o;
+  o.points = PointSetKind::PseudoRandom;
+  o.estimator = EstimatorKind::Shooting;
+  return o;
+}
+
 }  // namespace hemirad::test

@@ -58,7 +58,7 @@ uint64_t checksumOf(const Case& c) {
   HemisphereOptions ho;
   ho.allocation = c.allocation;
   auto sampler = makeSampler(strategyNamed(c.strategy), co, ho);
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 120000;
   o.batches = 4;
   o.seed = 7;

@@ -70,7 +70,7 @@ TEST(SceneInput, ZeroAreaPatchesTakeNoPart) {
   EXPECT_EQ(s.degeneratePatchCount(), 1u);
   EXPECT_EQ(s.patch(2).area, 0.0);
   UniformSampler u;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 10000;
   const SolverResult r = solve(s, u, o);
   EXPECT_EQ(r.transportRays[2], 0u);
@@ -83,7 +83,7 @@ TEST(SceneInput, NoEmitterGivesZeroAndAWarning) {
   d.emission[0] = glm::dvec3(0.0);
   Scene s(d);
   UniformSampler u;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 1000;
   const SolverResult r = solve(s, u, o);
   EXPECT_EQ(r.radiosity[0], glm::dvec3(0.0));
@@ -98,7 +98,7 @@ TEST(SceneInput, EmptySceneIsNotAnError) {
   SceneDescription d;
   Scene s(d);
   UniformSampler u;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   const SolverResult r = solve(s, u, o);
   EXPECT_TRUE(r.radiosity.empty());
 }

@@ -17,7 +17,7 @@ SolverResult run(const SceneDescription& d, uint64_t rays, uint64_t seed, double
                  int threads = 0, SceneOptions so = {}) {
   Scene scene(d, so);
   UniformSampler sampler;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = rays;
   o.seed = seed;
   o.convergenceThreshold = threshold;
@@ -167,7 +167,7 @@ TEST(Determinism, ThreadCountDoesNotChangeABit) {
   auto runWith = [&](int threads, uint64_t seed) {
     Scene scene(d);
     UniformSampler sampler;
-    SolverOptions o;
+    SolverOptions o = test::baselineOptions();
     o.rays = 1000000;
     o.batches = 2;
     o.seed = seed;
@@ -300,7 +300,7 @@ SolverResult abortAt(double fraction) {
   const SceneDescription d = furnace(8, 0.5, 1.0);
   Scene scene(d);
   UniformSampler sampler;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 4000000;
   o.seed = 12;
   o.convergenceThreshold = 1e-6;
@@ -355,7 +355,7 @@ SolverResult oneBounce(double threshold) {
   d.reflectance[1] = glm::dvec3(0.9);
   Scene scene(d);
   UniformSampler sampler;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 8 * 200;
   o.seed = 4;
   o.maxIterations = 1;  // the plan then gives iteration 1 every ray, whatever the threshold
@@ -393,7 +393,7 @@ TEST(Convergence, MaxIterationsIsNamedWhenItStopsTheSolve) {
   const SceneDescription d = furnace(2, 0.999, 1.0);
   Scene scene(d);
   UniformSampler sampler;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 200000;
   o.seed = 2;
   o.convergenceThreshold = 1e-3;
@@ -415,7 +415,7 @@ TEST(Abort, PolledEveryBlockOfRaysAndStopsAtTheRequest) {
   const SceneDescription d = furnace(8, 0.5, 1.0);
   Scene scene(d);
   UniformSampler sampler;
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = 4000000;
   o.seed = 12;
   o.convergenceThreshold = 0.0;

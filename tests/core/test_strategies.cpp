@@ -68,7 +68,7 @@ HemisphereSampler& hemi(std::unique_ptr<Sampler>& s) {
 
 SolverResult run(const Scene& scene, Sampler& sampler, uint64_t rays, uint64_t seed,
                  double threshold = 1e-6) {
-  SolverOptions o;
+  SolverOptions o = test::baselineOptions();
   o.rays = rays;
   o.seed = seed;
   o.convergenceThreshold = threshold;
@@ -522,7 +522,7 @@ TEST(Strategies, SubdivisionReportsProgressAndStopsWhenAsked) {
   auto count = [&](int stopAt, int& reports) {
     auto sampler =
         makeSampler(strategyNamed("VisibleSurface"), CriterionOptions{}, HemisphereOptions{});
-    SolverOptions o;
+    SolverOptions o = test::baselineOptions();
     o.rays = 2000000;
     o.seed = 3;
     o.progress = [&](double, const std::string& phase) {

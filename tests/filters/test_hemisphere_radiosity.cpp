@@ -178,11 +178,11 @@ TEST(HemisphereRadiosity, CornellBoxIsThreadInvariantBalancedAndComplete) {
     SCOPED_TRACE(x->GetName());
     EXPECT_EQ(bytes(x), bytes(b->GetFieldData()->GetAbstractArray(x->GetName())));
   }
-  // Energy: emitted = absorbed + escaped + unshot, per channel.
+  // Energy: emitted + gathering surplus = absorbed + escaped + unshot, per channel.
   EXPECT_LT(field(a, "EnergyBalanceError"), 1e-9);
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(
-        field(a, "TotalEmittedPower", c),
+        field(a, "TotalEmittedPower", c) + field(a, "GatheringSurplusPower", c),
         field(a, "AbsorbedPower", c) + field(a, "EscapedPower", c) + field(a, "UnshotPower", c),
         1e-9 * field(a, "TotalEmittedPower", c));
   for (const char* name :
@@ -309,7 +309,9 @@ TEST(HemisphereRadiosity, DefaultsAndPrintSelfFollowTheSettingsTable) {
     const std::string line = std::string(s.name) + ": " + value + (*s.unit ? " " : "") + s.unit;
     EXPECT_TRUE(contains(text, line + "\n")) << line << " in\n" << text;
   }
-  EXPECT_EQ(f->GetStrategy(), static_cast<int>(hemirad::Strategy::Auto));
+  EXPECT_EQ(f->GetStrategy(), static_cast<int>(hemirad::Strategy::Uniform));
+  EXPECT_EQ(f->GetPointSet(), static_cast<int>(hemirad::PointSetKind::Sobol));
+  EXPECT_EQ(f->GetEstimator(), static_cast<int>(hemirad::EstimatorKind::Bidirectional));
   EXPECT_EQ(f->GetRays(), 1000000);
   EXPECT_EQ(f->GetSubdivision(), static_cast<int>(hemirad::Subdivision::Adaptive));
   EXPECT_TRUE(f->GetWhiteBalance());

@@ -8,7 +8,7 @@ PARAMS = dict(resolution=4, rays=200000, seed=3, strategy="VisibleSurfaceDynamic
 RESULTS = ("Radiosity", "Irradiance", "RadiosityStdError", "Emission", "Reflectance",
            "TransportRays", "SubdivisionRays", "VisualComplexity", "SurfaceId")
 TOTALS = ("TotalEmittedPower", "AbsorbedPower", "BackFacePower", "EscapedPower", "UnshotPower",
-          "Iterations", "TransportRays", "SubdivisionRays", "Seed", "Converged", "Partial")
+          "GatheringSurplusPower", "Iterations", "TransportRays", "SubdivisionRays", "Seed", "Converged", "Partial")
 
 
 def check(ok, what):

@@ -35,11 +35,11 @@ check(isinstance(stats["Iterations"], int) and isinstance(stats["Seed"], int) an
       "integer fields are ints, the strategy is a string")
 check(isinstance(stats["UnshotPower"], tuple) and len(stats["UnshotPower"]) == 3,
       "RGB fields are 3-tuples")
-emitted = np.array(stats["TotalEmittedPower"])
+emitted = np.array(stats["TotalEmittedPower"]) + np.array(stats["GatheringSurplusPower"])
 parts = sum(np.array(stats[k]) for k in ("AbsorbedPower", "EscapedPower", "UnshotPower"))
 check(np.allclose(parts, emitted, rtol=1e-9) and stats["EnergyBalanceError"] < 1e-9 and
       np.all(np.array(stats["BackFacePower"]) <= np.array(stats["AbsorbedPower"])),
-      "the statistics balance: absorbed (back faces included) + escaped + unshot = emitted")
+      "the statistics balance: absorbed (back faces included) + escaped + unshot = emitted + surplus")
 
 # --- The Solution object: unpacks as (output, stats); hemispheres and warnings. ---
 sol = hemirad.solve(scene, strategy="VisibleSurface", rays=100000, seed=4, max_level=2,

@@ -10,7 +10,7 @@ from testing import Messages, cell_array, check, field, finish, parallel_squares
 def run(data, **props):
     f = vtkHemisphereRadiosity()
     f.SetInputData(data)
-    f.SetStrategy(0)  # Uniform unless a test asks otherwise (the default is Auto)
+    f.SetStrategy(0)  # Uniform unless a test asks otherwise (also the default)
     for k, v in props.items():
         getattr(f, "Set" + k)(v)
     msgs = Messages(f)
@@ -69,8 +69,11 @@ check(abs(emitted[0] - 53.407 * 0.130 * 0.105) < 1e-9, "emitted power = E x ligh
 check(field(out, "EnergyBalanceError") < 1e-9, "EnergyBalanceError < 1e-9")
 parts = [sum(c) for c in zip(field(out, "AbsorbedPower"), field(out, "EscapedPower"),
                              field(out, "UnshotPower"))]
-check(all(abs(p - e) < 1e-9 * e for p, e in zip(parts, emitted)),
-      "absorbed + escaped + unshot = emitted per channel")
+surplus = field(out, "GatheringSurplusPower")
+check(all(abs(p - e - s) < 1e-9 * e for p, e, s in zip(parts, emitted, surplus)),
+      "absorbed + escaped + unshot = emitted + gathering surplus per channel")
+check(all(abs(s) < 0.01 * e for s, e in zip(surplus, emitted)),
+      "the gathering surplus is below 1% of the emitted power")
 check(field(out, "Strategy") == "Uniform" and field(out, "Converged") == 1
       and field(out, "Partial") == 0, "Strategy, Converged and Partial field data")
 check(field(out, "TransportRays") == cell_array(out, "TransportRays").sum() <= 1000000,

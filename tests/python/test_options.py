@@ -89,7 +89,9 @@ for opt in options.SETTINGS:
     check(same(opt, opt.value_on(fresh), want), "%s: a new filter's %s is the table's default %s"
           % (opt.keyword, opt.name, show(want)))
     check(same(opt, opt.value_on(made), want), "%s: make_filter sets the default" % opt.keyword)
-check(options.OPTIONS["strategy"].default == "Auto", "the default strategy is Auto")
+check(options.OPTIONS["strategy"].default == "Uniform", "the default strategy is Uniform")
+check(options.OPTIONS["points"].default == "Sobol", "the default point set is Sobol")
+check(options.OPTIONS["estimator"].default == "Bidirectional", "the default estimator is Bidirectional")
 
 
 created = []

@@ -16,8 +16,10 @@ box = CornellBox(Resolution=6)  # noqa: F821 (defined by LoadPlugin)
 f = HemisphereRadiosity(Input=box)  # noqa: F821
 f.Rays = 300000
 f.Seed = 7
-check(f.Strategy == "Auto" and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
-      "property defaults: Strategy Auto, ConvergenceThreshold 1e-3, Batches 8")
+check(f.Strategy == "Uniform" and f.PointSet == "Sobol" and f.Estimator == "Bidirectional"
+      and f.ConvergenceThreshold == 0.001 and f.Batches == 8,
+      "property defaults: Strategy Uniform, PointSet Sobol, Estimator Bidirectional, "
+      "ConvergenceThreshold 1e-3, Batches 8")
 domain = f.GetProperty("Strategy").GetAvailable()
 expected = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic", "VisibleSurface",
             "VisibleSurfaceNeighbours", "VisibleSurfaceDynamic", "Auto"]

@@ -61,9 +61,10 @@ def nonfinite_arrays(data):
 
 
 def check_balance(out, label, ok=check):
-    """emitted = absorbed + escaped + unshot per channel, to 1e-9 relative,
-    recomputed from the field data, and EnergyBalanceError below 1e-9."""
-    emitted = np.array(field(out, "TotalEmittedPower"))
+    """emitted + gathering surplus = absorbed + escaped + unshot per channel,
+    to 1e-9 relative, recomputed from the field data, and EnergyBalanceError
+    below 1e-9 (the surplus is 0 for Shooting; README, Energy)."""
+    emitted = np.array(field(out, "TotalEmittedPower")) + np.array(field(out, "GatheringSurplusPower"))
     parts = sum(np.array(field(out, n)) for n in ("AbsorbedPower", "EscapedPower", "UnshotPower"))
     err = field(out, "EnergyBalanceError")
     scale = max(emitted.max(), 1e-300)

@@ -111,7 +111,7 @@ constexpr SettingSpec text(const char* name, const char* keyword, const char* de
 
 inline constexpr SettingSpec kSettings[] = {
     detail::choice("Strategy", "strategy", detail::choices(kStrategyNames),
-                   static_cast<double>(Strategy::Auto), "Sampling", false,
+                   static_cast<double>(Strategy::Uniform), "Sampling", false,
                    "how each patch's rays are spread over its hemisphere (see the strategy table)"),
     detail::choice("Subdivision", "subdivision", detail::choices(kSubdivisionNames), 1.0,
                    "Sampling", false,
@@ -133,11 +133,11 @@ inline constexpr SettingSpec kSettings[] = {
                    "this"),
     detail::choice(
         "PointSet", "points", detail::choices(kPointSetNames),
-        static_cast<double>(PointSetKind::PseudoRandom), "Sampling", false,
+        static_cast<double>(PointSetKind::Sobol), "Sampling", false,
         "where the rays' origins and directions come from: PseudoRandom (independent "
         "points) or Sobol (scrambled quasi-random points: fewer rays for the same error)"),
     detail::choice("Estimator", "estimator", detail::choices(kEstimatorNames),
-                   static_cast<double>(EstimatorKind::Shooting), "Solver", false,
+                   static_cast<double>(EstimatorKind::Bidirectional), "Solver", false,
                    "how traced rays become received power: Shooting (where a ray lands) or "
                    "Bidirectional (a ray also brings the power of the patch it reaches back)"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",

@@ -72,9 +72,9 @@ struct SolverOptions {
   uint32_t batches = settingDefault<uint32_t>(Setting::Batches);
   int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
   /// How traced rays become received power (estimator.h's table).
-  EstimatorKind estimator = EstimatorKind::Shooting;
+  EstimatorKind estimator = settingDefault<EstimatorKind>(Setting::Estimator);
   /// Where the rays' numbers come from (points.h's table).
-  PointSetKind points = PointSetKind::PseudoRandom;
+  PointSetKind points = settingDefault<PointSetKind>(Setting::PointSet);
   /// Called from the calling thread with the fraction of Rays traced so far
   /// (subdivision rays, then transport rays) and the phase ("Subdividing
   /// hemispheres (...)", "Shooting rays: batch b of B, iteration i"): before
