@@ -51,21 +51,23 @@ FULL = [
     ("room_opening", ["Auto", "VisibleSurface"], [1600000]),
     ("open_scene", ["Auto", "VisibleSurface"], [1600000]),
 ]
-QUICK = [("furnace_4", ["Auto", "Uniform+Sobol+Bidirectional"], [100000]),
-         ("cornell_r4", ["Auto", "Uniform+Sobol+Bidirectional"], [100000])]
+QUICK = [("furnace_4", ["Auto", "Uniform+Sobol+Bidirectional+Direct"], [100000]),
+         ("cornell_r4", ["Auto", "Uniform+Sobol+Bidirectional+Direct"], [100000])]
 # Issue 13: each variance-reduction option alone and combined, and the
 # hemisphere strategies on top of them, against the pseudo-random shooting
 # baseline ("Uniform"), on every bench scene at three budgets
 # (--plan variance).
-VARIANTS = ["Uniform+Sobol", "Uniform+Bidirectional", "Uniform+Sobol+Bidirectional",
-            "Auto+Sobol+Bidirectional", "VisibleSurface+Sobol+Bidirectional"]
+VARIANTS = ["Uniform+Sobol", "Uniform+Bidirectional", "Uniform+Direct",
+            "Uniform+Sobol+Bidirectional", "Uniform+Sobol+Bidirectional+Direct",
+            "Auto+Sobol+Bidirectional+Direct", "VisibleSurface+Sobol+Bidirectional+Direct"]
 VARIANCE = [(name, VARIANTS, [100000, 400000, 1600000])
             for name in ("furnace_8", "sphere", "cornell_r2", "cornell_r4", "wall_clutter",
                          "flat_wall_vs_clutter", "room_opening", "open_scene")]
 CONFIG = {c[0]: c[1:] for c in strategies.CONFIGS}
 # Label suffixes: the point set and the estimator (the baseline's are
 # PseudoRandom and Shooting).
-OPTIONS = {"Sobol": ("points", "Sobol"), "Bidirectional": ("estimator", "Bidirectional")}
+OPTIONS = {"Sobol": ("points", "Sobol"), "Bidirectional": ("estimator", "Bidirectional"),
+           "Direct": ("direct_light", True)}
 
 
 def solve_options(label):
@@ -73,7 +75,7 @@ def solve_options(label):
     base, *extras = label.split("+")
     strategy, subdivision, allocation = CONFIG[base]
     kw = dict(strategy=strategy, subdivision=subdivision, allocation=allocation,
-              points="PseudoRandom", estimator="Shooting")
+              points="PseudoRandom", estimator="Shooting", direct_light=False)
     for e in extras:
         key, value = OPTIONS[e]
         kw[key] = value

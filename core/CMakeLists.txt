@@ -2,6 +2,7 @@
 add_library(hemirad_core STATIC
   src/centroid_tree.cpp
   src/batch.cpp
+  src/direct_light.cpp
   src/criteria.cpp
   src/distribution.cpp
   src/hemisphere_neighbours.cpp

@@ -56,6 +56,7 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::DensityThreshold, &Self::DensityThreshold},
              {Setting::PointSet, &Self::PointSet},
              {Setting::Estimator, &Self::Estimator},
+             {Setting::DirectLight, &Self::DirectLight},
              {Setting::Rays, &Self::Rays},
              {Setting::ConvergenceThreshold, &Self::ConvergenceThreshold},
              {Setting::MaxIterations, &Self::MaxIterations},
@@ -324,6 +325,7 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.hemisphere.allocation = static_cast<hemirad::Allocation>(this->Allocation);
   run.solver.points = static_cast<hemirad::PointSetKind>(this->PointSet);
   run.solver.estimator = static_cast<hemirad::EstimatorKind>(this->Estimator);
+  run.solver.directLight = this->DirectLight;
   run.solver.rays = static_cast<uint64_t>(this->Rays);
   run.solver.convergenceThreshold = this->ConvergenceThreshold;
   run.solver.maxIterations = static_cast<uint32_t>(this->MaxIterations);

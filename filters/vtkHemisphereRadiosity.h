@@ -183,6 +183,15 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
+  /// Half of each batch's first shot as next-event rays from the receivers
+  /// to points on the emitters, weighted against the emitters' own rays
+  /// (multiple importance sampling): less noise in the direct light.
+  vtkSetMacro(DirectLight, bool);
+  vtkGetMacro(DirectLight, bool);
+  vtkBooleanMacro(DirectLight, bool);
+  ///@}
+
+  ///@{
   /// Rays of the whole solve, in [1, 2^62]: transport rays and the
   /// strategy's hemisphere probes (at most half) come out of this budget.
   hemiradSettingMacro(Rays, vtkIdType);
@@ -375,6 +384,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   double DensityThreshold;
   int PointSet;
   int Estimator;
+  bool DirectLight;
   vtkIdType Rays;
   double ConvergenceThreshold;
   int MaxIterations;

@@ -109,6 +109,14 @@
           energy is then conserved in expectation, and the field GatheringSurplusPower shows by
           how much this solve's gathering differed from what shooting held back.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="DirectLight" command="SetDirectLight" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Half of each batch's first shot as next-event rays: from a point on a
+          receiving patch to a point on the emitters (chosen by power), weighted against the
+          emitters' own rays by multiple importance sampling, so the estimate stays unbiased.
+          Less noise in the direct light where emitters are small (on by default; it changes
+          nothing where every patch emits).</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
         <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
@@ -224,6 +232,7 @@
       </PropertyGroup>
       <PropertyGroup label="Solver">
         <Property name="Estimator"/>
+        <Property name="DirectLight"/>
         <Property name="Rays"/>
         <Property name="ConvergenceThreshold"/>
         <Property name="MaxIterations"/>

@@ -24,10 +24,9 @@ struct BatchRunner::State {
   uint64_t done = 0;               ///< rays this process traced in the batch
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
-  std::vector<double> weights;       ///< the plan's: unshot power per patch, all channels
-  std::vector<double> shootingArea;  ///< m^2 per patch: area times the faces that shoot
-  std::vector<uint8_t> cosine;       ///< per patch: the sampler's rays are cosine-distributed
-  IterationView view;                ///< the plan, as the estimator sees it
+  std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
+  std::vector<uint8_t> twoWay;  ///< per patch: IterationView::twoWay
+  IterationView view;           ///< the plan, as the estimator sees it
   Deposits deposits;
   std::vector<RayRecord> records;
   std::vector<uint32_t> regionLog, hitLog;  ///< for samplers that observe()
@@ -41,7 +40,11 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
       estimator_(estimator),
       opt_(options),
       points_(points),
-      frames_(frames) {}
+      frames_(frames) {
+  const double faces = scene.options().twoSided ? 2.0 : 1.0;
+  for (const Patch& P : scene.patches()) shootingArea_.push_back(faces * P.area);
+  if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, sampler);
+}
 
 BatchOutput BatchRunner::run(uint32_t batch, uint64_t budget, const Progress& progress) {
   BatchOutput out;
@@ -55,7 +58,8 @@ BatchOutput BatchRunner::run(uint32_t batch, uint64_t budget, const Progress& pr
   sampler_.beginBatch();
   for (uint32_t it = 0; it < opt_.maxIterations; ++it) {
     if (!plan(s, batch, it, out)) break;
-    const bool stopped = shoot(s, progress, out);
+    bool stopped = shoot(s, progress, out);
+    if (!stopped && !s.plan.nextEvent.empty()) stopped = shootDirect(s, progress, out);
     out.aborted = stopped;
     if (opt_.distribution.active())
       out.aborted = exchangeDeposits(opt_.distribution, s.deposits, stopped);
@@ -74,11 +78,9 @@ void BatchRunner::start(State& s, BatchOutput& out) const {
   out.received.assign(n, glm::dvec3(0.0));
   out.rays.assign(n, 0);
   s.unshot.resize(n);
-  s.shootingArea.resize(n);
   double areaSum = 0.0, rhoArea = 0.0;
   const double faces = scene_.options().twoSided ? 2.0 : 1.0;
   for (size_t i = 0; i < n; ++i) {
-    s.shootingArea[i] = faces * patches[i].area;
     s.unshot[i] = patches[i].emission * (faces * patches[i].area);
     out.energy.emitted += s.unshot[i];
     areaSum += patches[i].area;
@@ -114,7 +116,14 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   p.stream = streamOf(batch, it);
   p.rays = raysThisIteration(s.remaining, s.ratio, p.unshotSum / s.emittedSum,
                              opt_.convergenceThreshold, opt_.maxIterations - it, holders);
-  p.counts = systematicCounts(weights, p.rays, points_.offset(p.stream, kNoPatch));
+  p.nextEvent.clear();
+  p.nextEventOffsets.assign(n + 1, 0);
+  if (it == 0 && direct_ && direct_->active() && p.rays >= 2) {
+    const uint64_t nextEvent = planDirect(s, points_.offset(p.stream, kNoPatch - 1));
+    p.counts = systematicCounts(weights, p.rays - nextEvent, points_.offset(p.stream, kNoPatch));
+  } else {
+    p.counts = systematicCounts(weights, p.rays, points_.offset(p.stream, kNoPatch));
+  }
   p.traced = p.counts;
   if (opt_.distribution.active())
     for (size_t i = 0; i < n; ++i)
@@ -126,10 +135,11 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
     p.offsets[i + 1] = p.offsets[i] + p.traced[i];
     p.share[i] = p.counts[i] > 0 ? s.unshot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
   }
-  s.cosine.resize(n);
-  for (uint32_t i = 0; i < n; ++i) s.cosine[i] = sampler_.cosineDistributed(i) ? 1 : 0;
-  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), s.shootingArea.data(),
-            s.cosine.data()};
+  s.twoWay.resize(n);
+  for (uint32_t i = 0; i < n; ++i)
+    s.twoWay[i] = sampler_.cosineDistributed(i) && scene_.patch(i).coincidentWith == kNoPatch;
+  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), shootingArea_.data(),
+            s.twoWay.data()};
   s.deposits.reset(n);
   return true;
 }
@@ -204,6 +214,12 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
             rec.outcome = hit.patch == kNoPatch
                               ? RayOutcome::Miss
                               : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
+            rec.delivered = 1.0;
+            if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() &&
+                plan.nextEvent[hit.patch] > 0)
+              rec.delivered = deliveredShare(
+                  plan, p, rec, d.local.z,
+                  std::abs(glm::dot(dir, scene_.triangleNormal(hit.triangle))), hit.distance);
           }
           a = segEnd;
         }
@@ -231,6 +247,103 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
       }
     a = segEnd;
   }
+}
+
+// Direct light (direct_light.h): half of the first iteration's rays become
+// next-event rays, spread over the receivers by area (systematically); like
+// the shooting rays they are the plan's, the same on every process. Returns
+// how many.
+uint64_t BatchRunner::planDirect(State& s, double offset) {
+  IterationPlan& p = s.plan;
+  const uint64_t total = p.rays / 2;
+  p.nextEvent = systematicCounts(direct_->receiverWeights(), total, offset);
+  for (size_t i = 0; i < scene_.patchCount(); ++i) {
+    const bool mine = !opt_.distribution.active() || opt_.distribution.owned[i];
+    p.nextEventOffsets[i + 1] = p.nextEventOffsets[i] + (mine ? p.nextEvent[i] : 0);
+  }
+  return total;
+}
+
+// The balance heuristic's share of a first-shot ray that reached a receiver
+// with next-event rays: p_L / (p_L + p_N) (direct_light.h).
+double BatchRunner::deliveredShare(const IterationPlan& plan, uint32_t shooter,
+                                   const RayRecord& rec, double cosShooter, double cosHit,
+                                   double distance) const {
+  const double pN = static_cast<double>(plan.nextEvent[rec.hit]) / scene_.patch(rec.hit).area *
+                    direct_->pick(shooter);
+  if (!(pN > 0.0)) return 1.0;
+  const double pL = static_cast<double>(plan.counts[shooter]) * cosShooter * cosHit /
+                    (kPi * distance * distance * shootingArea_[shooter] * rec.weight);
+  return pL / (pL + pN);
+}
+
+// Next-event ray k of receiver j: a point on j, a point on the emitters; the
+// power it brings to j (RGB, W), 0 when they do not see each other.
+glm::dvec3 BatchRunner::nextEventRay(const IterationPlan& plan, uint32_t j, uint64_t k) const {
+  double u[kRayDimensions];
+  points_.get({plan.stream, j, kNextEventIndex | k}, 0, kRayDimensions, u);
+  const SurfacePoint from = scene_.samplePoint(j, u[kOriginTriangle], u[kOriginU], u[kOriginV]);
+  const DirectLight::Target y = direct_->sample(u[kSide], u[kDirectionU], u[kDirectionV]);
+  glm::dvec3 dir = y.position - from.position;
+  const double r2 = glm::dot(dir, dir);
+  if (!(r2 > 0.0)) return glm::dvec3(0.0);
+  const double r = std::sqrt(r2);
+  dir /= r;
+  const glm::dvec3& nj = scene_.triangleNormal(from.triangle);
+  double cosJ = glm::dot(nj, dir), cosL = -glm::dot(scene_.triangleNormal(y.triangle), dir);
+  const bool twoSided = scene_.options().twoSided;
+  const double side = twoSided && cosJ < 0.0 ? -1.0 : 1.0;
+  if (twoSided) {
+    cosJ = std::abs(cosJ);
+    cosL = std::abs(cosL);
+  }
+  if (!(cosJ > 0.0 && cosL > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 origin = from.position + (side * scene_.triangleOffset(from.triangle)) * nj;
+  const Hit hit = scene_.traceFrom(j, from, origin, dir);
+  if (hit.patch != y.patch || !hit.frontFace || std::abs(hit.distance - r) > 1e-3 * r)
+    return glm::dvec3(0.0);
+  const double g = cosJ * cosL / (kPi * r2);
+  const double pL = static_cast<double>(plan.counts[y.patch]) * g / shootingArea_[y.patch];
+  const double pN =
+      static_cast<double>(plan.nextEvent[j]) / scene_.patch(j).area * direct_->pick(y.patch);
+  return scene_.patch(y.patch).emission * (g / (pL + pN));
+}
+
+// This process's next-event rays, block by block: traced in parallel, their
+// power added serially in ray order (received and gathered), with a
+// progress poll after each block; true when the poll said stop.
+bool BatchRunner::shootDirect(State& s, const Progress& progress, BatchOutput& out) {
+  const IterationPlan& p = s.plan;
+  const auto& offsets = p.nextEventOffsets;
+  const uint64_t local = offsets.back();
+  std::vector<glm::dvec3> brought;
+  auto receiverOf = [&](uint64_t a) {
+    return static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), a) -
+                                 offsets.begin() - 1);
+  };
+  for (uint64_t begin = 0; begin < local; begin += kBlockRays) {
+    const uint64_t end = std::min(local, begin + kBlockRays);
+    brought.assign(end - begin, glm::dvec3(0.0));
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 256),
+                      [&](const tbb::blocked_range<uint64_t>& r) {
+                        uint32_t j = receiverOf(r.begin());
+                        for (uint64_t a = r.begin(); a < r.end(); ++a) {
+                          while (offsets[j + 1] <= a) ++j;
+                          brought[a - begin] = nextEventRay(p, j, a - offsets[j]);
+                        }
+                      });
+    uint32_t j = receiverOf(begin);
+    for (uint64_t a = begin; a < end; ++a) {
+      while (offsets[j + 1] <= a) ++j;
+      s.deposits.received[j] += brought[a - begin];
+      s.deposits.gatheringSurplus += brought[a - begin];
+      ++out.rays[j];
+    }
+    s.done += end - begin;
+    if (progress && !progress(opt_.distribution.active() ? s.globalBefore : s.done, p.iteration))
+      return true;
+  }
+  return false;
 }
 
 // After the exchange every process holds the same deposits: move the power

@@ -10,8 +10,10 @@
 #include <chrono>
 #include <functional>
 #include <glm/vec3.hpp>
+#include <memory>
 #include <vector>
 
+#include "direct_light.h"
 #include "hemirad/estimator.h"
 #include "hemirad/points.h"
 #include "hemirad/sampling.h"
@@ -27,6 +29,9 @@ namespace detail {
 /// Rays traced between two progress polls; also the unit of the serial,
 /// ray-ordered accumulation that makes results independent of thread count.
 constexpr uint64_t kBlockRays = uint64_t{1} << 16;
+/// Next-event rays take the point indices from 2^40 on (a point set treats
+/// the high word as a separate stream of points: points.h).
+constexpr uint64_t kNextEventIndex = uint64_t{1} << 40;
 /// Iterations of one batch recorded in SolverResult::history (memory bound).
 constexpr size_t kMaxHistory = 100000;
 
@@ -66,6 +71,10 @@ struct IterationPlan {
   std::vector<uint64_t> offsets;  ///< prefix sums of traced (patches + 1)
   std::vector<glm::dvec3> share;  ///< W per unit weight of each shooter's rays
   double unshotSum = 0.0;         ///< W (all channels) before the iteration
+  // Direct light (the first iteration with SolverOptions::directLight): the
+  // next-event rays per receiver, all processes and this process's.
+  std::vector<uint64_t> nextEvent;
+  std::vector<uint64_t> nextEventOffsets;  ///< prefix sums of this process's (patches + 1)
 };
 
 class BatchRunner {
@@ -86,6 +95,11 @@ class BatchRunner {
   void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
              std::vector<RayRecord>& records) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
+  uint64_t planDirect(State& s, double offset);
+  double deliveredShare(const IterationPlan& plan, uint32_t shooter, const RayRecord& rec,
+                        double cosShooter, double cosHit, double distance) const;
+  bool shootDirect(State& s, const Progress& progress, BatchOutput& out);
+  glm::dvec3 nextEventRay(const IterationPlan& plan, uint32_t receiver, uint64_t k) const;
   void bookkeeping(State& s, BatchOutput& out);
   double moveShotPower(State& s, BatchOutput& out) const;
   void finish(State& s, BatchOutput& out) const;
@@ -96,6 +110,8 @@ class BatchRunner {
   const SolverOptions& opt_;
   const PointSet& points_;
   const std::vector<Frame>& frames_;
+  std::vector<double> shootingArea_;     ///< m^2 per patch: area times the faces that shoot
+  std::unique_ptr<DirectLight> direct_;  ///< null without SolverOptions::directLight
 };
 
 }  // namespace detail

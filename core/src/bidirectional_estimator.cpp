@@ -8,7 +8,7 @@ void BidirectionalEstimator::deposit(const IterationView& view, uint32_t i,
   double& weights = out.weightSum[i];
   // Line density from i's side (rays of weight 1: cosine-distributed).
   const double fromI = static_cast<double>(view.counts[i]) / view.shootingArea[i];
-  const bool mixI = view.cosine[i] != 0;
+  const bool mixI = view.twoWay[i] != 0;
   for (size_t r = 0; r < count; ++r) {
     const RayRecord& rec = records[r];
     const glm::dvec3 power = share * rec.weight;
@@ -22,11 +22,12 @@ void BidirectionalEstimator::deposit(const IterationView& view, uint32_t i,
       continue;
     }
     const uint32_t j = rec.hit;
-    // j's side: only a patch that shoots this iteration, cosine-distributed,
-    // and not i itself (a curved patch seeing itself: pure shooting).
-    const bool mix = mixI && j != i && view.counts[j] > 0 && view.cosine[j] != 0;
+    // j's side: only a patch that shoots this iteration, two-way, and not i
+    // itself (a curved patch seeing itself: pure shooting).
+    const bool mix = mixI && j != i && view.counts[j] > 0 && view.twoWay[j] != 0;
     if (!mix) {
-      out.received[j] += power;
+      out.received[j] += power * rec.delivered;
+      out.gatheringSurplus -= power * (1.0 - rec.delivered);
       continue;
     }
     const double fromJ = static_cast<double>(view.counts[j]) / view.shootingArea[j];

@@ -118,6 +118,7 @@ Scene::Scene(SceneDescription d, SceneOptions options) : options_(options) {
   buildPatches(d);
   if (d.surfaceId.empty()) deriveSurfaces(d);
   buildBvh();
+  findCoincidentPatches();
 }
 
 void Scene::deriveSurfaces(const SceneDescription& d) {
@@ -397,6 +398,69 @@ void countEveryPatch(const RTCFilterFunctionNArguments* args) {
 }
 }  // namespace
 
+namespace {
+// Collects the patches a short probe crosses within a window of distances.
+struct CoincidentContext {
+  RTCIntersectContext base;
+  const uint32_t* triPatch;
+  const glm::dvec3* triNormal;
+  glm::dvec3 normal;  ///< the probed triangle's
+  bool twoSided;
+  uint32_t self;
+  float lo, hi;
+  uint32_t found;
+};
+
+void findCoincident(const RTCFilterFunctionNArguments* args) {
+  auto* ctx = reinterpret_cast<CoincidentContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    args->valid[i] = 0;  // reject: traversal goes on
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+    const uint32_t p = ctx->triPatch[prim];
+    if (p == ctx->self || t < ctx->lo || t > ctx->hi || ctx->found != kNoPatch) continue;
+    if (ctx->twoSided || glm::dot(ctx->triNormal[prim], ctx->normal) > 0.0) ctx->found = p;
+  }
+}
+}  // namespace
+
+// A ray from just above each triangle's centroid down through it: another
+// patch crossed at the triangle's own distance (within the rounding of
+// float coordinates) lies on it. One probe a triangle (about 1 s for 10^6).
+void Scene::findCoincidentPatches() {
+  for (uint32_t t = 0; t < triVerts_.size(); ++t) {
+    const uint32_t p = triPatch_[t];
+    if (patches_[p].coincidentWith != kNoPatch) continue;
+    const auto& v = triVerts_[t];
+    const glm::dvec3 c = (v[0] + v[1] + v[2]) / 3.0;
+    const double size =
+        std::max({glm::length(v[1] - v[0]), glm::length(v[2] - v[1]), glm::length(v[0] - v[2])});
+    const double tol = 4.0 * triOffset_[t] + 1e-6 * size;
+    const double lift = 2.0 * tol + 1e-4 * size;
+    CoincidentContext ctx;
+    rtcInitIntersectContext(&ctx.base);
+    ctx.base.filter = findCoincident;
+    ctx.triPatch = triPatch_.data();
+    ctx.triNormal = triNormal_.data();
+    ctx.normal = triNormal_[t];
+    ctx.twoSided = options_.twoSided;
+    ctx.self = p;
+    ctx.lo = static_cast<float>(lift - tol);
+    ctx.hi = static_cast<float>(lift + tol);
+    ctx.found = kNoPatch;
+    RTCRayHit rh = newRayHit(c + lift * triNormal_[t], -triNormal_[t]);
+    rh.ray.tfar = static_cast<float>(lift + 2.0 * tol);
+    rtcIntersect1(bvh_->scene, &ctx.base, &rh);
+    if (ctx.found == kNoPatch) continue;
+    for (const uint32_t q : {p, ctx.found})
+      if (patches_[q].coincidentWith == kNoPatch) {
+        patches_[q].coincidentWith = q == p ? ctx.found : p;
+        ++coincidentPatches_;
+      }
+  }
+}
+
 glm::dvec3 Scene::probeOrigin(uint32_t p) const {
   const Patch& P = patches_[p];
   const double offset = 8.0 * FLT_EPSILON * glm::dot(glm::abs(P.centroid), glm::abs(P.normal)) +
@@ -440,10 +504,12 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   const float tol = 1e-6f * ctx.backDistance;
   if (front && !(rh.ray.tfar > ctx.backDistance + tol)) {
     hit.patch = triPatch_[rh.hit.primID];
+    hit.triangle = rh.hit.primID;
     hit.distance = rh.ray.tfar;
     hit.frontFace = true;
   } else if (ctx.backDistance < std::numeric_limits<float>::infinity()) {
     hit.patch = triPatch_[ctx.backPrim];
+    hit.triangle = ctx.backPrim;
     hit.distance = ctx.backDistance;
     hit.frontFace = false;
   }

@@ -21,7 +21,8 @@ void ShootingEstimator::deposit(const IterationView& view, uint32_t shooter,
         out.backFace += power;
         break;
       case RayOutcome::Front:
-        out.received[rec.hit] += power;
+        out.received[rec.hit] += power * rec.delivered;
+        out.gatheringSurplus -= power * (1.0 - rec.delivered);
         break;
     }
   }

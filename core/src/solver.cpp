@@ -88,6 +88,7 @@ class Solve {
   void merge(uint32_t batch, const BatchOutput& o);
   void finish();
   void warnNotConverged();
+  void warnCoincident();
   bool stopped() {  // for prepare(): the solve was aborted
     res_.aborted = true;
     return false;
@@ -280,6 +281,7 @@ void Solve::finish() {
   res_.tracedRayCount = res_.subdivisionRayCount + tracedRays_;
   if (!(scene_.totalEmittedPowerSum() > 0.0))
     res_.warnings.push_back("no patch emits light: every radiosity is zero");
+  if (scene_.coincidentPatchCount() > 0) warnCoincident();
   if (res_.aborted)
     res_.warnings.push_back("the solve was aborted after " + std::to_string(res_.tracedRayCount) +
                             " of " + std::to_string(opt_.rays) + " rays: the result is partial (" +
@@ -291,6 +293,22 @@ void Solve::finish() {
 
 // Convergence is judged per batch: state the worst batch, the one that
 // failed the threshold, and only then the mean (which may be below it).
+// Coincident surfaces: named with a count and the first pair (issue 15's
+// "suspicious geometry"), and what the estimator does about them.
+void Solve::warnCoincident() {
+  uint32_t first = 0;
+  while (scene_.patch(first).coincidentWith == kNoPatch) ++first;
+  std::ostringstream s;
+  s << scene_.coincidentPatchCount() << " patches lie on another patch facing the same way (the "
+    << "first: " << scene_.describePatch(first) << " on "
+    << scene_.describePatch(scene_.patch(first).coincidentWith)
+    << "): a surface modelled twice? Rays stop at whichever copy the ray tracer picks, so the "
+       "copies share their light arbitrarily (only their sum is meaningful)";
+  if (opt_.estimator == EstimatorKind::Bidirectional)
+    s << "; bidirectional transfers use plain shooting for them";
+  res_.warnings.push_back(s.str());
+}
+
 void Solve::warnNotConverged() {
   const std::string iterationBound = "MaxIterations (" + std::to_string(opt_.maxIterations) + ")";
   std::ostringstream s;

@@ -188,6 +188,7 @@ inline SolverOptions baselineOptions() {
   SolverOptions o;
   o.points = PointSetKind::PseudoRandom;
   o.estimator = EstimatorKind::Shooting;
+  o.directLight = false;
   return o;
 }
 

@@ -33,11 +33,13 @@ std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
 // The point set and estimator of every solve below (a test may change them).
 PointSetKind gPoints = PointSetKind::PseudoRandom;
 EstimatorKind gEstimator = EstimatorKind::Shooting;
+bool gDirect = false;
 
 SolverOptions baseOptions() {
   SolverOptions o;
   o.points = gPoints;
   o.estimator = gEstimator;
+  o.directLight = gDirect;
   o.rays = 200000;
   o.batches = 4;
   o.seed = 11;
@@ -345,7 +347,8 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
     for (const auto& estimator : kEstimators) {
       gPoints = points.id;
       gEstimator = estimator.id;
-      SCOPED_TRACE(std::string(points.name) + "/" + estimator.name);
+      gDirect = points.id == PointSetKind::Sobol;  // direct light with both estimators
+      SCOPED_TRACE(std::string(points.name) + "/" + estimator.name + (gDirect ? "/direct" : ""));
       for (const char* strategy : {"Uniform", "Auto", "VisibleSurface"}) {
         SCOPED_TRACE(strategy);
         const SolverResult serial = runSerial(d, strategy);
@@ -364,4 +367,5 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
     }
   gPoints = PointSetKind::PseudoRandom;
   gEstimator = EstimatorKind::Shooting;
+  gDirect = false;
 }

@@ -160,3 +160,34 @@ TEST(SceneGeometry, SurfacesAreDerivedWithoutSurfaceIds) {
   for (const auto& p : u.patches()) facets.insert(p.surfaceId);
   EXPECT_EQ(facets.size(), u.patchCount());
 }
+
+TEST(SceneGeometry, CoincidentCopiesAreFound) {
+  using V = glm::dvec3;
+  // The furnace's 4 x 4 floor (z = 0, facing +z) and a 2 x 2 copy of its
+  // first quarter: the copy's 4 patches and the 4 floor patches under them.
+  SceneDescription d = test::furnace(4, 0.5, 1.0);
+  EXPECT_EQ(Scene(d).coincidentPatchCount(), 0u);
+  SceneDescription copy = d;
+  test::addQuad(copy, V(0, 0, 0), V(0.5, 0, 0), V(0.5, 0.5, 0), V(0, 0.5, 0), 2, V(0.5), V(1), 9);
+  const Scene scene(copy);
+  EXPECT_EQ(scene.coincidentPatchCount(), 8u);
+  for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+    const uint32_t q = scene.patch(p).coincidentWith;
+    if (q == kNoPatch) continue;
+    EXPECT_NEAR(scene.patch(p).centroid.z, scene.patch(q).centroid.z, 1e-12);
+    EXPECT_GT(glm::dot(scene.patch(p).normal, scene.patch(q).normal), 0.99);
+  }
+  // Back to back (a wall as two faces): not coincident one-sided, it is
+  // two-sided (both faces then shoot and receive on both sides).
+  SceneDescription back = d;
+  test::addQuad(back, V(0, 0, 0), V(0, 0.5, 0), V(0.5, 0.5, 0), V(0.5, 0, 0), 1, V(0.5), V(1), 9);
+  EXPECT_EQ(Scene(back).coincidentPatchCount(), 0u);
+  SceneOptions two;
+  two.twoSided = true;
+  EXPECT_GT(Scene(back, two).coincidentPatchCount(), 0u);
+  // A parallel copy lifted by 1e-3 of its size is a thin gap, not a copy.
+  SceneDescription lifted = d;
+  test::addQuad(lifted, V(0, 0, 1e-3), V(0.5, 0, 1e-3), V(0.5, 0.5, 1e-3), V(0, 0.5, 1e-3), 2,
+                V(0.5), V(1), 9);
+  EXPECT_EQ(Scene(lifted).coincidentPatchCount(), 0u);
+}

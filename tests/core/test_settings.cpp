@@ -48,7 +48,10 @@ TEST(Settings, OptionStructsDefaultToTheTable) {
   const HemisphereOptions h;
   EXPECT_EQ(h.uniformFraction, 0.2);
   EXPECT_EQ(h.allocation, Allocation::Projected);
-  EXPECT_EQ(settingDefault<Strategy>(Setting::Strategy), Strategy::Auto);
+  EXPECT_EQ(settingDefault<Strategy>(Setting::Strategy), Strategy::Uniform);
+  EXPECT_EQ(o.points, PointSetKind::Sobol);
+  EXPECT_EQ(o.estimator, EstimatorKind::Bidirectional);
+  EXPECT_TRUE(o.directLight);
 }
 
 TEST(Settings, RangesClampAndName) {

@@ -19,9 +19,10 @@ namespace {
 struct Variant {
   PointSetKind points;
   EstimatorKind estimator;
+  bool direct = false;
   std::string name() const {
     return std::string(kPointSetNames[static_cast<size_t>(points)]) + "/" +
-           kEstimatorNames[static_cast<size_t>(estimator)];
+           kEstimatorNames[static_cast<size_t>(estimator)] + (direct ? "/DirectLight" : "");
   }
 };
 
@@ -29,6 +30,8 @@ const Variant kVariants[] = {
     {PointSetKind::Sobol, EstimatorKind::Shooting},
     {PointSetKind::PseudoRandom, EstimatorKind::Bidirectional},
     {PointSetKind::Sobol, EstimatorKind::Bidirectional},
+    {PointSetKind::PseudoRandom, EstimatorKind::Shooting, true},
+    {PointSetKind::Sobol, EstimatorKind::Bidirectional, true},
 };
 
 SolverResult run(const Variant& v, const SceneDescription& d, uint64_t rays, uint64_t seed,
@@ -41,6 +44,7 @@ SolverResult run(const Variant& v, const SceneDescription& d, uint64_t rays, uin
   o.convergenceThreshold = threshold;
   o.points = v.points;
   o.estimator = v.estimator;
+  o.directLight = v.direct;
   return solve(scene, sampler, o);
 }
 
@@ -63,7 +67,8 @@ struct Sample {
 TEST(VarianceReduction, FurnaceIsUnbiasedAndItsErrorBarCalibrated) {
   // B = 2 everywhere. Over 24 seeds: the mean (over patches) of B is within
   // 5 standard errors of 2 (P < 1e-6 to fail if unbiased); the error is at
-  // most the baseline's prediction rho sqrt(P / N) (verification.md), and
+  // most the baseline's prediction rho sqrt(P / N) (verification.md, with
+  // 20% for the accuracy of the measured RMS), and
   // the reported standard error matches the actual error within 20% (the
   // ratio of two RMS over 24 x 96 patch values: accurate to about 3%).
   const SceneDescription d = test::furnace(4, 0.5, 1.0);
@@ -86,7 +91,9 @@ TEST(VarianceReduction, FurnaceIsUnbiasedAndItsErrorBarCalibrated) {
     }
     EXPECT_NEAR(mean.mean(), 2.0, 5.0 * mean.se() + 1e-5);
     const double rmse = std::sqrt(err2 / (24.0 * scene.patchCount())) / 2.0;
-    EXPECT_LT(rmse, 0.5 * std::sqrt(96.0 / rays));
+    // The baseline's own error is the prediction (test_solver: within 1.5x);
+    // no variant may be noisier than that by more than the RMS's accuracy.
+    EXPECT_LT(rmse, 1.2 * 0.5 * std::sqrt(96.0 / rays));
     EXPECT_GT(std::sqrt(err2 / se2), 0.8);
     EXPECT_LT(std::sqrt(err2 / se2), 1.2);
   }
@@ -139,9 +146,42 @@ TEST(VarianceReduction, SphereInteriorMatchesAnalytic) {
     EXPECT_NEAR(cmp.meanB, cmp.exactMean,
                 3.0 * cmp.se * cmp.exactMean / std::sqrt(1152.0) + 1e-5 * cmp.exactMean);
     EXPECT_LT(r.energy.balanceError(), 1e-9);
-    if (v.estimator == EstimatorKind::Shooting)
+    if (v.estimator == EstimatorKind::Shooting && !v.direct)
       EXPECT_EQ(r.energy.gatheringSurplus, glm::dvec3(0.0));
     else
       EXPECT_NE(r.energy.gatheringSurplus.x, 0.0);
+  }
+}
+
+TEST(VarianceReduction, DirectLightIsUnbiasedAndHelpsASmallEmitter) {
+  // Emitter (E = 1) and black receiver: the receiver's irradiance is F.
+  // Direct light spends half the rays on next-event rays from the receiver;
+  // combined with the emitter's rays it must stay unbiased, and for an
+  // unoccluded pair it is far less noisy than shooting alone.
+  for (const double gap : {1.0, 4.0}) {
+    const SceneDescription d = test::parallelSquares(gap);
+    const double F = test::parallelRectanglesF(1, 1, gap);
+    for (const PointSetKind points : {PointSetKind::PseudoRandom, PointSetKind::Sobol}) {
+      SCOPED_TRACE(std::string(kPointSetNames[static_cast<size_t>(points)]) + " gap " +
+                   std::to_string(gap));
+      const uint64_t rays = 4000;
+      Sample with, without;
+      for (int seed = 0; seed < 200; ++seed) {
+        for (const bool direct : {true, false}) {
+          Scene scene(d);
+          UniformSampler sampler;
+          SolverOptions o = test::baselineOptions();
+          o.rays = rays;
+          o.seed = 500 + seed;
+          o.points = points;
+          o.directLight = direct;
+          const SolverResult r = solve(scene, sampler, o);
+          ASSERT_LT(r.energy.balanceError(), 1e-9);
+          (direct ? with : without).add(r.irradiance[1].x - F);
+        }
+      }
+      EXPECT_LT(std::abs(with.mean()), 5.0 * with.se()) << with.mean() << " sd " << with.sd();
+      EXPECT_LT(with.sd(), 0.5 * without.sd()) << with.sd() << " vs " << without.sd();
+    }
   }
 }

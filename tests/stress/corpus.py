@@ -161,10 +161,10 @@ def duplicate_same():
     # then a furnace; the two copies share the floor's irradiance between them
     # in a way the ray tracer's tie-break decides, so only their sum is
     # E/(1-rho) (checked below) and they are exempt from the per-patch check.
-    # Estimator Shooting: bidirectional transfers assume that a line drawn
-    # from either end meets the same surfaces, which coincident copies break
-    # (rays from above always stop at the same copy), so they are biased
-    # here: a known limitation (README, Estimator).
+    # Bidirectional transfers assume that a line drawn from either end meets
+    # the same surfaces, which coincident copies break (rays from above
+    # always stop at the same copy): the scene finds the copies and the
+    # estimator uses plain shooting for them, with a warning naming them.
     m = cube(1, skip=[0])
     a = m.add("polys", [wall_point(0, 0, 0), wall_point(0, 1, 0), wall_point(0, 1, 1),
                         wall_point(0, 0, 1)], e=E0 / 2)
@@ -180,8 +180,8 @@ def duplicate_same():
            label + ": the two copies of the floor together have B = E/(1-rho): %.4f (bound %.4f)"
            % (pair, bound))
     return Case("duplicate_same", "closed cube furnace whose floor is two coincident "
-                "same-facing copies, each emitting E/2", m.polydata(),
-                props={"Estimator": 0}, closed=True,
+                "same-facing copies, each emitting E/2", m.polydata(), closed=True,
+                warnings=["2 patches lie on another patch facing the same way"],
                 furnace=(E0, RHO0), exempt=ids, emitted=6.0 * E0, check=check)
 
 
@@ -189,8 +189,8 @@ def duplicate_same_full():
     m = cube(2)
     wall_quads(m, 2, 2)  # wall y=0 twice, every copy emitting E
     return Case("duplicate_same_full", "closed cube with one wall duplicated (coincident, "
-                "same facing, both copies emitting)", m.polydata(),
-                props={"Estimator": 0}, closed=True,
+                "same facing, both copies emitting)", m.polydata(), closed=True,
+                warnings=["8 patches lie on another patch facing the same way"],
                 emitted=28.0 / 4 * E0)
 
 

@@ -28,6 +28,10 @@ struct RayRecord {
   uint32_t hit;  ///< kNoPatch for a miss
   uint32_t region;
   RayOutcome outcome;
+  /// Fraction of the ray's power delivered to `hit` (Front); the rest is
+  /// held back for another technique that estimates the same transfer
+  /// (direct light's next-event rays): it goes to -gatheringSurplus.
+  double delivered = 1.0;
 };
 
 /// What one iteration's estimate leaves for the exchange and the
@@ -58,7 +62,9 @@ struct IterationView {
   const glm::dvec3* unshot = nullptr;    ///< W, before the iteration
   const uint64_t* counts = nullptr;      ///< rays each patch shoots, all processes
   const double* shootingArea = nullptr;  ///< m^2: area times the faces that shoot
-  const uint8_t* cosine = nullptr;       ///< 1: the patch's rays are plain cosine-distributed
+  /// 1: lines at this patch may be used both ways: its rays are plain
+  /// cosine-distributed and no other patch lies on it (Patch::coincidentWith)
+  const uint8_t* twoWay = nullptr;
 };
 
 class Estimator {
@@ -91,9 +97,11 @@ class ShootingEstimator final : public Estimator {
 ///     to j:  (unshot_i / a_i) / (N_i / a_i + N_j / a_j)   (shooting)
 ///     to i:  (unshot_j / a_j) / (N_i / a_i + N_j / a_j)   (gathering)
 /// which is unbiased for both transfers, and never noisier than shooting
-/// alone per pair. Used for pairs of cosine-distributed patches that both
-/// shoot in the iteration (a patch without rays keeps its power for the
-/// next, as in shooting); every other line is pure shooting. Energy is
+/// alone per pair, provided a line meets the same surfaces whichever end it
+/// is drawn from. Used for pairs of patches that both shoot in the
+/// iteration (a patch without rays keeps its power for the next, as in
+/// shooting) and are both IterationView::twoWay (cosine-distributed, no
+/// coincident copy); every other line is pure shooting. Energy is
 /// conserved in expectation, not ray by ray: the difference is
 /// Deposits::gatheringSurplus.
 class BidirectionalEstimator final : public Estimator {

@@ -75,6 +75,12 @@ struct Patch {
   glm::dvec3 reflectance{0.0};
   glm::dvec3 emission{0.0};
   int64_t surfaceId = 0;
+  /// Another patch lies on this one, facing the same way (or either way
+  /// when two-sided): a coincident, duplicated surface. Rays reaching the
+  /// pair stop at whichever the tie-break picks, so visibility is not the
+  /// same from both ends of a line (see BidirectionalEstimator). Found by a
+  /// probe at each triangle's centroid (Scene::coincidentPatchCount()).
+  uint32_t coincidentWith = kNoPatch;
   bool canShoot() const { return hemirad::canShoot(triangleCount > 0, emission, reflectance); }
 };
 
@@ -88,6 +94,7 @@ struct SurfacePoint {
 struct Hit {
   uint32_t patch = kNoPatch;  ///< kNoPatch: the ray escaped
   bool frontFace = false;     ///< met on the side of the triangle's normal
+  uint32_t triangle = 0;      ///< the triangle met (the Scene's patch-sorted order)
   double distance = 0.0;
 };
 
@@ -106,6 +113,8 @@ class Scene {
   const std::vector<Patch>& patches() const { return patches_; }
   size_t triangleCount() const { return triPatch_.size(); }
   size_t degeneratePatchCount() const { return degeneratePatches_; }
+  /// Patches with Patch::coincidentWith set.
+  size_t coincidentPatchCount() const { return coincidentPatches_; }
   const SceneOptions& options() const { return options_; }
   /// Label of a patch in messages: "cell 17" (the caller's label), else "patch 3".
   std::string describePatch(uint32_t i) const;
@@ -157,6 +166,7 @@ class Scene {
                     const glm::dvec3& areaNormal);
   void buildBvh();
   void deriveSurfaces(const SceneDescription& d);
+  void findCoincidentPatches();
 
   SceneOptions options_;
   std::vector<Patch> patches_;
@@ -168,6 +178,7 @@ class Scene {
   std::vector<double> triCdf_;     ///< cumulative area fraction within the patch
   std::vector<double> triOffset_;  ///< see triangleOffset()
   size_t degeneratePatches_ = 0;
+  size_t coincidentPatches_ = 0;
   glm::dvec3 center_{0.0};
 
   struct Bvh;

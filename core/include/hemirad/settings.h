@@ -56,6 +56,7 @@ enum class Setting : uint8_t {
   DensityThreshold,
   PointSet,
   Estimator,
+  DirectLight,
   Rays,
   ConvergenceThreshold,
   MaxIterations,
@@ -140,6 +141,10 @@ inline constexpr SettingSpec kSettings[] = {
                    static_cast<double>(EstimatorKind::Bidirectional), "Solver", false,
                    "how traced rays become received power: Shooting (where a ray lands) or "
                    "Bidirectional (a ray also brings the power of the patch it reaches back)"),
+    detail::number("DirectLight", "direct_light", SettingKind::Boolean, 1, 0, 1, "Solver", false,
+                   "",
+                   "half of each batch's first shot as next-event rays from the receivers to "
+                   "points on the emitters, weighted against the emitters' rays"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),

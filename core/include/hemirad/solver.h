@@ -73,6 +73,8 @@ struct SolverOptions {
   int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
   /// How traced rays become received power (estimator.h's table).
   EstimatorKind estimator = settingDefault<EstimatorKind>(Setting::Estimator);
+  /// Next-event rays for the direct light (direct_light.h in core/src).
+  bool directLight = settingDefault<bool>(Setting::DirectLight);
   /// Where the rays' numbers come from (points.h's table).
   PointSetKind points = settingDefault<PointSetKind>(Setting::PointSet);
   /// Called from the calling thread with the fraction of Rays traced so far
