@@ -143,8 +143,8 @@ inline constexpr SettingSpec kSettings[] = {
                    "Bidirectional (a ray also brings the power of the patch it reaches back)"),
     detail::number("DirectLight", "direct_light", SettingKind::Boolean, 1, 0, 1, "Solver", false,
                    "",
-                   "half of each batch's first shot as next-event rays from the receivers to "
-                   "points on the emitters, weighted against the emitters' rays"),
+                   "half of each batch's first shot as rays from the receivers to points on the "
+                   "emitters (next event estimation), weighted against the emitters' own rays"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),
