@@ -25,7 +25,6 @@ struct BatchRunner::State {
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
   std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
-  std::vector<uint8_t> twoWay;  ///< per patch: IterationView::twoWay
   IterationView view;           ///< the plan, as the estimator sees it
   Deposits deposits;
   std::vector<RayRecord> records;
@@ -43,6 +42,9 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
       frames_(frames) {
   const double faces = scene.options().twoSided ? 2.0 : 1.0;
   for (const Patch& P : scene.patches()) shootingArea_.push_back(faces * P.area);
+  // Fixed for the solve (the sampler is prepared): IterationView::twoWay.
+  for (uint32_t i = 0; i < scene.patchCount(); ++i)
+    twoWay_.push_back(sampler.cosineDistributed(i) && scene.patch(i).coincidentWith == kNoPatch);
   if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, sampler);
 }
 
@@ -135,11 +137,7 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
     p.offsets[i + 1] = p.offsets[i] + p.traced[i];
     p.share[i] = p.counts[i] > 0 ? s.unshot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
   }
-  s.twoWay.resize(n);
-  for (uint32_t i = 0; i < n; ++i)
-    s.twoWay[i] = sampler_.cosineDistributed(i) && scene_.patch(i).coincidentWith == kNoPatch;
-  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), shootingArea_.data(),
-            s.twoWay.data()};
+  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), shootingArea_.data(), twoWay_.data()};
   s.deposits.reset(n);
   return true;
 }

@@ -111,6 +111,7 @@ class BatchRunner {
   const PointSet& points_;
   const std::vector<Frame>& frames_;
   std::vector<double> shootingArea_;     ///< m^2 per patch: area times the faces that shoot
+  std::vector<uint8_t> twoWay_;          ///< per patch: IterationView::twoWay
   std::unique_ptr<DirectLight> direct_;  ///< null without SolverOptions::directLight
 };
 

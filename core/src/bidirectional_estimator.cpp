@@ -13,21 +13,14 @@ void BidirectionalEstimator::deposit(const IterationView& view, uint32_t i,
     const RayRecord& rec = records[r];
     const glm::dvec3 power = share * rec.weight;
     weights += rec.weight;
-    if (rec.outcome == RayOutcome::Miss) {
-      out.escaped += power;
-      continue;
-    }
-    if (rec.outcome == RayOutcome::Back) {  // a one-sided back face never shoots back
-      out.backFace += power;
-      continue;
-    }
+    // Mixed: a front hit (a one-sided back face never shoots back) on a
+    // patch that shoots this iteration, two-way, and not i itself (a curved
+    // patch seeing itself). Everything else is pure shooting.
     const uint32_t j = rec.hit;
-    // j's side: only a patch that shoots this iteration, two-way, and not i
-    // itself (a curved patch seeing itself: pure shooting).
-    const bool mix = mixI && j != i && view.counts[j] > 0 && view.twoWay[j] != 0;
+    const bool mix = mixI && rec.outcome == RayOutcome::Front && j != i && view.counts[j] > 0 &&
+                     view.twoWay[j] != 0;
     if (!mix) {
-      out.received[j] += power * rec.delivered;
-      out.gatheringSurplus -= power * (1.0 - rec.delivered);
+      out.land(rec, power);
       continue;
     }
     const double fromJ = static_cast<double>(view.counts[j]) / view.shootingArea[j];

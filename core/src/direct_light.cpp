@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "hemirad/sampler.h"
+#include "hemirad/sampling.h"
 #include "hemirad/scene.h"
 
 namespace hemirad::detail {
@@ -44,9 +45,8 @@ DirectLight::Target DirectLight::sample(double u0, double u1, double u2) const {
   const size_t k = std::min<size_t>(static_cast<size_t>(it - cdf_.begin()), cdf_.size() - 1);
   const uint32_t t = triangles_[k];
   const auto& v = scene_.triangleVertices(t);
-  const double s = std::sqrt(u1);
-  const glm::dvec3 y = (1.0 - s) * v[0] + s * (1.0 - u2) * v[1] + s * u2 * v[2];
-  return {y, patchOf_[k], t};
+  const glm::dvec3 b = sampleTriangleBarycentric(u1, u2);
+  return {b.x * v[0] + b.y * v[1] + b.z * v[2], patchOf_[k], t};
 }
 
 }  // namespace hemirad::detail

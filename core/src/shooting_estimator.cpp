@@ -13,18 +13,7 @@ void ShootingEstimator::deposit(const IterationView& view, uint32_t shooter,
     const RayRecord& rec = records[r];
     const glm::dvec3 power = share * rec.weight;
     weights += rec.weight;
-    switch (rec.outcome) {
-      case RayOutcome::Miss:
-        out.escaped += power;
-        break;
-      case RayOutcome::Back:
-        out.backFace += power;
-        break;
-      case RayOutcome::Front:
-        out.received[rec.hit] += power * rec.delivered;
-        out.gatheringSurplus -= power * (1.0 - rec.delivered);
-        break;
-    }
+    out.land(rec, power);
   }
 }
 

@@ -48,6 +48,23 @@ struct Deposits {
   /// reached back to its shooter): what they gathered minus what their
   /// shooting held back for it. Zero in expectation; 0 for Shooting.
   glm::dvec3 gatheringSurplus{0.0};
+  /// A shot ray carrying `power` lands as its record says: received at its
+  /// hit (the delivered share; the rest held back), escaped, or absorbed on
+  /// a back face. The one place a ray's outcome becomes deposits.
+  void land(const RayRecord& rec, const glm::dvec3& power) {
+    switch (rec.outcome) {
+      case RayOutcome::Miss:
+        escaped += power;
+        break;
+      case RayOutcome::Back:
+        backFace += power;
+        break;
+      case RayOutcome::Front:
+        received[rec.hit] += power * rec.delivered;
+        gatheringSurplus -= power * (1.0 - rec.delivered);
+        break;
+    }
+  }
   void reset(size_t patches) {
     received.assign(patches, glm::dvec3(0.0));
     weightSum.assign(patches, 0.0);
