@@ -51,31 +51,34 @@ FULL = [
     ("room_opening", ["Auto", "VisibleSurface"], [1600000]),
     ("open_scene", ["Auto", "VisibleSurface"], [1600000]),
 ]
-QUICK = [("furnace_4", ["Auto", "Uniform+Sobol+Bidirectional+Direct"], [100000]),
-         ("cornell_r4", ["Auto", "Uniform+Sobol+Bidirectional+Direct"], [100000])]
+QUICK = [("furnace_4", ["Auto", "Uniform+Sobol+Bidirectional+Direct+Control"], [100000]),
+         ("cornell_r4", ["Auto", "Uniform+Sobol+Bidirectional+Direct+Control"], [100000])]
 # Issue 13: each variance-reduction option alone and combined, and the
 # hemisphere strategies on top of them, against the pseudo-random shooting
 # baseline ("Uniform"), on every bench scene at three budgets
 # (--plan variance).
-VARIANTS = ["Uniform+Sobol", "Uniform+Bidirectional", "Uniform+Direct",
+VARIANTS = ["Uniform+Sobol", "Uniform+Bidirectional", "Uniform+Direct", "Uniform+Control",
             "Uniform+Sobol+Bidirectional", "Uniform+Sobol+Bidirectional+Direct",
-            "Auto+Sobol+Bidirectional+Direct", "VisibleSurface+Sobol+Bidirectional+Direct"]
+            "Uniform+Sobol+Bidirectional+Direct+Control",
+            "Auto+Sobol+Bidirectional+Direct+Control",
+            "VisibleSurface+Sobol+Bidirectional+Direct+Control"]
 VARIANCE = [(name, VARIANTS, [100000, 400000, 1600000])
             for name in ("furnace_8", "sphere", "cornell_r2", "cornell_r4", "wall_clutter",
                          "flat_wall_vs_clutter", "room_opening", "open_scene")]
 CONFIG = {c[0]: c[1:] for c in strategies.CONFIGS}
-# Label suffixes: the point set and the estimator (the baseline's are
-# PseudoRandom and Shooting).
+# Label suffixes: the point set, the estimator, direct light and the control
+# variate (the baseline's are PseudoRandom, Shooting, neither).
 OPTIONS = {"Sobol": ("points", "Sobol"), "Bidirectional": ("estimator", "Bidirectional"),
-           "Direct": ("direct_light", True)}
+           "Direct": ("direct_light", True), "Control": ("control_variate", True)}
 
 
 def solve_options(label):
-    """hemirad.solve keywords of a label "Strategy[+Sobol][+Bidirectional]"."""
+    """hemirad.solve keywords of a label "Strategy[+Sobol][+Bidirectional][+Direct][+Control]"."""
     base, *extras = label.split("+")
     strategy, subdivision, allocation = CONFIG[base]
     kw = dict(strategy=strategy, subdivision=subdivision, allocation=allocation,
-              points="PseudoRandom", estimator="Shooting", direct_light=False)
+              points="PseudoRandom", estimator="Shooting", direct_light=False,
+              control_variate=False)
     for e in extras:
         key, value = OPTIONS[e]
         kw[key] = value
@@ -126,6 +129,34 @@ def compare(name, pd, ref, area, ref_se, label, rays, seeds):
                 time_to_error_ratio=ratio(t_s, t_u, m_s, m_u),
                 low95=boot[int(0.025 * BOOTSTRAP)], high95=boot[int(0.975 * BOOTSTRAP) - 1],
                 reference_se=ref_se)
+
+
+def exponent(rays, rmse):
+    """a of RMSE ~ rays^-a, least squares in log-log (None below 2 budgets)."""
+    if len(rays) < 2 or min(rmse) <= 0:
+        return None
+    return float(-np.polyfit(np.log(rays), np.log(rmse), 1)[0])
+
+
+def exponent_lines(rows):
+    """Per scene and variant, the convergence exponent of the baseline and of
+    the variant over the budgets measured (Monte Carlo: a = 0.5; randomised
+    quasi-Monte Carlo can do better on smooth integrands)."""
+    series = {}
+    for r in rows:
+        series.setdefault((r["scene"], r["strategy"]), []).append(r)
+    lines = ["", "Convergence exponent a of RMSE ~ rays^-a (least squares over the budgets; "
+             "the reference's own error is subtracted from each MSE):", "",
+             "| scene | variant | budgets | a baseline | a variant |", "|---|---|---|---|---|"]
+    for (scene, label), rs in series.items():
+        rs = sorted(rs, key=lambda r: r["rays"])
+        rays = [r["rays"] for r in rs]
+        a_u = exponent(rays, [r["uniform_rmse"] for r in rs])
+        a_s = exponent(rays, [r["strategy_rmse"] for r in rs])
+        if a_u is None or a_s is None:
+            continue
+        lines.append("| %s | %s | %g-%g | %.2f | %.2f |" % (scene, label, rays[0], rays[-1], a_u, a_s))
+    return lines
 
 
 def main():
@@ -182,6 +213,7 @@ def main():
         lines.append("| %s | %s | %g | %d | %.4f / %.4f | %.3f | %.3f | %.3f [%.3f, %.3f] |" % (
             r["scene"], r["strategy"], r["rays"], r["seeds"], r["uniform_rmse"], r["strategy_rmse"], r["mse_ratio"],
             r["time_ratio"], r["time_to_error_ratio"], r["low95"], r["high95"]))
+    lines += exponent_lines(rows)
     with open(os.path.join(args.out, args.name + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

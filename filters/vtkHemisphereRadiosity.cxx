@@ -57,6 +57,7 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::PointSet, &Self::PointSet},
              {Setting::Estimator, &Self::Estimator},
              {Setting::DirectLight, &Self::DirectLight},
+             {Setting::ControlVariate, &Self::ControlVariate},
              {Setting::Rays, &Self::Rays},
              {Setting::ConvergenceThreshold, &Self::ConvergenceThreshold},
              {Setting::MaxIterations, &Self::MaxIterations},
@@ -326,6 +327,7 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.solver.points = static_cast<hemirad::PointSetKind>(this->PointSet);
   run.solver.estimator = static_cast<hemirad::EstimatorKind>(this->Estimator);
   run.solver.directLight = this->DirectLight;
+  run.solver.controlVariate = this->ControlVariate;
   run.solver.rays = static_cast<uint64_t>(this->Rays);
   run.solver.convergenceThreshold = this->ConvergenceThreshold;
   run.solver.maxIterations = static_cast<uint32_t>(this->MaxIterations);

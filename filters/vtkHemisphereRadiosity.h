@@ -192,6 +192,15 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
+  /// Shoot each patch's unshot power minus a constant radiosity, and gather
+  /// the constant where the patch sees other surfaces (a control variate:
+  /// unbiased, open scenes included).
+  vtkSetMacro(ControlVariate, bool);
+  vtkGetMacro(ControlVariate, bool);
+  vtkBooleanMacro(ControlVariate, bool);
+  ///@}
+
+  ///@{
   /// Rays of the whole solve, in [1, 2^62]: transport rays and the
   /// strategy's hemisphere probes (at most half) come out of this budget.
   hemiradSettingMacro(Rays, vtkIdType);
@@ -385,6 +394,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   int PointSet;
   int Estimator;
   bool DirectLight;
+  bool ControlVariate;
   vtkIdType Rays;
   double ConvergenceThreshold;
   int MaxIterations;

@@ -117,6 +117,16 @@
           Less noise in the direct light where emitters are small (on by default; it changes
           nothing where every patch emits).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ControlVariate" command="SetControlVariate" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>A constant control variate: each iteration shoots every patch's unshot
+          power minus a constant radiosity (the area-weighted median), and each patch gathers
+          that constant exactly where its own rays meet other surfaces, by reciprocity. Unbiased
+          in open scenes too (nothing assumes the scene is closed); exact in a closed enclosure
+          of uniform radiosity. On by default: it halves the error's square on the Cornell box.
+          Patches darker than the constant shoot negative power, so a near-black patch's
+          Radiosity can come out slightly below 0, within its RadiosityStdError.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
         <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
@@ -233,6 +243,7 @@
       <PropertyGroup label="Solver">
         <Property name="Estimator"/>
         <Property name="DirectLight"/>
+        <Property name="ControlVariate"/>
         <Property name="Rays"/>
         <Property name="ConvergenceThreshold"/>
         <Property name="MaxIterations"/>

@@ -24,8 +24,14 @@ struct BatchRunner::State {
   uint64_t done = 0;               ///< rays this process traced in the batch
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
-  std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
-  IterationView view;           ///< the plan, as the estimator sees it
+  std::vector<double> weights;  ///< the plan's: magnitude of the shot power per patch
+  /// W per patch that the rays shoot: the unshot power, less the control
+  /// variate's constant part when there is one
+  std::vector<glm::dvec3> shot;
+  /// Per patch, over the batch's iterations so far: the weights of its rays,
+  /// and of those that met a front face (Deposits::frontWeight).
+  std::vector<double> rayWeight, frontWeight;
+  IterationView view;  ///< the plan, as the estimator sees it
   Deposits deposits;
   std::vector<RayRecord> records;
   std::vector<uint32_t> regionLog, hitLog;  ///< for samplers that observe()
@@ -46,6 +52,14 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
   for (uint32_t i = 0; i < scene.patchCount(); ++i)
     twoWay_.push_back(sampler.cosineDistributed(i) && scene.patch(i).coincidentWith == kNoPatch);
   if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, sampler);
+  // The control variate's gathering assumes symmetric visibility, which a
+  // surface modelled twice breaks (as for bidirectional transfers).
+  constantGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;
+  // Patches without area (no triangle left) neither shoot nor receive.
+  for (const Patch& P : scene.patches()) {
+    hasArea_.push_back(P.triangleCount > 0 && P.area > 0.0);
+    areaPatches_ += hasArea_.back();
+  }
 }
 
 BatchOutput BatchRunner::run(uint32_t batch, uint64_t budget, const Progress& progress) {
@@ -91,6 +105,8 @@ void BatchRunner::start(State& s, BatchOutput& out) const {
   s.emittedSum = sum3(out.energy.emitted);
   s.ratio = areaSum > 0.0 ? rhoArea / areaSum : 0.0;
   s.deposits.reset(n);
+  s.rayWeight.assign(n, 0.0);
+  s.frontWeight.assign(n, 0.0);
 }
 
 // Rays of the iteration spread over the patches in proportion to their
@@ -102,7 +118,7 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   std::vector<double>& weights = s.weights;
   weights.resize(n);
   p.unshotSum = 0.0;
-  for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = sum3(s.unshot[i]));
+  for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = magnitude(s.unshot[i]));
   // Patches holding power now (ignoring rounding residues of shot power).
   uint64_t holders = 0;
   for (size_t i = 0; i < n; ++i) holders += weights[i] > 1e-12 * p.unshotSum;
@@ -118,14 +134,7 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   p.stream = streamOf(batch, it);
   p.rays = raysThisIteration(s.remaining, s.ratio, p.unshotSum / s.emittedSum,
                              opt_.convergenceThreshold, opt_.maxIterations - it, holders);
-  p.nextEvent.clear();
-  p.nextEventOffsets.assign(n + 1, 0);
-  if (it == 0 && direct_ && direct_->active() && p.rays >= 2) {
-    const uint64_t nextEvent = planDirect(s, points_.offset(p.stream, kNoPatch - 1));
-    p.counts = systematicCounts(weights, p.rays - nextEvent, points_.offset(p.stream, kNoPatch));
-  } else {
-    p.counts = systematicCounts(weights, p.rays, points_.offset(p.stream, kNoPatch));
-  }
+  planCounts(s, it == 0 && direct_ && direct_->active() && p.rays >= 2);
   p.traced = p.counts;
   if (opt_.distribution.active())
     for (size_t i = 0; i < n; ++i)
@@ -135,9 +144,9 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   p.share.resize(n);
   for (size_t i = 0; i < n; ++i) {
     p.offsets[i + 1] = p.offsets[i] + p.traced[i];
-    p.share[i] = p.counts[i] > 0 ? s.unshot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
+    p.share[i] = p.counts[i] > 0 ? s.shot[i] / static_cast<double>(p.counts[i]) : glm::dvec3(0.0);
   }
-  s.view = {p.share.data(), s.unshot.data(), p.counts.data(), shootingArea_.data(), twoWay_.data()};
+  s.view = {p.share.data(), s.shot.data(), p.counts.data(), shootingArea_.data(), twoWay_.data()};
   s.deposits.reset(n);
   return true;
 }
@@ -236,6 +245,12 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
     const uint64_t segEnd = std::min<uint64_t>(end, offsets[p + 1]);
     const RayRecord* first = s.records.data() + (a - begin);
     estimator_.deposit(s.view, p, first, segEnd - a, s.deposits);
+    const bool field = !s.plan.field.empty();
+    for (uint64_t q = a; q < segEnd; ++q) {
+      const RayRecord& rec = first[q - a];
+      if (rec.outcome == RayOutcome::Front) s.deposits.frontWeight[p] += rec.weight;
+      if (field) s.deposits.landAtShooter(rec, p, s.plan.field[p] * rec.weight);
+    }
     out.rays[p] += segEnd - a;
     if (sampler_.observes())
       for (uint64_t q = a; q < segEnd; ++q) {
@@ -245,6 +260,123 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
       }
     a = segEnd;
   }
+}
+
+// The constant control variate. An iteration shoots the unshot power U_i of
+// every patch i (shooting area a_i). Write U_i = c a_i + (U_i - c a_i) for a
+// constant radiosity c (per channel): the rays shoot the signed residual
+// U_i - c a_i as usual, and the uniform part is gathered instead. A uniform
+// radiosity c sends to the front of patch j the power c sum_m a_m F_mj =
+// c a_j sum_m F_jm (reciprocity), that is c a_j times the fraction of j's own
+// cosine-weighted view that is the front of some surface. Each of j's rays,
+// carrying c a_j / N_j times its weight, therefore goes to j itself when it
+// meets a front face, and escapes or is absorbed otherwise: an unbiased
+// estimate with the energy balance exact ray by ray, and no noise at all
+// where j sees only surfaces (in a closed enclosure of uniform radiosity the
+// whole transfer is exact). Nothing assumes the scene is closed (RenderPark's
+// constant control variate does, and is biased in an open box). Every patch
+// must gather, so every patch gets at least one ray in such an iteration.
+// The rest follow the noise each patch's rays carry: the residual's
+// magnitude |R_i| for what they shoot, and c a_i sqrt(1 - s_i) for what they
+// gather (s_i the fraction of the patch's rays so far in the batch that met a
+// front face: a Bernoulli variance s (1 - s) over a mean s), combined as
+// sqrt(|R_i|^2 + (k c a_i)^2 (1 - s_i)) with k = kGatherNoise, plus
+// kGatherShare c a_i, so that no patch gathers with a single ray. The
+// constant is the area-weighted median of the unshot radiosity U_i / a_i,
+// which minimises the total residual sum_i |U_i - c a_i|, the power the rays
+// must carry. It depends only on the unshot power before the iteration, so
+// the estimate stays unbiased. Not used when the iteration cannot pay a ray
+// for every patch, nor with next-event rays.
+// The residuals of patches darker than c are negative, so a near-black
+// patch's estimate can fall below 0 by its noise. Keeping every deposit
+// positive (a field only on the patches at least as bright as c, the others
+// shooting all their power) was measured too: it gains nothing over no
+// control variate; the 25th or 10th percentile instead of the median loses
+// most of the gain (1.3-2x the median's MSE) and still goes below 0.
+// Measured at 4e5 and 1.6e6 rays on the bench scenes and on two squares
+// under the sky (VarianceReduction.ControlVariateIsUnbiasedWhereTheSceneIsOpen):
+// kGatherShare 0.01-0.1 are within the noise of each other (0.25 and above
+// lose on room_opening); kGatherNoise 1 costs room_opening 15-20% in MSE,
+// 0.25 lets the squares' gathering starve (1.25x the noise of shooting).
+constexpr double kGatherShare = 0.05;
+constexpr double kGatherNoise = 0.5;
+constexpr size_t kMedianSample = 4096;
+
+// Per channel, the area-weighted median of the unshot radiosity over at most
+// kMedianSample patches (every step-th): any constant keeps the estimate
+// unbiased, so a sample is as good and costs no sort of a large mesh every
+// iteration.
+glm::dvec3 BatchRunner::controlConstant(const State& s) const {
+  const size_t n = scene_.patchCount();
+  if (!constantGathers_ || s.plan.rays < areaPatches_) return glm::dvec3(0.0);
+  const size_t step = (n + kMedianSample - 1) / kMedianSample;
+  std::vector<std::pair<double, double>> values;  // (radiosity, area)
+  values.reserve(n / step + 1);
+  glm::dvec3 c(0.0);
+  for (int ch = 0; ch < 3; ++ch) {
+    values.clear();
+    double total = 0.0;
+    for (size_t i = 0; i < n; i += step) {
+      if (!hasArea_[i]) continue;
+      values.emplace_back(s.unshot[i][ch] / shootingArea_[i], shootingArea_[i]);
+      total += shootingArea_[i];
+    }
+    std::sort(values.begin(), values.end());
+    double below = 0.0;
+    for (const auto& [radiosity, area] : values) {
+      below += area;
+      if (below >= 0.5 * total) {
+        c[ch] = std::max(0.0, radiosity);
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+// The iteration's rays per patch (plan): in proportion to the magnitude of
+// the power shot (systematic sampling), after the next-event rays when the
+// direct light takes part, or after one ray per patch when the control
+// variate does.
+void BatchRunner::planCounts(State& s, bool nextEvent) {
+  const size_t n = scene_.patchCount();
+  IterationPlan& p = s.plan;
+  const double offset = points_.offset(p.stream, kNoPatch);
+  p.nextEvent.clear();
+  p.nextEventOffsets.assign(n + 1, 0);
+  p.field.clear();
+  p.constant = nextEvent ? glm::dvec3(0.0) : controlConstant(s);
+  s.shot = s.unshot;
+  if (nextEvent) {
+    const uint64_t direct = planDirect(s, points_.offset(p.stream, kNoPatch - 1));
+    p.counts = systematicCounts(s.weights, p.rays - direct, offset);
+  } else if (sum3(p.constant) > 0.0) {
+    planField(s);
+  } else {
+    p.counts = systematicCounts(s.weights, p.rays, offset);
+  }
+}
+
+// The plan of an iteration with the control variate: what each patch shoots
+// and gathers, and the rays (at least one each).
+void BatchRunner::planField(State& s) {
+  const size_t n = scene_.patchCount();
+  IterationPlan& p = s.plan;
+  p.field.assign(n, glm::dvec3(0.0));
+  std::vector<double> weights(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    if (!hasArea_[i]) continue;
+    p.field[i] = p.constant * shootingArea_[i];  // the patch's constant part, W
+    s.shot[i] -= p.field[i];
+    const double constant = sum3(p.field[i]);
+    const double open = s.rayWeight[i] > 0.0 ? 1.0 - s.frontWeight[i] / s.rayWeight[i] : 1.0;
+    weights[i] =
+        std::hypot(magnitude(s.shot[i]), kGatherNoise * constant * std::sqrt(std::max(0.0, open))) +
+        kGatherShare * constant;
+  }
+  p.counts = systematicCounts(weights, p.rays - areaPatches_, points_.offset(p.stream, kNoPatch));
+  for (size_t i = 0; i < n; ++i)
+    if (hasArea_[i]) p.field[i] /= static_cast<double>(++p.counts[i]);
 }
 
 // Direct light (direct_light.h): half of the first iteration's rays become
@@ -391,27 +523,32 @@ double BatchRunner::moveShotPower(State& s, BatchOutput& out) const {
                                std::to_string(p.counts[i]) + " rays");
       const glm::dvec3 before = s.unshot[i];
       s.unshot[i] -= p.share[i] * d.weightSum[i];
+      // The control variate's constant part leaves too (it is gathered).
+      const glm::dvec3 gathered = p.field.empty() ? glm::dvec3(0.0) : p.field[i] * d.weightSum[i];
+      s.unshot[i] -= gathered;
       // What is left of a fully shot patch is rounding (1e-16 of what it
       // had), of either sign: count it as absorbed, so that no patch holds a
-      // sliver of negative power and the balance stays exact.
+      // sliver of power and the balance stays exact.
       for (int c = 0; c < 3; ++c)
-        if (std::abs(s.unshot[i][c]) <= 1e-9 * std::abs(before[c])) {
+        if (std::abs(s.unshot[i][c]) <= 1e-9 * (std::abs(before[c]) + std::abs(gathered[c]))) {
           out.energy.absorbed[c] += s.unshot[i][c];
           s.unshot[i][c] = 0.0;
         }
     }
     const glm::dvec3 rho = patches[i].reflectance;
     s.unshot[i] += rho * d.received[i];
-    nextSum += sum3(s.unshot[i]);
+    nextSum += magnitude(s.unshot[i]);
     out.energy.absorbed += (1.0 - rho) * d.received[i];
     out.received[i] += d.received[i];
+    s.rayWeight[i] += d.weightSum[i];
+    s.frontWeight[i] += d.frontWeight[i];
   }
   return nextSum;
 }
 
 void BatchRunner::finish(State& s, BatchOutput& out) const {
   double unshotSum = 0.0;
-  for (const auto& u : s.unshot) unshotSum += sum3(u);
+  for (const auto& u : s.unshot) unshotSum += magnitude(u);
   out.unshotFraction = unshotSum / s.emittedSum;
   if (!out.converged && !out.aborted) {
     out.converged = unshotSum <= opt_.convergenceThreshold * s.emittedSum;

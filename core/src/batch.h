@@ -8,6 +8,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -39,6 +40,11 @@ constexpr size_t kMaxHistory = 100000;
 inline uint32_t streamOf(uint32_t batch, uint32_t iteration) { return (batch << 24) | iteration; }
 
 inline double sum3(const glm::dvec3& v) { return v.x + v.y + v.z; }
+/// The size of a power that may be negative per channel (the control
+/// variate shoots signed power): what a plan spreads rays by.
+inline double magnitude(const glm::dvec3& v) {
+  return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+}
 
 struct BatchOutput {
   std::vector<glm::dvec3> received;  ///< W, per patch
@@ -70,6 +76,11 @@ struct IterationPlan {
   std::vector<uint64_t> traced;   ///< rays per patch this process traces
   std::vector<uint64_t> offsets;  ///< prefix sums of traced (patches + 1)
   std::vector<glm::dvec3> share;  ///< W per unit weight of each shooter's rays
+  // The constant control variate (batch.cpp): the constant radiosity taken
+  // out of every patch's unshot power (0: none this iteration), and per
+  // patch the W of it per unit weight of its rays, which the patch gathers.
+  glm::dvec3 constant{0.0};
+  std::vector<glm::dvec3> field;  ///< empty without the control variate
   double unshotSum = 0.0;         ///< W (all channels) before the iteration
   // Direct light (the first iteration with SolverOptions::directLight): the
   // next-event rays per receiver, all processes and this process's.
@@ -95,6 +106,9 @@ class BatchRunner {
   void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
              std::vector<RayRecord>& records) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
+  void planCounts(State& s, bool nextEvent);
+  glm::dvec3 controlConstant(const State& s) const;
+  void planField(State& s);
   uint64_t planDirect(State& s, double offset);
   double deliveredShare(const IterationPlan& plan, uint32_t shooter, const RayRecord& rec,
                         double cosShooter, double cosHit, double distance) const;
@@ -110,8 +124,11 @@ class BatchRunner {
   const SolverOptions& opt_;
   const PointSet& points_;
   const std::vector<Frame>& frames_;
-  std::vector<double> shootingArea_;     ///< m^2 per patch: area times the faces that shoot
-  std::vector<uint8_t> twoWay_;          ///< per patch: IterationView::twoWay
+  std::vector<double> shootingArea_;  ///< m^2 per patch: area times the faces that shoot
+  std::vector<uint8_t> twoWay_;       ///< per patch: IterationView::twoWay
+  bool constantGathers_ = false;      ///< the control variate may be used (no coincident patches)
+  std::vector<uint8_t> hasArea_;      ///< per patch: it has triangles of positive area
+  uint64_t areaPatches_ = 0;          ///< how many have
   std::unique_ptr<DirectLight> direct_;  ///< null without SolverOptions::directLight
 };
 

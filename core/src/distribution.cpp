@@ -98,30 +98,32 @@ bool checkDistribution(const Scene& scene, const Sampler& sampler, const SolverO
 
 bool exchangeDeposits(const Distribution& dist, Deposits& d, bool stopped) {
   const size_t n = d.received.size();
-  std::vector<double> message(4 * n + 10, 0.0);
+  std::vector<double> message(5 * n + 10, 0.0);
   for (size_t i = 0; i < n; ++i) {
     message[3 * i] = d.received[i].x;
     message[3 * i + 1] = d.received[i].y;
     message[3 * i + 2] = d.received[i].z;
     message[3 * n + i] = d.weightSum[i];
+    message[4 * n + i] = d.frontWeight[i];
   }
   for (int c = 0; c < 3; ++c) {
-    message[4 * n + c] = d.escaped[c];
-    message[4 * n + 3 + c] = d.backFace[c];
-    message[4 * n + 6 + c] = d.gatheringSurplus[c];
+    message[5 * n + c] = d.escaped[c];
+    message[5 * n + 3 + c] = d.backFace[c];
+    message[5 * n + 6 + c] = d.gatheringSurplus[c];
   }
-  message[4 * n + 9] = stopped ? 1.0 : 0.0;
+  message[5 * n + 9] = stopped ? 1.0 : 0.0;
   dist.sumOverProcesses(message.data(), message.size());
   for (size_t i = 0; i < n; ++i) {
     d.received[i] = {message[3 * i], message[3 * i + 1], message[3 * i + 2]};
     d.weightSum[i] = message[3 * n + i];
+    d.frontWeight[i] = message[4 * n + i];
   }
   for (int c = 0; c < 3; ++c) {
-    d.escaped[c] = message[4 * n + c];
-    d.backFace[c] = message[4 * n + 3 + c];
-    d.gatheringSurplus[c] = message[4 * n + 6 + c];
+    d.escaped[c] = message[5 * n + c];
+    d.backFace[c] = message[5 * n + 3 + c];
+    d.gatheringSurplus[c] = message[5 * n + 6 + c];
   }
-  return message[4 * n + 9] > 0.0;
+  return message[5 * n + 9] > 0.0;
 }
 
 void sumRaysOverProcesses(const Distribution& dist, std::vector<uint64_t>& rays) {

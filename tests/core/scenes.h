@@ -189,6 +189,7 @@ inline SolverOptions baselineOptions() {
   o.points = PointSetKind::PseudoRandom;
   o.estimator = EstimatorKind::Shooting;
   o.directLight = false;
+  o.controlVariate = false;
   return o;
 }
 

@@ -34,12 +34,14 @@ std::unique_ptr<Sampler> makeSampler(const std::string& strategy) {
 PointSetKind gPoints = PointSetKind::PseudoRandom;
 EstimatorKind gEstimator = EstimatorKind::Shooting;
 bool gDirect = false;
+bool gControl = false;
 
 SolverOptions baseOptions() {
   SolverOptions o;
   o.points = gPoints;
   o.estimator = gEstimator;
   o.directLight = gDirect;
+  o.controlVariate = gControl;
   o.rays = 200000;
   o.batches = 4;
   o.seed = 11;
@@ -348,7 +350,10 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
       gPoints = points.id;
       gEstimator = estimator.id;
       gDirect = points.id == PointSetKind::Sobol;  // direct light with both estimators
-      SCOPED_TRACE(std::string(points.name) + "/" + estimator.name + (gDirect ? "/direct" : ""));
+      // The control variate with both estimators, with and without direct light.
+      gControl = points.id != PointSetKind::Sobol || estimator.id != EstimatorKind::Shooting;
+      SCOPED_TRACE(std::string(points.name) + "/" + estimator.name + (gDirect ? "/direct" : "") +
+                   (gControl ? "/control" : ""));
       for (const char* strategy : {"Uniform", "Auto", "VisibleSurface"}) {
         SCOPED_TRACE(strategy);
         const SolverResult serial = runSerial(d, strategy);
@@ -368,4 +373,5 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
   gPoints = PointSetKind::PseudoRandom;
   gEstimator = EstimatorKind::Shooting;
   gDirect = false;
+  gControl = false;
 }

@@ -52,6 +52,7 @@ TEST(Settings, OptionStructsDefaultToTheTable) {
   EXPECT_EQ(o.points, PointSetKind::Sobol);
   EXPECT_EQ(o.estimator, EstimatorKind::Bidirectional);
   EXPECT_TRUE(o.directLight);
+  EXPECT_TRUE(o.controlVariate);
 }
 
 TEST(Settings, RangesClampAndName) {

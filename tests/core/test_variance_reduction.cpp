@@ -20,9 +20,11 @@ struct Variant {
   PointSetKind points;
   EstimatorKind estimator;
   bool direct = false;
+  bool control = false;
   std::string name() const {
     return std::string(kPointSetNames[static_cast<size_t>(points)]) + "/" +
-           kEstimatorNames[static_cast<size_t>(estimator)] + (direct ? "/DirectLight" : "");
+           kEstimatorNames[static_cast<size_t>(estimator)] + (direct ? "/DirectLight" : "") +
+           (control ? "/ControlVariate" : "");
   }
 };
 
@@ -32,6 +34,8 @@ const Variant kVariants[] = {
     {PointSetKind::Sobol, EstimatorKind::Bidirectional},
     {PointSetKind::PseudoRandom, EstimatorKind::Shooting, true},
     {PointSetKind::Sobol, EstimatorKind::Bidirectional, true},
+    {PointSetKind::PseudoRandom, EstimatorKind::Shooting, false, true},
+    {PointSetKind::Sobol, EstimatorKind::Bidirectional, true, true},
 };
 
 SolverResult run(const Variant& v, const SceneDescription& d, uint64_t rays, uint64_t seed,
@@ -45,6 +49,7 @@ SolverResult run(const Variant& v, const SceneDescription& d, uint64_t rays, uin
   o.points = v.points;
   o.estimator = v.estimator;
   o.directLight = v.direct;
+  o.controlVariate = v.control;
   return solve(scene, sampler, o);
 }
 
@@ -89,8 +94,16 @@ TEST(VarianceReduction, FurnaceIsUnbiasedAndItsErrorBarCalibrated) {
       }
       mean.add(m);
     }
-    EXPECT_NEAR(mean.mean(), 2.0, 5.0 * mean.se() + 1e-5);
     const double rmse = std::sqrt(err2 / (24.0 * scene.patchCount())) / 2.0;
+    if (v.control) {
+      // Every patch's unshot radiosity is the same in every iteration, so the
+      // control variate's constant is all of it, and a closed enclosure
+      // gathers a constant exactly: no noise, only the truncation at the
+      // threshold (1e-6 of the power).
+      EXPECT_LT(rmse, 1e-5);
+      continue;
+    }
+    EXPECT_NEAR(mean.mean(), 2.0, 5.0 * mean.se() + 1e-5);
     // The baseline's own error is the prediction (test_solver: within 1.5x);
     // no variant may be noisier than that by more than the RMS's accuracy.
     EXPECT_LT(rmse, 1.2 * 0.5 * std::sqrt(96.0 / rays));
@@ -182,6 +195,51 @@ TEST(VarianceReduction, DirectLightIsUnbiasedAndHelpsASmallEmitter) {
       }
       EXPECT_LT(std::abs(with.mean()), 5.0 * with.se()) << with.mean() << " sd " << with.sd();
       EXPECT_LT(with.sd(), 0.5 * without.sd()) << with.sd() << " vs " << without.sd();
+    }
+  }
+}
+
+TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
+  // Two squares that see each other and the sky, emitting 1 and 3, rho 0.5:
+  // B1 = E1 + rho F B2 and B2 = E2 + rho F B1. The first iteration's
+  // constant is 1 (the median), so square 1 shoots nothing of its own and
+  // gathers; most of what either square sees is sky, where nothing is
+  // closed. Unbiased within 5 standard errors over 200 seeds, the energy
+  // balance exact ray by ray, and with shooting less noisy than without the
+  // control variate (the sample sd of 200 values is accurate to 5%).
+  const double rho = 0.5, E1 = 1.0, E2 = 3.0;
+  for (const bool perpendicular : {false, true}) {
+    SceneDescription d = perpendicular ? test::perpendicularSquares() : test::parallelSquares(1.0);
+    d.emission = {glm::dvec3(E1), glm::dvec3(E2)};
+    d.reflectance.assign(2, glm::dvec3(rho));
+    const double F = perpendicular ? 0.200044 : test::parallelRectanglesF(1, 1, 1);
+    const double k = 1.0 / (1.0 - rho * rho * F * F);
+    const double exact[2] = {(E1 + rho * F * E2) * k, (E2 + rho * F * E1) * k};
+    for (const bool baseline : {true, false}) {
+      SCOPED_TRACE(std::string(baseline ? "baseline" : "defaults") +
+                   (perpendicular ? " perpendicular" : " parallel"));
+      Sample with[2], without[2];
+      for (int seed = 0; seed < 200; ++seed)
+        for (const bool control : {true, false}) {
+          Scene scene(d);
+          UniformSampler sampler;
+          SolverOptions o = baseline ? test::baselineOptions() : SolverOptions{};
+          o.rays = 4000;
+          o.seed = 700 + seed;
+          o.convergenceThreshold = 1e-9;
+          o.controlVariate = control;
+          const SolverResult r = solve(scene, sampler, o);
+          ASSERT_LT(r.energy.balanceError(), 1e-9);
+          for (int i = 0; i < 2; ++i)
+            (control ? with : without)[i].add(r.radiosity[i].x - exact[i]);
+        }
+      // Bidirectional transfers already mix both ends of every line between
+      // the two (both shoot): there the constant's gathering, a Bernoulli
+      // trial against mostly sky, may cost a little.
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_LT(std::abs(with[i].mean()), 5.0 * with[i].se()) << "patch " << i;
+        EXPECT_LT(with[i].sd(), (baseline ? 1.0 : 1.3) * without[i].sd()) << "patch " << i;
+      }
     }
   }
 }

@@ -2,7 +2,8 @@
 // patches, materials, options) -> Scene and a tiny solve with a strategy the
 // bytes choose. Bad input must be rejected with hemirad::InputError or
 // std::invalid_argument; anything else (a crash, a sanitizer report, NaN or
-// Inf in a result, energy not conserved) is a finding.
+// Inf in a result, a negative radiosity without the control variate, energy
+// not conserved) is a finding.
 //   scripts/fuzz.sh [--seconds N]      (builds build-fuzz/ with clang)
 #include <cmath>
 #include <cstdint>
@@ -91,6 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.maxIterations = 1 + in.small(40);
   o.seed = in.byte();
   o.threads = 1;
+  o.controlVariate = in.byte() & 1;
   const char* strategy = strategies[in.small(7)];
   try {
     hemirad::Scene scene(d, so);
@@ -98,7 +100,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const hemirad::SolverResult r = hemirad::solve(scene, *sampler, o);
     for (size_t i = 0; i < r.radiosity.size(); ++i)
       for (int c = 0; c < 3; ++c) {
-        CHECK(std::isfinite(r.radiosity[i][c]) && r.radiosity[i][c] >= 0.0);
+        // The control variate's residuals are signed: its estimates may dip
+        // below 0 by their noise (batch.cpp); every other estimate is >= 0.
+        CHECK(std::isfinite(r.radiosity[i][c]) && (o.controlVariate || r.radiosity[i][c] >= 0.0));
         CHECK(std::isfinite(r.irradiance[i][c]) && std::isfinite(r.radiosityStdError[i][c]));
       }
     CHECK(std::isfinite(r.energy.balanceError()) && r.energy.balanceError() < 1e-9);

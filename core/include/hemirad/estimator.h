@@ -42,6 +42,9 @@ struct RayRecord {
 struct Deposits {
   std::vector<glm::dvec3> received;
   std::vector<double> weightSum;
+  /// Per shooter, the weights of its rays that met a front face (the
+  /// fraction of its view that is surfaces: the control variate's plan).
+  std::vector<double> frontWeight;
   glm::dvec3 escaped{0.0};
   glm::dvec3 backFace{0.0};
   /// Estimators that gather (a line also brings the power of the patch it
@@ -65,9 +68,19 @@ struct Deposits {
         break;
     }
   }
+  /// The control variate's gathering (batch.cpp): a ray of `shooter`
+  /// carrying `power` of the constant part brings it to its shooter when it
+  /// meets a front face, and otherwise escapes or is absorbed like a shot ray.
+  void landAtShooter(const RayRecord& rec, uint32_t shooter, const glm::dvec3& power) {
+    if (rec.outcome == RayOutcome::Front)
+      received[shooter] += power;
+    else
+      land(rec, power);
+  }
   void reset(size_t patches) {
     received.assign(patches, glm::dvec3(0.0));
     weightSum.assign(patches, 0.0);
+    frontWeight.assign(patches, 0.0);
     escaped = backFace = gatheringSurplus = glm::dvec3(0.0);
   }
 };

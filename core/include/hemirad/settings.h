@@ -57,6 +57,7 @@ enum class Setting : uint8_t {
   PointSet,
   Estimator,
   DirectLight,
+  ControlVariate,
   Rays,
   ConvergenceThreshold,
   MaxIterations,
@@ -145,6 +146,10 @@ inline constexpr SettingSpec kSettings[] = {
                    "",
                    "half of each batch's first shot as rays from the receivers to points on the "
                    "emitters (next event estimation), weighted against the emitters' own rays"),
+    detail::number("ControlVariate", "control_variate", SettingKind::Boolean, 1, 0, 1, "Solver",
+                   false, "",
+                   "shoot each patch's power minus a constant radiosity, and gather that constant "
+                   "exactly where the patch sees other surfaces"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),

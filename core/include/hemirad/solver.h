@@ -75,6 +75,9 @@ struct SolverOptions {
   EstimatorKind estimator = settingDefault<EstimatorKind>(Setting::Estimator);
   /// Next-event rays for the direct light (direct_light.h in core/src).
   bool directLight = settingDefault<bool>(Setting::DirectLight);
+  /// Shoot the unshot power minus a constant radiosity, gather the constant
+  /// (batch.cpp, "The constant control variate").
+  bool controlVariate = settingDefault<bool>(Setting::ControlVariate);
   /// Where the rays' numbers come from (points.h's table).
   PointSetKind points = settingDefault<PointSetKind>(Setting::PointSet);
   /// Called from the calling thread with the fraction of Rays traced so far
