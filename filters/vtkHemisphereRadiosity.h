@@ -192,9 +192,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
-  /// Shoot each patch's unshot power minus a constant radiosity, and gather
-  /// the constant where the patch sees other surfaces (a control variate:
-  /// unbiased, open scenes included).
+  /// A control variate: gather a capped field of each patch's unshot
+  /// radiosity instead of shooting it (unbiased, open scenes included).
   vtkSetMacro(ControlVariate, bool);
   vtkGetMacro(ControlVariate, bool);
   vtkBooleanMacro(ControlVariate, bool);

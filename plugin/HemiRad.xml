@@ -119,13 +119,12 @@
       </IntVectorProperty>
       <IntVectorProperty name="ControlVariate" command="SetControlVariate" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>A constant control variate: each iteration shoots every patch's unshot
-          power minus a constant radiosity (the area-weighted median), and each patch gathers
-          that constant exactly where its own rays meet other surfaces, by reciprocity. Unbiased
-          in open scenes too (nothing assumes the scene is closed); exact in a closed enclosure
-          of uniform radiosity. On by default: it halves the error's square on the Cornell box.
-          Patches darker than the constant shoot negative power, so a near-black patch's
-          Radiosity can come out slightly below 0, within its RadiosityStdError.</Documentation>
+        <Documentation>A control variate: each iteration takes out of every patch's unshot power
+          a field, its radiosity capped at a constant (the area-weighted 75th percentile), shoots
+          the rest and gathers the field: each patch's own rays bring back, by reciprocity, the
+          field of what they meet. Unbiased, never negative, open scenes included (nothing
+          assumes the scene is closed); exact in a closed enclosure of uniform radiosity. On by
+          default: 1.2-4x fewer rays for the same error on the bench scenes.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>

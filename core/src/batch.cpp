@@ -26,7 +26,7 @@ struct BatchRunner::State {
   IterationPlan plan;
   std::vector<double> weights;  ///< the plan's: magnitude of the shot power per patch
   /// W per patch that the rays shoot: the unshot power, less the control
-  /// variate's constant part when there is one
+  /// variate's field when there is one
   std::vector<glm::dvec3> shot;
   /// Per patch, over the batch's iterations so far: the weights of its rays,
   /// and of those that met a front face (Deposits::frontWeight).
@@ -54,7 +54,7 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
   if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, sampler);
   // The control variate's gathering assumes symmetric visibility, which a
   // surface modelled twice breaks (as for bidirectional transfers).
-  constantGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;
+  fieldGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;
   // Patches without area (no triangle left) neither shoot nor receive.
   for (const Patch& P : scene.patches()) {
     hasArea_.push_back(P.triangleCount > 0 && P.area > 0.0);
@@ -249,7 +249,11 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
     for (uint64_t q = a; q < segEnd; ++q) {
       const RayRecord& rec = first[q - a];
       if (rec.outcome == RayOutcome::Front) s.deposits.frontWeight[p] += rec.weight;
-      if (field) s.deposits.landAtShooter(rec, p, s.plan.field[p] * rec.weight);
+      if (field)
+        s.deposits.gather(rec, p, s.plan.field[p] * rec.weight,
+                          rec.outcome == RayOutcome::Front
+                              ? s.plan.fieldRadiosity[rec.hit] * (s.plan.gatherArea[p] * rec.weight)
+                              : glm::dvec3(0.0));
     }
     out.rays[p] += segEnd - a;
     if (sampler_.observes())
@@ -262,54 +266,58 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
   }
 }
 
-// The constant control variate. An iteration shoots the unshot power U_i of
-// every patch i (shooting area a_i). Write U_i = c a_i + (U_i - c a_i) for a
-// constant radiosity c (per channel): the rays shoot the signed residual
-// U_i - c a_i as usual, and the uniform part is gathered instead. A uniform
-// radiosity c sends to the front of patch j the power c sum_m a_m F_mj =
-// c a_j sum_m F_jm (reciprocity), that is c a_j times the fraction of j's own
-// cosine-weighted view that is the front of some surface. Each of j's rays,
-// carrying c a_j / N_j times its weight, therefore goes to j itself when it
-// meets a front face, and escapes or is absorbed otherwise: an unbiased
-// estimate with the energy balance exact ray by ray, and no noise at all
-// where j sees only surfaces (in a closed enclosure of uniform radiosity the
-// whole transfer is exact). Nothing assumes the scene is closed (RenderPark's
-// constant control variate does, and is biased in an open box). Every patch
-// must gather, so every patch gets at least one ray in such an iteration.
-// The rest follow the noise each patch's rays carry: the residual's
-// magnitude |R_i| for what they shoot, and c a_i sqrt(1 - s_i) for what they
-// gather (s_i the fraction of the patch's rays so far in the batch that met a
-// front face: a Bernoulli variance s (1 - s) over a mean s), combined as
-// sqrt(|R_i|^2 + (k c a_i)^2 (1 - s_i)) with k = kGatherNoise, plus
-// kGatherShare c a_i, so that no patch gathers with a single ray. The
-// constant is the area-weighted median of the unshot radiosity U_i / a_i,
-// which minimises the total residual sum_i |U_i - c a_i|, the power the rays
-// must carry. It depends only on the unshot power before the iteration, so
-// the estimate stays unbiased. Not used when the iteration cannot pay a ray
-// for every patch, nor with next-event rays.
-// The residuals of patches darker than c are negative, so a near-black
-// patch's estimate can fall below 0 by its noise. Keeping every deposit
-// positive (a field only on the patches at least as bright as c, the others
-// shooting all their power) was measured too: it gains nothing over no
-// control variate; the 25th or 10th percentile instead of the median loses
-// most of the gain (1.3-2x the median's MSE) and still goes below 0.
+// The control variate. An iteration shoots the unshot power U_i of every
+// patch i (shooting area a_i). Take out of it a field: a radiosity c_i per
+// patch, known before the iteration, here the patch's unshot radiosity
+// U_i / a_i capped at a constant c (per channel). The rays shoot the
+// residual U_i - c_i a_i (>= 0) as usual, and the field is gathered instead:
+// it sends to the front of patch j the power sum_m c_m a_m F_mj =
+// a_j sum_m c_m F_jm (reciprocity), which j's own rays estimate. Each of
+// them holds back c_j a_j / N_j (times its weight) of j's field and, when it
+// meets the front of patch m, brings j the power c_m a_j / N_j of m's field
+// (the difference joins GatheringSurplusPower: zero in expectation, as for
+// bidirectional transfers); when it meets no front face, what it held back
+// escapes or is absorbed. Unbiased for any field fixed before the iteration;
+// every deposit is >= 0, so is every estimate; nothing assumes the scene is
+// closed (RenderPark's constant control variate does, and is biased in an
+// open box); and in a closed enclosure of uniform radiosity the whole
+// transfer is exact (no noise at all). The cap decides what is gathered:
+// above it, the bright patches' excess is shot (gathering a small bright
+// source is noisy); below it, dark patches are gathered at their own value,
+// so a dark region sees no large shot and gathered terms that cancel. Every
+// patch must gather, so every patch gets at least one ray in such an
+// iteration; the rest follow the noise each patch's rays carry: the
+// residual's magnitude |R_i| for what they shoot, and c a_i sqrt(1 - s_i)
+// for what they gather (s_i the fraction of the patch's rays so far in the
+// batch that met a front face: a Bernoulli variance s (1 - s) over a mean
+// s), combined as sqrt(|R_i|^2 + (k c a_i)^2 (1 - s_i)) with k =
+// kGatherNoise, plus kGatherShare c a_i, so that no patch gathers with a
+// single ray. Not used when the iteration cannot pay a ray for every patch,
+// nor with next-event rays.
 // Measured at 4e5 and 1.6e6 rays on the bench scenes and on two squares
 // under the sky (VarianceReduction.ControlVariateIsUnbiasedWhereTheSceneIsOpen):
-// kGatherShare 0.01-0.1 are within the noise of each other (0.25 and above
-// lose on room_opening); kGatherNoise 1 costs room_opening 15-20% in MSE,
-// 0.25 lets the squares' gathering starve (1.25x the noise of shooting).
+// the cap at the area-weighted 75th percentile of the unshot radiosity beats
+// the median and the 90th (by 5-30% in MSE) and the maximum (pure gathering,
+// 1.3-2x); a constant field c for every patch (the residuals of darker
+// patches then negative) was as good on closed scenes and 3x worse in MSE on
+// room_opening, whose dim outside patches gathered c and shot back the
+// deficit; kGatherShare 0.01-0.1 are within the noise of each other (0.25
+// and above lose on room_opening); kGatherNoise 1 costs room_opening 15-20%
+// in MSE, 0.25 lets the squares' gathering starve (1.25x the noise of
+// shooting).
 constexpr double kGatherShare = 0.05;
 constexpr double kGatherNoise = 0.5;
-constexpr size_t kMedianSample = 4096;
+constexpr double kCapQuantile = 0.75;
+constexpr size_t kCapSample = 4096;
 
-// Per channel, the area-weighted median of the unshot radiosity over at most
-// kMedianSample patches (every step-th): any constant keeps the estimate
-// unbiased, so a sample is as good and costs no sort of a large mesh every
-// iteration.
-glm::dvec3 BatchRunner::controlConstant(const State& s) const {
+// Per channel, the cap c: the area-weighted kCapQuantile of the unshot
+// radiosity over at most kCapSample patches (every step-th). Any cap keeps
+// the estimate unbiased, so a sample is as good and costs no sort of a large
+// mesh every iteration.
+glm::dvec3 BatchRunner::fieldCap(const State& s) const {
   const size_t n = scene_.patchCount();
-  if (!constantGathers_ || s.plan.rays < areaPatches_) return glm::dvec3(0.0);
-  const size_t step = (n + kMedianSample - 1) / kMedianSample;
+  if (!fieldGathers_ || s.plan.rays < areaPatches_) return glm::dvec3(0.0);
+  const size_t step = (n + kCapSample - 1) / kCapSample;
   std::vector<std::pair<double, double>> values;  // (radiosity, area)
   values.reserve(n / step + 1);
   glm::dvec3 c(0.0);
@@ -325,7 +333,7 @@ glm::dvec3 BatchRunner::controlConstant(const State& s) const {
     double below = 0.0;
     for (const auto& [radiosity, area] : values) {
       below += area;
-      if (below >= 0.5 * total) {
+      if (below >= kCapQuantile * total) {
         c[ch] = std::max(0.0, radiosity);
         break;
       }
@@ -345,38 +353,51 @@ void BatchRunner::planCounts(State& s, bool nextEvent) {
   p.nextEvent.clear();
   p.nextEventOffsets.assign(n + 1, 0);
   p.field.clear();
-  p.constant = nextEvent ? glm::dvec3(0.0) : controlConstant(s);
+  p.cap = nextEvent ? glm::dvec3(0.0) : fieldCap(s);
   s.shot = s.unshot;
   if (nextEvent) {
     const uint64_t direct = planDirect(s, points_.offset(p.stream, kNoPatch - 1));
     p.counts = systematicCounts(s.weights, p.rays - direct, offset);
-  } else if (sum3(p.constant) > 0.0) {
+  } else if (sum3(p.cap) > 0.0) {
     planField(s);
   } else {
     p.counts = systematicCounts(s.weights, p.rays, offset);
   }
 }
 
-// The plan of an iteration with the control variate: what each patch shoots
-// and gathers, and the rays (at least one each).
+// The plan of an iteration with the control variate: each patch's field,
+// what it shoots, and the rays (at least one each).
 void BatchRunner::planField(State& s) {
   const size_t n = scene_.patchCount();
   IterationPlan& p = s.plan;
   p.field.assign(n, glm::dvec3(0.0));
+  p.fieldRadiosity.assign(n, glm::dvec3(0.0));
+  p.gatherArea.assign(n, 0.0);
   std::vector<double> weights(n, 0.0);
+  const double cap = sum3(p.cap);
   for (size_t i = 0; i < n; ++i) {
     if (!hasArea_[i]) continue;
-    p.field[i] = p.constant * shootingArea_[i];  // the patch's constant part, W
-    s.shot[i] -= p.field[i];
-    const double constant = sum3(p.field[i]);
+    // The field (W) and the residual, both >= 0 to the last bit: below the
+    // cap the whole unshot power is field.
+    for (int ch = 0; ch < 3; ++ch) {
+      const double u = std::max(0.0, s.unshot[i][ch]);
+      s.shot[i][ch] = u > p.cap[ch] * shootingArea_[i] ? u - p.cap[ch] * shootingArea_[i] : 0.0;
+      p.field[i][ch] = u - s.shot[i][ch];
+    }
+    p.fieldRadiosity[i] = p.field[i] / shootingArea_[i];
     const double open = s.rayWeight[i] > 0.0 ? 1.0 - s.frontWeight[i] / s.rayWeight[i] : 1.0;
+    const double gathered = cap * shootingArea_[i];
     weights[i] =
-        std::hypot(magnitude(s.shot[i]), kGatherNoise * constant * std::sqrt(std::max(0.0, open))) +
-        kGatherShare * constant;
+        std::hypot(magnitude(s.shot[i]), kGatherNoise * gathered * std::sqrt(std::max(0.0, open))) +
+        kGatherShare * gathered;
   }
   p.counts = systematicCounts(weights, p.rays - areaPatches_, points_.offset(p.stream, kNoPatch));
   for (size_t i = 0; i < n; ++i)
-    if (hasArea_[i]) p.field[i] /= static_cast<double>(++p.counts[i]);
+    if (hasArea_[i]) {
+      const double rays = static_cast<double>(++p.counts[i]);
+      p.field[i] /= rays;
+      p.gatherArea[i] = shootingArea_[i] / rays;
+    }
 }
 
 // Direct light (direct_light.h): half of the first iteration's rays become
@@ -523,7 +544,7 @@ double BatchRunner::moveShotPower(State& s, BatchOutput& out) const {
                                std::to_string(p.counts[i]) + " rays");
       const glm::dvec3 before = s.unshot[i];
       s.unshot[i] -= p.share[i] * d.weightSum[i];
-      // The control variate's constant part leaves too (it is gathered).
+      // The control variate's field leaves too (it is gathered).
       const glm::dvec3 gathered = p.field.empty() ? glm::dvec3(0.0) : p.field[i] * d.weightSum[i];
       s.unshot[i] -= gathered;
       // What is left of a fully shot patch is rounding (1e-16 of what it

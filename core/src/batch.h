@@ -76,12 +76,15 @@ struct IterationPlan {
   std::vector<uint64_t> traced;   ///< rays per patch this process traces
   std::vector<uint64_t> offsets;  ///< prefix sums of traced (patches + 1)
   std::vector<glm::dvec3> share;  ///< W per unit weight of each shooter's rays
-  // The constant control variate (batch.cpp): the constant radiosity taken
-  // out of every patch's unshot power (0: none this iteration), and per
-  // patch the W of it per unit weight of its rays, which the patch gathers.
-  glm::dvec3 constant{0.0};
-  std::vector<glm::dvec3> field;  ///< empty without the control variate
-  double unshotSum = 0.0;         ///< W (all channels) before the iteration
+  // The control variate (batch.cpp): the cap of the field's radiosity (0:
+  // no field this iteration); per patch the field's radiosity (its unshot
+  // radiosity, at most the cap), the W of its field per unit weight of its
+  // rays, and its shooting area over its rays (what a ray's gathering scales).
+  glm::dvec3 cap{0.0};
+  std::vector<glm::dvec3> fieldRadiosity;  ///< empty without the control variate
+  std::vector<glm::dvec3> field;
+  std::vector<double> gatherArea;
+  double unshotSum = 0.0;  ///< W (all channels) before the iteration
   // Direct light (the first iteration with SolverOptions::directLight): the
   // next-event rays per receiver, all processes and this process's.
   std::vector<uint64_t> nextEvent;
@@ -107,7 +110,7 @@ class BatchRunner {
              std::vector<RayRecord>& records) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
   void planCounts(State& s, bool nextEvent);
-  glm::dvec3 controlConstant(const State& s) const;
+  glm::dvec3 fieldCap(const State& s) const;
   void planField(State& s);
   uint64_t planDirect(State& s, double offset);
   double deliveredShare(const IterationPlan& plan, uint32_t shooter, const RayRecord& rec,
@@ -126,7 +129,7 @@ class BatchRunner {
   const std::vector<Frame>& frames_;
   std::vector<double> shootingArea_;  ///< m^2 per patch: area times the faces that shoot
   std::vector<uint8_t> twoWay_;       ///< per patch: IterationView::twoWay
-  bool constantGathers_ = false;      ///< the control variate may be used (no coincident patches)
+  bool fieldGathers_ = false;         ///< the control variate may be used (no coincident patches)
   std::vector<uint8_t> hasArea_;      ///< per patch: it has triangles of positive area
   uint64_t areaPatches_ = 0;          ///< how many have
   std::unique_ptr<DirectLight> direct_;  ///< null without SolverOptions::directLight

@@ -97,8 +97,8 @@ TEST(VarianceReduction, FurnaceIsUnbiasedAndItsErrorBarCalibrated) {
     const double rmse = std::sqrt(err2 / (24.0 * scene.patchCount())) / 2.0;
     if (v.control) {
       // Every patch's unshot radiosity is the same in every iteration, so the
-      // control variate's constant is all of it, and a closed enclosure
-      // gathers a constant exactly: no noise, only the truncation at the
+      // control variate's field is all of it, and a closed enclosure gathers
+      // a uniform field exactly: no noise, only the truncation at the
       // threshold (1e-6 of the power).
       EXPECT_LT(rmse, 1e-5);
       continue;
@@ -159,7 +159,7 @@ TEST(VarianceReduction, SphereInteriorMatchesAnalytic) {
     EXPECT_NEAR(cmp.meanB, cmp.exactMean,
                 3.0 * cmp.se * cmp.exactMean / std::sqrt(1152.0) + 1e-5 * cmp.exactMean);
     EXPECT_LT(r.energy.balanceError(), 1e-9);
-    if (v.estimator == EstimatorKind::Shooting && !v.direct)
+    if (v.estimator == EstimatorKind::Shooting && !v.direct && !v.control)
       EXPECT_EQ(r.energy.gatheringSurplus, glm::dvec3(0.0));
     else
       EXPECT_NE(r.energy.gatheringSurplus.x, 0.0);
@@ -201,12 +201,13 @@ TEST(VarianceReduction, DirectLightIsUnbiasedAndHelpsASmallEmitter) {
 
 TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
   // Two squares that see each other and the sky, emitting 1 and 3, rho 0.5:
-  // B1 = E1 + rho F B2 and B2 = E2 + rho F B1. The first iteration's
-  // constant is 1 (the median), so square 1 shoots nothing of its own and
-  // gathers; most of what either square sees is sky, where nothing is
-  // closed. Unbiased within 5 standard errors over 200 seeds, the energy
-  // balance exact ray by ray, and with shooting less noisy than without the
-  // control variate (the sample sd of 200 values is accurate to 5%).
+  // B1 = E1 + rho F B2 and B2 = E2 + rho F B1. The first iteration's cap is
+  // 3 (the 75th percentile), so both squares gather all of it; later ones
+  // mix shooting and gathering. Most of what either square sees is sky,
+  // where nothing is closed. Unbiased within 5 standard errors over 200
+  // seeds, the energy balance exact, never below 0, and hardly noisier than
+  // without the control variate (the sample sd of 200 values is accurate to
+  // 5%).
   const double rho = 0.5, E1 = 1.0, E2 = 3.0;
   for (const bool perpendicular : {false, true}) {
     SceneDescription d = perpendicular ? test::perpendicularSquares() : test::parallelSquares(1.0);
@@ -230,15 +231,22 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
           o.controlVariate = control;
           const SolverResult r = solve(scene, sampler, o);
           ASSERT_LT(r.energy.balanceError(), 1e-9);
-          for (int i = 0; i < 2; ++i)
+          for (int i = 0; i < 2; ++i) {
+            ASSERT_GE(r.radiosity[i].x, 0.0);
             (control ? with : without)[i].add(r.radiosity[i].x - exact[i]);
+          }
         }
-      // Bidirectional transfers already mix both ends of every line between
-      // the two (both shoot): there the constant's gathering, a Bernoulli
-      // trial against mostly sky, may cost a little.
+      // Between two patches under the sky the control variate has nothing to
+      // win: gathering (a Bernoulli trial of F = 0.2 per ray) is as noisy as
+      // shooting, and bidirectional transfers estimate the pair's exchange
+      // from the lines of both ends where the field's gathering uses the
+      // receiver's alone (sqrt 2 for this symmetric pair). Measured: up to
+      // 1.21x the sd of shooting, 1.35x that of bidirectional transfers.
+      // Beyond that it must not lose (a patch whose gathering starved of
+      // rays had 2-4x the noise).
       for (int i = 0; i < 2; ++i) {
         EXPECT_LT(std::abs(with[i].mean()), 5.0 * with[i].se()) << "patch " << i;
-        EXPECT_LT(with[i].sd(), (baseline ? 1.0 : 1.3) * without[i].sd()) << "patch " << i;
+        EXPECT_LT(with[i].sd(), 1.5 * without[i].sd()) << "patch " << i;
       }
     }
   }

@@ -2,8 +2,7 @@
 // patches, materials, options) -> Scene and a tiny solve with a strategy the
 // bytes choose. Bad input must be rejected with hemirad::InputError or
 // std::invalid_argument; anything else (a crash, a sanitizer report, NaN or
-// Inf in a result, a negative radiosity without the control variate, energy
-// not conserved) is a finding.
+// Inf in a result, a negative radiosity, energy not conserved) is a finding.
 //   scripts/fuzz.sh [--seconds N]      (builds build-fuzz/ with clang)
 #include <cmath>
 #include <cstdint>
@@ -100,9 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const hemirad::SolverResult r = hemirad::solve(scene, *sampler, o);
     for (size_t i = 0; i < r.radiosity.size(); ++i)
       for (int c = 0; c < 3; ++c) {
-        // The control variate's residuals are signed: its estimates may dip
-        // below 0 by their noise (batch.cpp); every other estimate is >= 0.
-        CHECK(std::isfinite(r.radiosity[i][c]) && (o.controlVariate || r.radiosity[i][c] >= 0.0));
+        CHECK(std::isfinite(r.radiosity[i][c]) && r.radiosity[i][c] >= 0.0);
         CHECK(std::isfinite(r.irradiance[i][c]) && std::isfinite(r.radiosityStdError[i][c]));
       }
     CHECK(std::isfinite(r.energy.balanceError()) && r.energy.balanceError() < 1e-9);

@@ -31,10 +31,7 @@ f.UpdatePipeline()
 out = servermanager.Fetch(f)
 B = cell_array(out, "Radiosity")
 check(B is not None and B.shape == (19 * 36, 3), "Radiosity has one RGB tuple per patch")
-# The control variate (default) lets a near-black patch's unbiased estimate
-# dip below 0 by its noise, never by more than a few standard errors.
-se = cell_array(out, "RadiosityStdError")
-check(np.isfinite(B).all() and (B >= -4 * se).all(), "Radiosity finite, not below 0 by more than its noise")
+check(np.isfinite(B).all() and (B >= 0).all(), "Radiosity finite and non-negative")
 sid = cell_array(out, "SurfaceId")
 check(B[sid == 7][:, 0].mean() > 3 * B[sid == 7][:, 1].mean() and
       B[sid == 6][:, 1].mean() > 1.5 * B[sid == 6][:, 0].mean(), "red and green walls")

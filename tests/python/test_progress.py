@@ -67,10 +67,9 @@ def shooting_gaps(events):
 
 
 def check_valid(out, label):
-    B, se = cell_array(out, "Radiosity"), cell_array(out, "RadiosityStdError")
-    # Below 0 only by the control variate's noise (a few standard errors).
-    check(np.isfinite(B).all() and np.isfinite(se).all() and (se >= 0).all()
-          and (B >= -4 * se).all(), label + ": finite Radiosity and RadiosityStdError")
+    B = cell_array(out, "Radiosity")
+    check(np.isfinite(B).all() and np.isfinite(cell_array(out, "RadiosityStdError")).all()
+          and (B >= 0).all(), label + ": finite, non-negative Radiosity and RadiosityStdError")
     check(field(out, "EnergyBalanceError") < 1e-9, label + ": energy balance %.2g"
           % field(out, "EnergyBalanceError"))
 

@@ -68,14 +68,19 @@ struct Deposits {
         break;
     }
   }
-  /// The control variate's gathering (batch.cpp): a ray of `shooter`
-  /// carrying `power` of the constant part brings it to its shooter when it
-  /// meets a front face, and otherwise escapes or is absorbed like a shot ray.
-  void landAtShooter(const RayRecord& rec, uint32_t shooter, const glm::dvec3& power) {
-    if (rec.outcome == RayOutcome::Front)
-      received[shooter] += power;
-    else
-      land(rec, power);
+  /// The control variate's field (batch.cpp): a ray of `shooter` holding
+  /// back `heldBack` of the shooter's field brings `gathered` (the field of
+  /// the patch it met) to its shooter when it meets a front face, the
+  /// difference going to gatheringSurplus; otherwise what it held back
+  /// escapes or is absorbed like a shot ray.
+  void gather(const RayRecord& rec, uint32_t shooter, const glm::dvec3& heldBack,
+              const glm::dvec3& gathered) {
+    if (rec.outcome != RayOutcome::Front) {
+      land(rec, heldBack);
+      return;
+    }
+    received[shooter] += gathered;
+    gatheringSurplus += gathered - heldBack;
   }
   void reset(size_t patches) {
     received.assign(patches, glm::dvec3(0.0));

@@ -148,8 +148,8 @@ inline constexpr SettingSpec kSettings[] = {
                    "emitters (next event estimation), weighted against the emitters' own rays"),
     detail::number("ControlVariate", "control_variate", SettingKind::Boolean, 1, 0, 1, "Solver",
                    false, "",
-                   "shoot each patch's power minus a constant radiosity, and gather that constant "
-                   "exactly where the patch sees other surfaces"),
+                   "gather a field of each patch's unshot radiosity (capped) instead of shooting "
+                   "it: each patch's rays bring back the field of what they meet"),
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),

@@ -75,8 +75,8 @@ struct SolverOptions {
   EstimatorKind estimator = settingDefault<EstimatorKind>(Setting::Estimator);
   /// Next-event rays for the direct light (direct_light.h in core/src).
   bool directLight = settingDefault<bool>(Setting::DirectLight);
-  /// Shoot the unshot power minus a constant radiosity, gather the constant
-  /// (batch.cpp, "The constant control variate").
+  /// Gather a capped field of the unshot radiosity instead of shooting it
+  /// (batch.cpp, "The control variate").
   bool controlVariate = settingDefault<bool>(Setting::ControlVariate);
   /// Where the rays' numbers come from (points.h's table).
   PointSetKind points = settingDefault<PointSetKind>(Setting::PointSet);
