@@ -23,6 +23,7 @@ seed). Writes DIR/paired.csv and DIR/paired.md; targets.py judges the
 issue's targets from DIR/paired.csv when it exists.
 """
 import argparse
+import csv
 import os
 import sys
 
@@ -138,6 +139,9 @@ def exponent(rays, rmse):
     return float(-np.polyfit(np.log(rays), np.log(rmse), 1)[0])
 
 
+EXACT = 1e-4  # an RMSE below 0.01% is exact but for the truncation at threshold 1e-5: no exponent
+
+
 def exponent_lines(rows):
     """Per scene and variant, the convergence exponent of the baseline and of
     the variant over the budgets measured (Monte Carlo: a = 0.5; randomised
@@ -152,10 +156,12 @@ def exponent_lines(rows):
         rs = sorted(rs, key=lambda r: r["rays"])
         rays = [r["rays"] for r in rs]
         a_u = exponent(rays, [r["uniform_rmse"] for r in rs])
-        a_s = exponent(rays, [r["strategy_rmse"] for r in rs])
-        if a_u is None or a_s is None:
+        exact = max(r["strategy_rmse"] for r in rs) < EXACT
+        a_s = None if exact else exponent(rays, [r["strategy_rmse"] for r in rs])
+        if a_u is None or (a_s is None and not exact):
             continue
-        lines.append("| %s | %s | %g-%g | %.2f | %.2f |" % (scene, label, rays[0], rays[-1], a_u, a_s))
+        lines.append("| %s | %s | %g-%g | %.2f | %s |" % (scene, label, rays[0], rays[-1], a_u,
+                                                          "exact" if exact else "%.2f" % a_s))
     return lines
 
 
@@ -172,7 +178,14 @@ def main():
     ap.add_argument("--variants", help="comma-separated subset of the plan's labels")
     ap.add_argument("--name", default="paired", help="output files DIR/NAME.csv and DIR/NAME.md")
     ap.add_argument("--rays", help="comma-separated budgets instead of the plan's")
+    ap.add_argument("--report-only", action="store_true", help="DIR/NAME.md again from DIR/NAME.csv")
     args = ap.parse_args()
+    if args.report_only:
+        with open(os.path.join(args.out, args.name + ".csv")) as f:
+            rows = [{k: (v if k in ("scene", "strategy") else float(v)) for k, v in r.items()}
+                    for r in csv.DictReader(f)]
+        write_report(rows, args.out, args.name)
+        return 0
     plan = QUICK if args.quick else (VARIANCE if args.plan == "variance" else FULL)
     if args.scenes:
         plan = [p for p in plan if p[0] in args.scenes.split(",")]
@@ -204,6 +217,11 @@ def main():
                           row["time_ratio"], row["time_to_error_ratio"], row["low95"], row["high95"]),
                       flush=True)
     write_rows(os.path.join(args.out, args.name + ".csv"), rows)
+    write_report(rows, args.out, args.name)
+
+
+def write_report(rows, out, name):
+    """NAME.md: the table of the rows and the convergence exponents."""
     lines = ["Seed pairs per point in the table, Uniform and the strategy back to back at equal rays. "
              "Time to equal error = (time ratio) x (MSE ratio), both strategy / Uniform "
              "(< 1: the strategy is faster); 95% bootstrap interval over the seed pairs.", "",
@@ -214,7 +232,7 @@ def main():
             r["scene"], r["strategy"], r["rays"], r["seeds"], r["uniform_rmse"], r["strategy_rmse"], r["mse_ratio"],
             r["time_ratio"], r["time_to_error_ratio"], r["low95"], r["high95"]))
     lines += exponent_lines(rows)
-    with open(os.path.join(args.out, args.name + ".md"), "w") as f:
+    with open(os.path.join(out, name + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
 

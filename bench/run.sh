@@ -95,6 +95,9 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
   echo
   cat "$out/paired.md"
   echo
+  # Issue 13's measurements (bench/paired.py --plan variance, bench/renderpark.py:
+  # the commands are in the file), too long for every run.
+  if [ -z "$quick" ]; then cat "$root/bench/variance_reduction.md"; echo; fi
   echo "## Scaling with the mesh and the threads; the matrix method as a peer"
   echo
   echo "Plot: \`scaling.png\`. Rerun: \`pvpython bench/scaling.py\` (with \`PYTHONPATH=build/python\`)."

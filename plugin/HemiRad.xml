@@ -124,7 +124,8 @@
           the rest and gathers the field: each patch's own rays bring back, by reciprocity, the
           field of what they meet. Unbiased, never negative, open scenes included (nothing
           assumes the scene is closed); exact in a closed enclosure of uniform radiosity. On by
-          default: 1.2-4x fewer rays for the same error on the bench scenes.</Documentation>
+          default: 1.3-5x fewer rays for the same error on the bench scenes, on top of the
+          other defaults.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>

@@ -245,16 +245,7 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
     const uint64_t segEnd = std::min<uint64_t>(end, offsets[p + 1]);
     const RayRecord* first = s.records.data() + (a - begin);
     estimator_.deposit(s.view, p, first, segEnd - a, s.deposits);
-    const bool field = !s.plan.field.empty();
-    for (uint64_t q = a; q < segEnd; ++q) {
-      const RayRecord& rec = first[q - a];
-      if (rec.outcome == RayOutcome::Front) s.deposits.frontWeight[p] += rec.weight;
-      if (field)
-        s.deposits.gather(rec, p, s.plan.field[p] * rec.weight,
-                          rec.outcome == RayOutcome::Front
-                              ? s.plan.fieldRadiosity[rec.hit] * (s.plan.gatherArea[p] * rec.weight)
-                              : glm::dvec3(0.0));
-    }
+    gatherField(s, p, first, segEnd - a);
     out.rays[p] += segEnd - a;
     if (sampler_.observes())
       for (uint64_t q = a; q < segEnd; ++q) {
@@ -304,7 +295,10 @@ void BatchRunner::estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& 
 // deficit; kGatherShare 0.01-0.1 are within the noise of each other (0.25
 // and above lose on room_opening); kGatherNoise 1 costs room_opening 15-20%
 // in MSE, 0.25 lets the squares' gathering starve (1.25x the noise of
-// shooting).
+// shooting). Keeping the field (and the gathering) to the patches whose rays
+// met surfaces at least half (or 80%) of the time, the others shooting all
+// their power bidirectionally, lost 10-60% in MSE on the Cornell boxes and
+// room_opening and gained nothing on the open scene.
 constexpr double kGatherShare = 0.05;
 constexpr double kGatherNoise = 0.5;
 constexpr double kCapQuantile = 0.75;
@@ -398,6 +392,23 @@ void BatchRunner::planField(State& s) {
       p.field[i] /= rays;
       p.gatherArea[i] = shootingArea_[i] / rays;
     }
+}
+
+// Records of `count` rays of patch p: the weight of those that met a front
+// face (the plan's closed fraction) and, with the control variate, the
+// patch's field gathered (Deposits::gather).
+void BatchRunner::gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const {
+  const IterationPlan& plan = s.plan;
+  const bool field = !plan.field.empty();
+  for (size_t r = 0; r < count; ++r) {
+    const RayRecord& rec = records[r];
+    if (rec.outcome == RayOutcome::Front) s.deposits.frontWeight[p] += rec.weight;
+    if (field)
+      s.deposits.gather(rec, p, plan.field[p] * rec.weight,
+                        rec.outcome == RayOutcome::Front
+                            ? plan.fieldRadiosity[rec.hit] * (plan.gatherArea[p] * rec.weight)
+                            : glm::dvec3(0.0));
+  }
 }
 
 // Direct light (direct_light.h): half of the first iteration's rays become

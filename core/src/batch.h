@@ -109,6 +109,7 @@ class BatchRunner {
   void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
              std::vector<RayRecord>& records) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
+  void gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const;
   void planCounts(State& s, bool nextEvent);
   glm::dvec3 fieldCap(const State& s) const;
   void planField(State& s);

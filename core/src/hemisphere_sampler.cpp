@@ -199,6 +199,10 @@ std::vector<double> HemisphereSampler::totalLeafRays(uint32_t patch) const {
 // The weights of the n rays sum to n sum_G f_G = n: the patch sends exactly
 // Phi (sampler.h's contract). Neither the criterion nor the allocation can
 // bias this; they only move variance.
+// Hemisphere strata take their directions from point sequences of their own:
+// high words from 2^28 (next-event rays use 2^8).
+constexpr uint64_t kStratumIndex = uint64_t{1} << 60;
+
 void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
                                const PointSet& points, uint32_t stream,
                                DirectionSample* out) const {
@@ -218,7 +222,12 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
     while (st.rayPrefix[g + 1] <= r) ++g;
     const uint64_t ng = st.rayPrefix[g + 1] - st.rayPrefix[g];
     const double lo = fCum[st.firstLeaf[g]], hi = fCum[st.firstLeaf[g + 1]];
-    points.get({stream, patch, r}, kDirectionU, 2, u);
+    // The stratum's directions are the first ng points of a sequence of its
+    // own (points.h): with Sobol points a fresh (0,2)-net inside every
+    // stratum, however the strata cut the patch's rays.
+    points.get(
+        {stream, patch, kStratumIndex | (static_cast<uint64_t>(g) << 32) | (r - st.rayPrefix[g])},
+        kDirectionU, 2, u);
     // The leaf, in proportion to f_k within the stratum, from the first
     // number; what is left of it, rescaled, is the first number inside the
     // leaf: an area-preserving map of [0, 1)^2 onto the stratum.

@@ -3,7 +3,9 @@
 // Uniform must keep its checksums for good. The hemisphere strategies keep
 // theirs except where a change of their sampling is intended and verified by
 // the statistical tests (then the recorded value is updated, with the reason,
-// in the same commit).
+// in the same commit). Updated 2026-12-17 for every subdividing strategy:
+// the strata of a hemisphere take their directions from point sequences of
+// their own (hemisphere_sampler.cpp), unbiased as the strategy tests check.
 //
 // HEMIRAD_PRINT_CHECKSUMS=1 prints the current table instead of checking it.
 #include <gtest/gtest.h>
@@ -95,21 +97,21 @@ const Case kCases[] = {
     {"Uniform/openBox", "openBox", "Uniform", kAda, kProj, 0xc142f4356d46c23cull},
     {"Uniform/openBoxTwoSided", "openBoxTwoSided", "Uniform", kAda, kProj, 0x8efdd0bb17a4d039ull},
     {"Uniform/sphere", "sphere", "Uniform", kAda, kProj, 0x41923aa115965063ull},
-    {"LocalDensity/Regular", "openBox", "LocalDensity", kReg, kProj, 0x90dc124b3989f24aull},
-    {"LocalDensity/Adaptive", "openBox", "LocalDensity", kAda, kProj, 0x504bec77559a552cull},
-    {"GlobalDensity/Regular", "openBox", "GlobalDensity", kReg, kProj, 0x77443f362ac67c67ull},
+    {"LocalDensity/Regular", "openBox", "LocalDensity", kReg, kProj, 0xe5defad68513ccbdull},
+    {"LocalDensity/Adaptive", "openBox", "LocalDensity", kAda, kProj, 0x15f69ee9bd9b17e7ull},
+    {"GlobalDensity/Regular", "openBox", "GlobalDensity", kReg, kProj, 0x632f43f99b50a682ull},
     {"GlobalDensity/Adaptive/PerLeaf", "openBox", "GlobalDensity", kAda, kLeaf,
-     0x65acb240c48b756bull},
-    {"GlobalDensityDynamic", "openBox", "GlobalDensityDynamic", kReg, kProj, 0xb99423f61b8f783cull},
-    {"VisibleSurface", "openBox", "VisibleSurface", kAda, kProj, 0xc68f38af83eff515ull},
-    {"VisibleSurface/PerLeaf", "openBox", "VisibleSurface", kAda, kLeaf, 0x2da08a343269652dull},
+     0xcd1cbf58cb2fa5aaull},
+    {"GlobalDensityDynamic", "openBox", "GlobalDensityDynamic", kReg, kProj, 0x562d650a16a4e5dcull},
+    {"VisibleSurface", "openBox", "VisibleSurface", kAda, kProj, 0xefa4eeaa8c084a94ull},
+    {"VisibleSurface/PerLeaf", "openBox", "VisibleSurface", kAda, kLeaf, 0xdcba742efbc04946ull},
     {"VisibleSurfaceNeighbours", "openBox", "VisibleSurfaceNeighbours", kAda, kProj,
-     0x9e02dee0662c67bdull},
+     0x638106b1c55665bcull},
     {"VisibleSurfaceDynamic", "openBox", "VisibleSurfaceDynamic", kAda, kProj,
-     0xc06997b79d8e4a0cull},
-    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0xba4af0d98f56d90eull},
+     0xebc88b0e11140759ull},
+    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0x2fc49a4d564843b2ull},
     {"Auto/furnace", "furnace", "Auto", kAda, kProj, 0xee0e59aa6e246894ull},
-    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x7e3e2b8b245cbf3bull},
+    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x0d1d1f00dd8b3453ull},
 };
 
 }  // namespace

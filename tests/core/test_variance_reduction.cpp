@@ -205,9 +205,9 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
   // 3 (the 75th percentile), so both squares gather all of it; later ones
   // mix shooting and gathering. Most of what either square sees is sky,
   // where nothing is closed. Unbiased within 5 standard errors over 200
-  // seeds, the energy balance exact, never below 0, and hardly noisier than
-  // without the control variate (the sample sd of 200 values is accurate to
-  // 5%).
+  // seeds, the energy balance exact, never below 0, the error bar
+  // calibrated, and hardly noisier than without the control variate (the
+  // sample sd of 200 values is accurate to 5%).
   const double rho = 0.5, E1 = 1.0, E2 = 3.0;
   for (const bool perpendicular : {false, true}) {
     SceneDescription d = perpendicular ? test::perpendicularSquares() : test::parallelSquares(1.0);
@@ -220,6 +220,7 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
       SCOPED_TRACE(std::string(baseline ? "baseline" : "defaults") +
                    (perpendicular ? " perpendicular" : " parallel"));
       Sample with[2], without[2];
+      double se2[2] = {0.0, 0.0};  // reported standard errors squared, summed
       for (int seed = 0; seed < 200; ++seed)
         for (const bool control : {true, false}) {
           Scene scene(d);
@@ -234,6 +235,7 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
           for (int i = 0; i < 2; ++i) {
             ASSERT_GE(r.radiosity[i].x, 0.0);
             (control ? with : without)[i].add(r.radiosity[i].x - exact[i]);
+            if (control) se2[i] += r.radiosityStdError[i].x * r.radiosityStdError[i].x;
           }
         }
       // Between two patches under the sky the control variate has nothing to
@@ -247,6 +249,9 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
       for (int i = 0; i < 2; ++i) {
         EXPECT_LT(std::abs(with[i].mean()), 5.0 * with[i].se()) << "patch " << i;
         EXPECT_LT(with[i].sd(), 1.5 * without[i].sd()) << "patch " << i;
+        // The error bar is calibrated: its RMS over the seeds matches the
+        // spread of the estimates within 20% (each accurate to about 5%).
+        EXPECT_NEAR(std::sqrt(se2[i] / 200.0) / with[i].sd(), 1.0, 0.2) << "patch " << i;
       }
     }
   }

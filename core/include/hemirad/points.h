@@ -32,7 +32,9 @@ enum RayDimension : uint32_t {
 };
 
 /// Where a point sits: the iteration's stream, the shooting patch and the
-/// ray's index among that patch's rays of the iteration.
+/// ray's index among that patch's rays of the iteration. The index's high
+/// word names a separate sequence (for Sobol, independently scrambled):
+/// next-event rays and hemisphere strata take their points from their own.
 struct PointKey {
   uint32_t stream = 0;  ///< batch and iteration (see the solver), or a purpose tag
   uint32_t patch = 0;
