@@ -24,7 +24,7 @@ struct BatchRunner::State {
   uint64_t done = 0;               ///< rays this process traced in the batch
   uint64_t globalBefore = 0;       ///< rays all processes traced in earlier iterations
   IterationPlan plan;
-  std::vector<double> weights;  ///< the plan's: magnitude of the shot power per patch
+  std::vector<double> weights;  ///< the plan's: unshot power per patch, all channels
   /// W per patch that the rays shoot: the unshot power, less the control
   /// variate's field when there is one
   std::vector<glm::dvec3> shot;
@@ -95,9 +95,8 @@ void BatchRunner::start(State& s, BatchOutput& out) const {
   out.rays.assign(n, 0);
   s.unshot.resize(n);
   double areaSum = 0.0, rhoArea = 0.0;
-  const double faces = scene_.options().twoSided ? 2.0 : 1.0;
   for (size_t i = 0; i < n; ++i) {
-    s.unshot[i] = patches[i].emission * (faces * patches[i].area);
+    s.unshot[i] = patches[i].emission * shootingArea_[i];
     out.energy.emitted += s.unshot[i];
     areaSum += patches[i].area;
     rhoArea += patches[i].area * sum3(patches[i].reflectance) / 3.0;
@@ -118,7 +117,7 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   std::vector<double>& weights = s.weights;
   weights.resize(n);
   p.unshotSum = 0.0;
-  for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = magnitude(s.unshot[i]));
+  for (size_t i = 0; i < n; ++i) p.unshotSum += (weights[i] = sum3(s.unshot[i]));
   // Patches holding power now (ignoring rounding residues of shot power).
   uint64_t holders = 0;
   for (size_t i = 0; i < n; ++i) holders += weights[i] > 1e-12 * p.unshotSum;
@@ -336,10 +335,9 @@ glm::dvec3 BatchRunner::fieldCap(const State& s) const {
   return c;
 }
 
-// The iteration's rays per patch (plan): in proportion to the magnitude of
-// the power shot (systematic sampling), after the next-event rays when the
-// direct light takes part, or after one ray per patch when the control
-// variate does.
+// The iteration's rays per patch (plan): in proportion to the power shot (systematic sampling),
+// after the next-event rays when the direct light takes part, or after one ray per patch when the
+// control variate does.
 void BatchRunner::planCounts(State& s, bool nextEvent) {
   const size_t n = scene_.patchCount();
   IterationPlan& p = s.plan;
@@ -382,7 +380,7 @@ void BatchRunner::planField(State& s) {
     const double open = s.rayWeight[i] > 0.0 ? 1.0 - s.frontWeight[i] / s.rayWeight[i] : 1.0;
     const double gathered = cap * shootingArea_[i];
     weights[i] =
-        std::hypot(magnitude(s.shot[i]), kGatherNoise * gathered * std::sqrt(std::max(0.0, open))) +
+        std::hypot(sum3(s.shot[i]), kGatherNoise * gathered * std::sqrt(std::max(0.0, open))) +
         kGatherShare * gathered;
   }
   p.counts = systematicCounts(weights, p.rays - areaPatches_, points_.offset(p.stream, kNoPatch));
@@ -398,6 +396,7 @@ void BatchRunner::planField(State& s) {
 // face (the plan's closed fraction) and, with the control variate, the
 // patch's field gathered (Deposits::gather).
 void BatchRunner::gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const {
+  if (!fieldGathers_) return;  // no control variate: nothing reads the tally
   const IterationPlan& plan = s.plan;
   const bool field = !plan.field.empty();
   for (size_t r = 0; r < count; ++r) {
@@ -569,7 +568,7 @@ double BatchRunner::moveShotPower(State& s, BatchOutput& out) const {
     }
     const glm::dvec3 rho = patches[i].reflectance;
     s.unshot[i] += rho * d.received[i];
-    nextSum += magnitude(s.unshot[i]);
+    nextSum += sum3(s.unshot[i]);
     out.energy.absorbed += (1.0 - rho) * d.received[i];
     out.received[i] += d.received[i];
     s.rayWeight[i] += d.weightSum[i];
@@ -580,7 +579,7 @@ double BatchRunner::moveShotPower(State& s, BatchOutput& out) const {
 
 void BatchRunner::finish(State& s, BatchOutput& out) const {
   double unshotSum = 0.0;
-  for (const auto& u : s.unshot) unshotSum += magnitude(u);
+  for (const auto& u : s.unshot) unshotSum += sum3(u);
   out.unshotFraction = unshotSum / s.emittedSum;
   if (!out.converged && !out.aborted) {
     out.converged = unshotSum <= opt_.convergenceThreshold * s.emittedSum;

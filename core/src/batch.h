@@ -8,7 +8,6 @@
 #pragma once
 
 #include <chrono>
-#include <cmath>
 #include <functional>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -40,11 +39,6 @@ constexpr size_t kMaxHistory = 100000;
 inline uint32_t streamOf(uint32_t batch, uint32_t iteration) { return (batch << 24) | iteration; }
 
 inline double sum3(const glm::dvec3& v) { return v.x + v.y + v.z; }
-/// The size of a power that may be negative per channel (the control
-/// variate shoots signed power): what a plan spreads rays by.
-inline double magnitude(const glm::dvec3& v) {
-  return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
-}
 
 struct BatchOutput {
   std::vector<glm::dvec3> received;  ///< W, per patch
