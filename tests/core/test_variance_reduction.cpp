@@ -223,14 +223,11 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
       double se2[2] = {0.0, 0.0};  // reported standard errors squared, summed
       for (int seed = 0; seed < 200; ++seed)
         for (const bool control : {true, false}) {
-          Scene scene(d);
-          UniformSampler sampler;
-          SolverOptions o = baseline ? test::baselineOptions() : SolverOptions{};
-          o.rays = 4000;
-          o.seed = 700 + seed;
-          o.convergenceThreshold = 1e-9;
-          o.controlVariate = control;
-          const SolverResult r = solve(scene, sampler, o);
+          const Variant v =
+              baseline
+                  ? Variant{PointSetKind::PseudoRandom, EstimatorKind::Shooting, false, control}
+                  : Variant{PointSetKind::Sobol, EstimatorKind::Bidirectional, true, control};
+          const SolverResult r = run(v, d, 4000, 700 + seed, 1e-9);
           ASSERT_LT(r.energy.balanceError(), 1e-9);
           for (int i = 0; i < 2; ++i) {
             ASSERT_GE(r.radiosity[i].x, 0.0);
