@@ -186,6 +186,7 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
   tbb::parallel_for(
       tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
         std::vector<DirectionSample> dirs;
+        std::vector<double> starts;  // kOriginTriangle, kOriginU, kOriginV, kSide per ray
         auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), r.begin()) -
                                        offsets.begin() - 1);
         for (uint64_t a = r.begin(); a < r.end();) {
@@ -195,10 +196,11 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
           dirs.resize(segEnd - a);
           sampler_.sample(p, plan.traced[p], first, first + (segEnd - a), points_, plan.stream,
                           dirs.data());
+          starts.resize(4 * (segEnd - a));
+          points_.getRun({plan.stream, p, first}, segEnd - a, kOriginTriangle, 4, starts.data());
           const bool planar = patches[p].planar;
           for (uint64_t q = a; q < segEnd; ++q) {
-            double u[4];  // kOriginTriangle, kOriginU, kOriginV, kSide
-            points_.get({plan.stream, p, q - offsets[p]}, kOriginTriangle, 4, u);
+            const double* u = starts.data() + 4 * (q - a);
             const DirectionSample& d = dirs[q - a];
             const SurfacePoint from = scene_.samplePoint(p, u[0], u[1], u[2]);
             // Directions are cosine-distributed about the normal of the point
@@ -440,9 +442,7 @@ double BatchRunner::deliveredShare(const IterationPlan& plan, uint32_t shooter,
 
 // Next-event ray k of receiver j: a point on j, a point on the emitters; the
 // power it brings to j (RGB, W), 0 when they do not see each other.
-glm::dvec3 BatchRunner::nextEventRay(const IterationPlan& plan, uint32_t j, uint64_t k) const {
-  double u[kRayDimensions];
-  points_.get({plan.stream, j, kNextEventIndex | k}, 0, kRayDimensions, u);
+glm::dvec3 BatchRunner::nextEventRay(const IterationPlan& plan, uint32_t j, const double* u) const {
   const SurfacePoint from = scene_.samplePoint(j, u[kOriginTriangle], u[kOriginU], u[kOriginV]);
   const DirectLight::Target y = direct_->sample(u[kSide], u[kDirectionU], u[kDirectionV]);
   glm::dvec3 dir = y.position - from.position;
@@ -485,14 +485,21 @@ bool BatchRunner::shootDirect(State& s, const Progress& progress, BatchOutput& o
   for (uint64_t begin = 0; begin < local; begin += kBlockRays) {
     const uint64_t end = std::min(local, begin + kBlockRays);
     brought.assign(end - begin, glm::dvec3(0.0));
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 256),
-                      [&](const tbb::blocked_range<uint64_t>& r) {
-                        uint32_t j = receiverOf(r.begin());
-                        for (uint64_t a = r.begin(); a < r.end(); ++a) {
-                          while (offsets[j + 1] <= a) ++j;
-                          brought[a - begin] = nextEventRay(p, j, a - offsets[j]);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
+          std::vector<double> u;
+          uint32_t j = receiverOf(r.begin());
+          for (uint64_t a = r.begin(); a < r.end();) {
+            while (offsets[j + 1] <= a) ++j;
+            const uint64_t segEnd = std::min<uint64_t>(r.end(), offsets[j + 1]);
+            u.resize(kRayDimensions * (segEnd - a));
+            points_.getRun({p.stream, j, kNextEventIndex | (a - offsets[j])}, segEnd - a, 0,
+                           kRayDimensions, u.data());
+            for (uint64_t q = a; q < segEnd; ++q)
+              brought[q - begin] = nextEventRay(p, j, u.data() + kRayDimensions * (q - a));
+            a = segEnd;
+          }
+        });
     uint32_t j = receiverOf(begin);
     for (uint64_t a = begin; a < end; ++a) {
       while (offsets[j + 1] <= a) ++j;

@@ -111,7 +111,8 @@ class BatchRunner {
   double deliveredShare(const IterationPlan& plan, uint32_t shooter, const RayRecord& rec,
                         double cosShooter, double cosHit, double distance) const;
   bool shootDirect(State& s, const Progress& progress, BatchOutput& out);
-  glm::dvec3 nextEventRay(const IterationPlan& plan, uint32_t receiver, uint64_t k) const;
+  /// Receiver j's next-event ray from its point u (kRayDimensions numbers).
+  glm::dvec3 nextEventRay(const IterationPlan& plan, uint32_t receiver, const double* u) const;
   void bookkeeping(State& s, BatchOutput& out);
   double moveShotPower(State& s, BatchOutput& out) const;
   void finish(State& s, BatchOutput& out) const;

@@ -208,13 +208,7 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
                                DirectionSample* out) const {
   const Strata& st = strata_[patch];
   double u[2];
-  if (st.rayPrefix.size() < 2) {
-    for (uint64_t r = begin; r < end; ++r) {
-      points.get({stream, patch, r}, kDirectionU, 2, u);
-      out[r - begin] = DirectionSample{sampleCosineHemisphere(u[0], u[1]), 1.0, 0};
-    }
-    return;
-  }
+  if (st.rayPrefix.size() < 2) return sampleCosineRun(patch, begin, end, points, stream, out);
   const auto& fCum = fCum_[patch];
   size_t g = static_cast<size_t>(std::upper_bound(st.rayPrefix.begin(), st.rayPrefix.end(), begin) -
                                  st.rayPrefix.begin() - 1);

@@ -13,6 +13,7 @@
 // reverse back. Adding a uniform seed makes every scrambled value uniform on
 // the 2^32 grid, whatever the point: the estimate of every ray stays
 // unbiased, and digits keep their nesting, so nets stay nets.
+#include <algorithm>
 #include <array>
 
 #include "hemirad/points.h"
@@ -124,6 +125,28 @@ constexpr NibbleTable makeNibbles() {
 }
 constexpr NibbleTable kNibbles = makeNibbles();
 
+// kRunSteps[t][d]: the XOR of the reversed columns 0..t of RayDimension d,
+// what changes from point i to i + 1 when i ends in t ones.
+constexpr std::array<std::array<uint32_t, kRayDimensions>, 32> makeRunSteps() {
+  std::array<std::array<uint32_t, kRayDimensions>, 32> t{};
+  for (uint32_t d = 0; d < kRayDimensions; ++d) {
+    uint32_t x = 0;
+    for (uint32_t k = 0; k < 32; ++k) t[k][d] = x ^= kReversed[kSobolDimension[d]][k];
+  }
+  return t;
+}
+constexpr auto kRunSteps = makeRunSteps();
+
+constexpr uint64_t kChunk = 64;  // points a run scrambles at once
+
+// Owen-scrambles kChunk reversed values in place. Integer arithmetic only, so
+// the AVX2 clone (picked at load time where the processor has it) gives the
+// same bits as the portable one, several points at once.
+__attribute__((target_clones("avx2", "default"))) void scrambleChunk(uint32_t* x,
+                                                                     uint32_t scramble) {
+  for (uint64_t k = 0; k < kChunk; ++k) x[k] = reverseBits(laineKarras(x[k], scramble));
+}
+
 uint64_t mix64(uint64_t x) {  // splitmix64's finaliser
   x ^= x >> 30;
   x *= 0xBF58476D1CE4E5B9ull;
@@ -145,20 +168,55 @@ uint32_t SobolPoints::owenScramble(uint32_t x, uint32_t scramble) {
   return reverseBits(laineKarras(reverseBits(x), scramble));
 }
 
-void SobolPoints::get(const PointKey& key, uint32_t first, uint32_t count, double* out) const {
+std::array<uint32_t, kRayDimensions> SobolPoints::scrambles(const PointKey& key) const {
   // Indices beyond 2^32 (more rays from one patch in one iteration than the
   // 32-bit sequence has) start an independently scrambled copy.
-  const auto index = static_cast<uint32_t>(key.index);
   const uint64_t cell = mix64(seed_ ^ mix64((uint64_t{key.stream} << 32 | key.patch) +
                                             0x9E3779B97F4A7C15ull * (key.index >> 32)));
-  uint32_t x[kRayDimensions] = {};
-  for (uint32_t p = 0, i = index; i != 0; ++p, i >>= 4)
-    for (uint32_t d = 0; d < kRayDimensions; ++d) x[d] ^= kNibbles[p][i & 15u][d];
+  std::array<uint32_t, kRayDimensions> s{};
+  // One multiply a dimension draws its scramble from the mixed cell.
+  for (uint32_t d = 0; d < kRayDimensions; ++d)
+    s[d] = static_cast<uint32_t>(((cell ^ kDimensionKey[d]) * 0xD6E8FEB86659FD93ull) >> 32);
+  return s;
+}
+
+void SobolPoints::get(const PointKey& key, uint32_t first, uint32_t count, double* out) const {
+  const auto scramble = scrambles(key);
+  const auto index = static_cast<uint32_t>(key.index);
   for (uint32_t d = first; d < first + count; ++d) {
-    // One multiply a dimension draws its scramble from the mixed cell.
-    const auto scramble =
-        static_cast<uint32_t>(((cell ^ kDimensionKey[d]) * 0xD6E8FEB86659FD93ull) >> 32);
-    out[d - first] = toUnit(reverseBits(laineKarras(x[d], scramble)));
+    uint32_t x = 0;
+    for (uint32_t p = 0, i = index; i != 0; ++p, i >>= 4) x ^= kNibbles[p][i & 15u][d];
+    out[d - first] = toUnit(reverseBits(laineKarras(x, scramble[d])));
+  }
+}
+
+void SobolPoints::getRun(const PointKey& key, uint64_t n, uint32_t first, uint32_t count,
+                         double* out) const {
+  const uint64_t low = key.index & 0xFFFFFFFFull;
+  if (n == 0) return;
+  if (low + n > (uint64_t{1} << 32)) {  // the run crosses into the next sequence
+    const uint64_t head = (uint64_t{1} << 32) - low;
+    getRun(key, head, first, count, out);
+    getRun({key.stream, key.patch, key.index + head}, n - head, first, count, out + head * count);
+    return;
+  }
+  const auto scramble = scrambles(key);
+  // Per dimension: the raw points by the XOR walk (a chain), then their
+  // scrambles in a loop without one, which the compiler vectorises.
+  uint32_t raw[kChunk] = {};
+  for (uint64_t c = 0; c < n; c += kChunk) {
+    const uint64_t m = std::min(kChunk, n - c);
+    const auto start = static_cast<uint32_t>(low + c);
+    for (uint32_t d = first; d < first + count; ++d) {
+      uint32_t x = 0;
+      for (uint32_t p = 0, i = start; i != 0; ++p, i >>= 4) x ^= kNibbles[p][i & 15u][d];
+      raw[0] = x;
+      for (uint32_t k = 1; k < m; ++k) raw[k] = x ^= kRunSteps[__builtin_ctz(~(start + k - 1))][d];
+      const uint32_t s = scramble[d];
+      scrambleChunk(raw, s);
+      double* o = out + c * count + (d - first);
+      for (uint32_t k = 0; k < m; ++k) o[k * count] = toUnit(raw[k]);
+    }
   }
 }
 

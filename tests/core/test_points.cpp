@@ -121,6 +121,31 @@ TEST(SobolPoints, APartOfThePointIsThePoint) {
   EXPECT_NE(a[kDirectionU], b[kDirectionU]);
 }
 
+// getRun walks a run incrementally; it must give get()'s points bit for bit,
+// across nibble carries and across the 2^32 boundary into the next copy.
+TEST(PointSets, ARunIsItsPointsOneByOne) {
+  const SobolPoints sobol(11);
+  const PhiloxPoints philox(11);
+  const PointSet* sets[] = {&sobol, &philox};
+  struct Run {
+    uint64_t start, n;
+  };
+  const Run runs[] = {{0, 1}, {0, 300}, {13, 70}, {255, 40}, {65530, 20}, {(1ull << 32) - 7, 15}};
+  for (const PointSet* set : sets)
+    for (const Run& run : runs)
+      for (uint32_t first : {0u, 2u, 4u}) {
+        const uint32_t count = kRayDimensions - first;
+        std::vector<double> walked(run.n * count), one(count);
+        set->getRun({3, 8, run.start}, run.n, first, count, walked.data());
+        for (uint64_t i = 0; i < run.n; ++i) {
+          set->get({3, 8, run.start + i}, first, count, one.data());
+          for (uint32_t d = 0; d < count; ++d)
+            ASSERT_EQ(walked[i * count + d], one[d])
+                << "run at " << run.start << ", point " << i << ", dimension " << first + d;
+        }
+      }
+}
+
 TEST(SobolPoints, UnbiasedAndFarLessVariantThanIndependentPoints) {
   // The integral over [0,1)^2 of f(x, y) = x y e^(x + y) is 1 (by parts).
   // 4096 replicates (patches) of a 64-point estimate from each point set.

@@ -11,6 +11,7 @@
 // into the directions.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <iterator>
 #include <memory>
@@ -47,6 +48,14 @@ class PointSet {
   /// Coordinates [first, first + count) of the point at `key` into out.
   /// Pure and thread-safe.
   virtual void get(const PointKey& key, uint32_t first, uint32_t count, double* out) const = 0;
+  /// The same for the n consecutive points key.index, key.index + 1, ...:
+  /// out[i * count + (d - first)] is coordinate d of point key.index + i.
+  /// Equal to n calls of get(); a point set may compute a run faster.
+  virtual void getRun(const PointKey& key, uint64_t n, uint32_t first, uint32_t count,
+                      double* out) const {
+    for (uint64_t i = 0; i < n; ++i)
+      get({key.stream, key.patch, key.index + i}, first, count, out + i * count);
+  }
   /// One uniform number per (stream, patch) for systematic placements (the
   /// iteration's ray counts with patch kNoPatch, a sampler's strata with the
   /// patch's index). Pure and thread-safe.
@@ -82,6 +91,10 @@ class SobolPoints final : public PointSet {
  public:
   explicit SobolPoints(uint64_t seed);
   void get(const PointKey& key, uint32_t first, uint32_t count, double* out) const override;
+  /// Walks the run by one XOR a coordinate a point (the bits that change from
+  /// i to i + 1 are the trailing ones of i and the zero above them).
+  void getRun(const PointKey& key, uint64_t n, uint32_t first, uint32_t count,
+              double* out) const override;
   double offset(uint32_t stream, uint32_t patch) const override;
   /// Sobol' dimension `dim` (< kRayDimensions) of point `index`, unscrambled,
   /// as a 32-bit fraction (for the tests of the net properties).
@@ -91,6 +104,10 @@ class SobolPoints final : public PointSet {
   static uint32_t owenScramble(uint32_t x, uint32_t scramble);
 
  private:
+  /// The scramble of each coordinate for the sequence of `key` (its stream,
+  /// patch and the high word of its index).
+  std::array<uint32_t, kRayDimensions> scrambles(const PointKey& key) const;
+
   uint64_t seed_;
   PhiloxPoints offsets_;
 };

@@ -129,6 +129,11 @@ class Sampler {
   Strategy strategy_;
 };
 
+/// Plain cosine directions (weight 1, region 0) for rays [begin, end) of a
+/// patch, from its points' kDirectionU and kDirectionV.
+void sampleCosineRun(uint32_t patch, uint64_t begin, uint64_t end, const PointSet& points,
+                     uint32_t stream, DirectionSample* out);
+
 /// Plain cosine-weighted sampling: p = cos/pi, every weight 1.
 class UniformSampler final : public Sampler {
  public:
