@@ -50,8 +50,8 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
   for (const Patch& P : scene.patches()) shootingArea_.push_back(faces * P.area);
   // Fixed for the solve (the sampler is prepared): IterationView::twoWay.
   for (uint32_t i = 0; i < scene.patchCount(); ++i)
-    twoWay_.push_back(sampler.cosineDistributed(i) && scene.patch(i).coincidentWith == kNoPatch);
-  if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, sampler);
+    twoWay_.push_back(scene.patch(i).coincidentWith == kNoPatch);
+  if (options.directLight) direct_ = std::make_unique<DirectLight>(scene);
   // The control variate's gathering assumes symmetric visibility, which a
   // surface modelled twice breaks (as for bidirectional transfers).
   fieldGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;
@@ -138,7 +138,10 @@ bool BatchRunner::plan(State& s, uint32_t batch, uint32_t it, BatchOutput& out) 
   if (opt_.distribution.active())
     for (size_t i = 0; i < n; ++i)
       if (!opt_.distribution.owned[i]) p.traced[i] = 0;
-  sampler_.beginIteration(p.traced, p.stream, points_);
+  // Every process knows every patch's strata: the reverse densities of
+  // bidirectional transfers and direct light read those of patches that
+  // other processes trace.
+  sampler_.beginIteration(p.counts, p.stream, points_);
   p.offsets.assign(n + 1, 0);
   p.share.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -223,6 +226,9 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
                               ? RayOutcome::Miss
                               : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
             rec.delivered = 1.0;
+            rec.reverseDensity = rec.outcome == RayOutcome::Front
+                                     ? reverseDensity(plan, hit.patch, hit.triangle, dir)
+                                     : 1.0;
             if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() &&
                 plan.nextEvent[hit.patch] > 0)
               rec.delivered = deliveredShare(
@@ -232,6 +238,20 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
           a = segEnd;
         }
       });
+}
+
+// The density of patch j's rays back along a line of direction `dir` that
+// reached j's `triangle` (RayRecord::reverseDensity): its sampler's, in the
+// triangle's frame, the side it was met from mirrored onto the normal.
+double BatchRunner::reverseDensity(const IterationPlan& plan, uint32_t j, uint32_t triangle,
+                                   const glm::dvec3& dir) const {
+  if (plan.counts[j] == 0 || sampler_.cosineDistributed(j)) return 1.0;
+  const Frame frame = scene_.patch(j).planar
+                          ? frames_[j]
+                          : turnedFrame(frames_[j], scene_.triangleNormal(triangle));
+  const glm::dvec3 back = -dir;
+  return sampler_.relativeDensity(j, glm::dvec3(glm::dot(back, frame.t), glm::dot(back, frame.b),
+                                                std::abs(glm::dot(back, frame.n))));
 }
 
 // Records of rays [begin, end) to deposits, serially and in ray order, one
@@ -464,7 +484,8 @@ glm::dvec3 BatchRunner::nextEventRay(const IterationPlan& plan, uint32_t j, cons
   if (hit.patch != y.patch || !hit.frontFace || std::abs(hit.distance - r) > 1e-3 * r)
     return glm::dvec3(0.0);
   const double g = cosJ * cosL / (kPi * r2);
-  const double pL = static_cast<double>(plan.counts[y.patch]) * g / shootingArea_[y.patch];
+  const double pL = static_cast<double>(plan.counts[y.patch]) * g / shootingArea_[y.patch] *
+                    reverseDensity(plan, y.patch, y.triangle, dir);
   const double pN =
       static_cast<double>(plan.nextEvent[j]) / scene_.patch(j).area * direct_->pick(y.patch);
   return scene_.patch(y.patch).emission * (g / (pL + pN));

@@ -110,6 +110,8 @@ class BatchRunner {
   uint64_t planDirect(State& s, double offset);
   double deliveredShare(const IterationPlan& plan, uint32_t shooter, const RayRecord& rec,
                         double cosShooter, double cosHit, double distance) const;
+  double reverseDensity(const IterationPlan& plan, uint32_t patch, uint32_t triangle,
+                        const glm::dvec3& dir) const;
   bool shootDirect(State& s, const Progress& progress, BatchOutput& out);
   /// Receiver j's next-event ray from its point u (kRayDimensions numbers).
   glm::dvec3 nextEventRay(const IterationPlan& plan, uint32_t receiver, const double* u) const;

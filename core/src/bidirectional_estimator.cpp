@@ -6,8 +6,11 @@ void BidirectionalEstimator::deposit(const IterationView& view, uint32_t i,
                                      const RayRecord* records, size_t count, Deposits& out) const {
   const glm::dvec3 share = view.share[i];
   double& weights = out.weightSum[i];
-  // Line density from i's side (rays of weight 1: cosine-distributed).
-  const double fromI = static_cast<double>(view.counts[i]) / view.shootingArea[i];
+  // Line densities from each end: the patch's rays per shooting area, times
+  // its sampler's density along the line relative to cosine sampling (1 /
+  // the weight of the ray drawn there; RayRecord::reverseDensity at the far
+  // end).
+  const double perAreaI = static_cast<double>(view.counts[i]) / view.shootingArea[i];
   const bool mixI = view.twoWay[i] != 0;
   for (size_t r = 0; r < count; ++r) {
     const RayRecord& rec = records[r];
@@ -23,7 +26,9 @@ void BidirectionalEstimator::deposit(const IterationView& view, uint32_t i,
       out.land(rec, power);
       continue;
     }
-    const double fromJ = static_cast<double>(view.counts[j]) / view.shootingArea[j];
+    const double fromI = perAreaI / rec.weight;
+    const double fromJ =
+        static_cast<double>(view.counts[j]) / view.shootingArea[j] * rec.reverseDensity;
     const double both = fromI + fromJ;
     const glm::dvec3 shot = power * (fromI / both);
     const glm::dvec3 gathered = (view.unshot[j] / view.shootingArea[j]) / both;

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-#include "hemirad/sampler.h"
 #include "hemirad/sampling.h"
 #include "hemirad/scene.h"
 
 namespace hemirad::detail {
 
-DirectLight::DirectLight(const Scene& scene, const Sampler& sampler) : scene_(scene) {
+DirectLight::DirectLight(const Scene& scene) : scene_(scene) {
   const size_t n = scene.patchCount();
   receivers_.assign(n, 0.0);
   pick_.assign(n, 0.0);
@@ -24,7 +23,6 @@ DirectLight::DirectLight(const Scene& scene, const Sampler& sampler) : scene_(sc
       receiverArea_ += P.area;
       continue;
     }
-    if (!sampler.cosineDistributed(p)) continue;
     for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
       const auto& v = scene.triangleVertices(t);
       power_ += e * 0.5 * glm::length(glm::cross(v[1] - v[0], v[2] - v[0]));

@@ -13,9 +13,9 @@
 // and with the balance heuristic a shot ray delivers p_L / (p_L + p_N) of its
 // power to j while a visible next-event ray brings E_L cos cos / (pi r^2) /
 // (p_L + p_N): unbiased whatever the split, and never worse than either
-// technique alone by more than the balance heuristic's bound. Emitters whose
-// rays are not cosine-distributed (a subdivided hemisphere) take no part
-// (their light is shot as usual), so p_L is always known. Receivers are the
+// technique alone by more than the balance heuristic's bound. An emitter
+// whose hemisphere is subdivided has p_L times its sampler's relative
+// density towards the receiver (Sampler::relativeDensity). Receivers are the
 // non-emitting patches with area, weighted by area. Patches with a
 // coincident copy (Patch::coincidentWith) are neither: visibility is not
 // symmetric there, which the weights assume.
@@ -27,14 +27,13 @@
 
 namespace hemirad {
 
-class Sampler;
 class Scene;
 
 namespace detail {
 
 class DirectLight {
  public:
-  DirectLight(const Scene& scene, const Sampler& sampler);
+  explicit DirectLight(const Scene& scene);
   /// Whether there is an emitter to aim at and a receiver to aim from.
   bool active() const { return power_ > 0.0 && receiverArea_ > 0.0; }
   /// Per patch: its weight as a receiver (its area; 0 for emitters).

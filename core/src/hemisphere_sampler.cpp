@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
+#include <glm/geometric.hpp>
 #include <stdexcept>
 
 #include "hemirad/sampling.h"
@@ -15,6 +17,28 @@ namespace hemirad {
 namespace {
 // The largest double below 1.
 constexpr double kBelowOne = 1.0 - 1.0 / 9007199254740992.0;
+
+// The tree of HemisphereSampler::trees_ from leaves in subdivide()'s
+// depth-first order: a leaf's level says where the splits were.
+std::vector<uint32_t> leafTree(const std::vector<HemisphereRegion>& leaves, uint32_t leafEntry) {
+  std::vector<uint32_t> tree(4, 0);
+  size_t next = 0;
+  std::function<uint32_t(int)> parse = [&](int level) -> uint32_t {
+    if (next >= leaves.size() || leaves[next].level < level)
+      throw std::logic_error("hemisphere leaves are not in depth-first order");
+    if (leaves[next].level == level) return leafEntry | static_cast<uint32_t>(next++);
+    const auto node = static_cast<uint32_t>(tree.size() / 4);
+    tree.resize(tree.size() + 4);
+    for (uint32_t c = 0; c < 4; ++c) {
+      const uint32_t entry = parse(level + 1);
+      tree[4 * node + c] = entry;
+    }
+    return node;
+  };
+  for (uint32_t c = 0; c < 4; ++c) tree[c] = parse(0);
+  if (next != leaves.size()) throw std::logic_error("hemisphere leaves beyond the four triangles");
+  return tree;
+}
 }  // namespace
 
 HemisphereSampler::HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
@@ -76,9 +100,11 @@ uint64_t HemisphereSampler::prepare(const Scene& scene) {
   mixCum_.assign(n, {});
   mixDirty_.assign(n, 1);
   rayDensity_.assign(n, {});
+  trees_.assign(n, {});
   for (size_t p = 0; p < n; ++p) {
     const auto& leaves = hemispheres_[p].leaves;
     rays += hemispheres_[p].probeRays;
+    if (!leaves.empty()) trees_[p] = leafTree(leaves, kLeafEntry);
     fCum_[p].assign(leaves.size() + 1, 0.0);
     rayDensity_[p].assign(leaves.size() + 1, 0.0);
     for (size_t k = 0; k < leaves.size(); ++k) {
@@ -235,6 +261,45 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
         samplers_[patch][k].sampleCosine(inLeaf, u[1]),
         static_cast<double>(count) * (hi - lo) / static_cast<double>(ng), static_cast<uint32_t>(k)};
   }
+}
+
+uint32_t HemisphereSampler::leafAt(uint32_t patch, const glm::dvec3& d) const {
+  static const auto initial = initialHemisphere();
+  const auto& tree = trees_[patch];
+  // The initial triangles are the quadrants (+x +y), (-x +y), (-x -y), (+x -y).
+  uint32_t child = d.x >= 0.0 ? (d.y >= 0.0 ? 0 : 3) : (d.y >= 0.0 ? 1 : 2);
+  SphericalTriangle t = initial[child];
+  uint32_t entry = tree[child];
+  while (!(entry & kLeafEntry)) {
+    // children(): (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca); a
+    // corner child is the parent on its side of the inner edge it has.
+    const auto c = t.children();
+    const glm::dvec3 ab = c[0].b, bc = c[1].c, ca = c[0].c;
+    if (glm::dot(glm::cross(ab, ca), d) > 0.0)
+      child = 0;
+    else if (glm::dot(glm::cross(bc, ab), d) > 0.0)
+      child = 1;
+    else if (glm::dot(glm::cross(ca, bc), d) > 0.0)
+      child = 2;
+    else
+      child = 3;
+    t = c[child];
+    entry = tree[4 * entry + child];
+  }
+  return entry & ~kLeafEntry;
+}
+
+double HemisphereSampler::relativeDensity(uint32_t patch, const glm::dvec3& local) const {
+  if (patch >= strata_.size()) return 1.0;
+  const Strata& st = strata_[patch];
+  if (st.rayPrefix.size() < 2) return 1.0;  // plain cosine sampling this iteration
+  const uint32_t k = leafAt(patch, local);
+  const auto g = static_cast<size_t>(std::upper_bound(st.firstLeaf.begin(), st.firstLeaf.end(), k) -
+                                     st.firstLeaf.begin() - 1);
+  const auto& f = fCum_[patch];
+  const double fg = f[st.firstLeaf[g + 1]] - f[st.firstLeaf[g]];
+  const auto rays = static_cast<double>(st.rayPrefix[g + 1] - st.rayPrefix[g]);
+  return fg > 0.0 ? rays / (static_cast<double>(st.rayPrefix.back()) * fg) : 0.0;
 }
 
 double HemisphereSampler::complexity(uint32_t patch) const {

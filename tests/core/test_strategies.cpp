@@ -8,6 +8,7 @@
 
 #include "hemirad/criteria.h"
 #include "hemirad/hemisphere_sampler.h"
+#include "hemirad/points.h"
 #include "hemirad/solver.h"
 #include "scenes.h"
 
@@ -542,4 +543,130 @@ TEST(Strategies, SubdivisionReportsProgressAndStopsWhenAsked) {
   EXPECT_EQ(r.transportRayCount, 0u);
   for (const auto& b : r.radiosity) EXPECT_EQ(b, glm::dvec3(1.0));
   EXPECT_LT(r.energy.balanceError(), 1e-12);
+}
+
+TEST(Strategies, ASubdividedPatchsDensityIsOneOverItsRaysWeights) {
+  // Sampler::relativeDensity of a subdivided patch must be the density its
+  // rays were drawn with: 1 / the weight of a ray drawn in that direction,
+  // in the leaf it was drawn in, and a density: its cosine-weighted mean
+  // over the hemisphere (sum over leaves of f_k rho_k) is 1.
+  const Scene scene(hemirad::test::openBox());
+  for (const char* strategy : {"VisibleSurface", "LocalDensity", "Auto"}) {
+    SCOPED_TRACE(strategy);
+    CriterionOptions co;
+    co.maxLevel = 4;
+    auto sampler = makeSampler(strategyNamed(strategy), co, HemisphereOptions{});
+    sampler->prepare(scene);
+    const SobolPoints points(3);
+    std::vector<uint64_t> counts(scene.patchCount());
+    for (uint32_t p = 0; p < counts.size(); ++p) counts[p] = 37 + 101 * (p % 7);
+    sampler->beginIteration(counts, 5, points);
+    const HemisphereSampler& h = hemi(sampler);
+    size_t subdivided = 0, rays = 0, boundary = 0;
+    for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+      const auto& leaves = h.hemisphere(p).leaves;
+      if (leaves.empty()) {
+        EXPECT_EQ(sampler->relativeDensity(p, glm::dvec3(0.3, 0.2, 0.9)), 1.0);
+        continue;
+      }
+      ++subdivided;
+      double mean = 0.0;
+      for (size_t k = 0; k < leaves.size(); ++k) {
+        const glm::dvec3 c = leaves[k].triangle.centroidDirection();
+        EXPECT_EQ(h.leafAt(p, c), k);
+        mean += leaves[k].projected / kPi * sampler->relativeDensity(p, c);
+      }
+      EXPECT_NEAR(mean, 1.0, 1e-12);
+      std::vector<DirectionSample> dirs(counts[p]);
+      sampler->sample(p, counts[p], 0, counts[p], points, 5, dirs.data());
+      for (const auto& d : dirs) {
+        ++rays;
+        // A direction on a leaf's edge may be found in its neighbour.
+        if (h.leafAt(p, d.local) != d.region) {
+          ++boundary;
+          continue;
+        }
+        EXPECT_NEAR(sampler->relativeDensity(p, d.local) * d.weight, 1.0, 1e-12);
+      }
+    }
+    EXPECT_GT(subdivided, 0u);
+    EXPECT_LE(boundary, rays / 1000);
+  }
+}
+
+TEST(Strategies, SubdividedPatchesTakePartInBidirectionalTransfersAndDirectLight) {
+  // Unbiased with the densities of subdivided hemispheres at both ends of a
+  // line. Both squares emit 1 and are black: each one's irradiance is F,
+  // with bidirectional transfers (lines between two subdivided patches),
+  // and with direct light on the parallel pair with the receiver black
+  // (next-event rays weighed against a subdivided emitter's rays). Over 60
+  // seeds the mean error is within 6 standard errors (Student t, 59 degrees
+  // of freedom: P ~ 1e-7 to fail if unbiased), the lines really are mixed
+  // (gathered power is nonzero) and mixing is less noisy than shooting
+  // alone with the same sampler (bidirectional at most 0.9x its sd).
+  struct Case {
+    SceneDescription d;
+    double F;
+  } cases[] = {{hemirad::test::parallelSquares(1.0), hemirad::test::parallelRectanglesF(1, 1, 1)},
+               {hemirad::test::perpendicularSquares(), 0.200044}};
+  for (auto& cs : cases) cs.d.emission[1] = glm::dvec3(1.0);
+  SceneDescription direct = hemirad::test::parallelSquares(1.0);
+  const uint64_t rays = 6000;
+  for (const char* strategy : {"Auto", "VisibleSurface"}) {
+    for (const auto& cs : cases) {
+      Scene scene(cs.d);
+      auto sampler = makeSampler(strategyNamed(strategy), CriterionOptions{}, HemisphereOptions{});
+      double sd[2] = {0.0, 0.0};
+      for (const EstimatorKind estimator :
+           {EstimatorKind::Shooting, EstimatorKind::Bidirectional}) {
+        SCOPED_TRACE(std::string(strategy) +
+                     (estimator == EstimatorKind::Shooting ? " shooting" : " bidirectional"));
+        double sum = 0.0, sum2 = 0.0, gathered = 0.0;
+        const int seeds = 60;
+        for (int s = 0; s < seeds; ++s) {
+          SolverOptions o = hemirad::test::baselineOptions();
+          o.rays = rays;
+          o.seed = 700 + s;
+          o.points = PointSetKind::Sobol;
+          o.estimator = estimator;
+          const SolverResult r = solve(scene, *sampler, o);
+          ASSERT_LT(r.energy.balanceError(), 1e-9);
+          gathered += std::abs(r.energy.gatheringSurplus.x);
+          for (const uint32_t p : {0u, 1u}) {
+            const double err = r.irradiance[p].x - cs.F;
+            sum += err;
+            sum2 += err * err;
+          }
+        }
+        for (const uint32_t p : {0u, 1u}) ASSERT_GT(hemi(sampler).complexity(p), 0.0);
+        const double n = 2.0 * seeds, mean = sum / n;
+        const double var = std::max(0.0, sum2 / n - mean * mean);
+        // The two patches' errors are correlated: the standard error is of
+        // seeds pairs, at most sd / sqrt(seeds).
+        EXPECT_LT(std::abs(mean), 6.0 * std::sqrt(var / (seeds - 1.0)) + 1e-12);
+        sd[estimator == EstimatorKind::Bidirectional] = std::sqrt(var);
+        if (estimator == EstimatorKind::Bidirectional) EXPECT_GT(gathered, 0.0);
+      }
+      EXPECT_LT(sd[1], 0.9 * sd[0]) << strategy;
+    }
+    Scene scene(direct);
+    auto sampler = makeSampler(strategyNamed(strategy), CriterionOptions{}, HemisphereOptions{});
+    const double F = hemirad::test::parallelRectanglesF(1, 1, 1);
+    double sum = 0.0, sum2 = 0.0;
+    const int seeds = 60;
+    for (int s = 0; s < seeds; ++s) {
+      SolverOptions o = hemirad::test::baselineOptions();
+      o.rays = rays;
+      o.seed = 900 + s;
+      o.directLight = true;
+      const SolverResult r = solve(scene, *sampler, o);
+      ASSERT_LT(r.energy.balanceError(), 1e-9);
+      const double err = r.irradiance[1].x - F;
+      sum += err;
+      sum2 += err * err;
+    }
+    ASSERT_GT(hemi(sampler).complexity(0), 0.0);
+    const double mean = sum / seeds, var = std::max(0.0, sum2 / seeds - mean * mean);
+    EXPECT_LT(std::abs(mean), 6.0 * std::sqrt(var / (seeds - 1.0)) + 1e-12) << strategy;
+  }
 }

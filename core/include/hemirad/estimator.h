@@ -32,6 +32,10 @@ struct RayRecord {
   /// held back for another technique that estimates the same transfer
   /// (direct light's next-event rays): it goes to -gatheringSurplus.
   double delivered = 1.0;
+  /// For a Front hit on a patch that shoots this iteration: the density of
+  /// the hit patch's own rays along this line reversed, relative to cosine
+  /// sampling (Sampler::relativeDensity; 1 for plain cosine sampling).
+  double reverseDensity = 1.0;
 };
 
 /// What one iteration's estimate leaves for the exchange and the
@@ -97,8 +101,8 @@ struct IterationView {
   const glm::dvec3* unshot = nullptr;    ///< W, before the iteration
   const uint64_t* counts = nullptr;      ///< rays each patch shoots, all processes
   const double* shootingArea = nullptr;  ///< m^2: area times the faces that shoot
-  /// 1: lines at this patch may be used both ways: its rays are plain
-  /// cosine-distributed and no other patch lies on it (Patch::coincidentWith)
+  /// 1: lines at this patch may be used both ways: no other patch lies on
+  /// it (Patch::coincidentWith), so visibility is symmetric there
   const uint8_t* twoWay = nullptr;
 };
 
@@ -126,17 +130,20 @@ class ShootingEstimator final : public Estimator {
 
 /// Bidirectional transfers (multiple importance sampling of lines, after
 /// Bekaert's stochastic Jacobi): a line from patch i to patch j could have
-/// been drawn from either end. With N rays from a patch of shooting area a
-/// (cosine-distributed), the density of such lines is N_i / a_i from i's
-/// side and N_j / a_j from j's; with the balance heuristic each line moves
-///     to j:  (unshot_i / a_i) / (N_i / a_i + N_j / a_j)   (shooting)
-///     to i:  (unshot_j / a_j) / (N_i / a_i + N_j / a_j)   (gathering)
+/// been drawn from either end. With N rays from a patch of shooting area a,
+/// drawn with density rho relative to cosine sampling (1 for cosine
+/// sampling; 1 / the ray's weight for a subdivided hemisphere), the density
+/// of such lines is D_i = N_i rho_i / a_i from i's side and D_j = N_j rho_j
+/// / a_j from j's (rho_j along the line reversed, RayRecord::
+/// reverseDensity); with the balance heuristic each line moves
+///     to j:  (unshot_i / a_i) / (D_i + D_j)   (shooting)
+///     to i:  (unshot_j / a_j) / (D_i + D_j)   (gathering)
 /// which is unbiased for both transfers, and never noisier than shooting
 /// alone per pair, provided a line meets the same surfaces whichever end it
 /// is drawn from. Used for pairs of patches that both shoot in the
 /// iteration (a patch without rays keeps its power for the next, as in
-/// shooting) and are both IterationView::twoWay (cosine-distributed, no
-/// coincident copy); every other line is pure shooting. Energy is
+/// shooting) and are both IterationView::twoWay (no coincident copy);
+/// every other line is pure shooting. Energy is
 /// conserved in expectation, not ray by ray: the difference is
 /// Deposits::gatheringSurplus.
 class BidirectionalEstimator final : public Estimator {

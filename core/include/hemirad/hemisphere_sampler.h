@@ -97,6 +97,12 @@ class HemisphereSampler : public Sampler {
   bool cosineDistributed(uint32_t patch) const override {
     return patch >= hemispheres_.size() || hemispheres_[patch].leaves.empty();
   }
+  /// Rays per projected solid angle of the stratum holding the leaf that
+  /// contains `local` (a descent of the patch's subdivision, one level a
+  /// step), over the patch's n rays / pi.
+  double relativeDensity(uint32_t patch, const glm::dvec3& local) const override;
+  /// The leaf of `patch` that contains the direction `local` (z >= 0).
+  uint32_t leafAt(uint32_t patch, const glm::dvec3& local) const;
 
   const PatchHemisphere& hemisphere(uint32_t patch) const { return hemispheres_[patch]; }
   /// Expected rays of each leaf of `patch` in the current iteration (its
@@ -125,6 +131,11 @@ class HemisphereSampler : public Sampler {
   std::vector<PatchHemisphere> hemispheres_;
   std::vector<Strata> strata_;                          ///< per patch, for the current iteration
   std::vector<std::vector<TriangleSampler>> samplers_;  ///< per patch, per leaf
+  /// Per patch, the subdivision as a tree for leafAt: four entries a node
+  /// (node 0: the four initial triangles), each the index of a node, or of a
+  /// leaf with kLeafEntry set.
+  std::vector<std::vector<uint32_t>> trees_;
+  static constexpr uint32_t kLeafEntry = 0x80000000u;
   std::vector<std::vector<double>> fCum_;    ///< per patch: cumulative f_k (L + 1 entries)
   std::vector<std::vector<double>> mixCum_;  ///< per patch: cumulative mixture m_k
   std::vector<char> mixDirty_;               ///< per patch: mixCum_ must be recomputed

@@ -98,10 +98,16 @@ class Sampler {
   virtual void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end,
                       const PointSet& points, uint32_t stream, DirectionSample* out) const = 0;
 
-  /// Whether every ray of this patch is plain cosine-distributed (density
-  /// cos/pi over the whole hemisphere, weight 1), so that an estimator can
-  /// evaluate the density of a line from this patch's side (bidirectional
-  /// transfers). False unless a sampler says so.
+  /// The density of this patch's ray directions at `local` (patch frame,
+  /// z >= 0; a two-sided patch's other face mirrored onto it) in the
+  /// current iteration, relative to plain cosine sampling of as many rays:
+  /// 1 for cosine sampling, and 1 / weight where a ray drawn there has that
+  /// weight. What an estimator needs to weigh a line by the densities at
+  /// both its ends (bidirectional transfers, direct light). Pure and
+  /// thread-safe between one beginIteration() and the next.
+  virtual double relativeDensity(uint32_t patch, const glm::dvec3& local) const = 0;
+  /// Whether relativeDensity is 1 everywhere for this patch (every ray plain
+  /// cosine-distributed with weight 1), so callers may skip the lookup.
   virtual bool cosineDistributed(uint32_t patch) const {
     (void)patch;
     return false;
@@ -140,6 +146,7 @@ class UniformSampler final : public Sampler {
   UniformSampler() : Sampler(Strategy::Uniform) {}
   void sample(uint32_t patch, uint64_t count, uint64_t begin, uint64_t end, const PointSet& points,
               uint32_t stream, DirectionSample* out) const override;
+  double relativeDensity(uint32_t, const glm::dvec3&) const override { return 1.0; }
   bool cosineDistributed(uint32_t) const override { return true; }
 };
 
