@@ -20,22 +20,30 @@ constexpr double kBelowOne = 1.0 - 1.0 / 9007199254740992.0;
 
 // The tree of HemisphereSampler::trees_ from leaves in subdivide()'s
 // depth-first order: a leaf's level says where the splits were.
-std::vector<uint32_t> leafTree(const std::vector<HemisphereRegion>& leaves, uint32_t leafEntry) {
-  std::vector<uint32_t> tree(4, 0);
+std::vector<HemisphereSampler::LookupNode> leafTree(const std::vector<HemisphereRegion>& leaves) {
+  using Node = HemisphereSampler::LookupNode;
+  std::vector<Node> tree(1);
   size_t next = 0;
-  std::function<uint32_t(int)> parse = [&](int level) -> uint32_t {
+  std::function<uint32_t(const SphericalTriangle&, int)> parse = [&](const SphericalTriangle& t,
+                                                                     int level) -> uint32_t {
     if (next >= leaves.size() || leaves[next].level < level)
       throw std::logic_error("hemisphere leaves are not in depth-first order");
-    if (leaves[next].level == level) return leafEntry | static_cast<uint32_t>(next++);
-    const auto node = static_cast<uint32_t>(tree.size() / 4);
-    tree.resize(tree.size() + 4);
-    for (uint32_t c = 0; c < 4; ++c) {
-      const uint32_t entry = parse(level + 1);
-      tree[4 * node + c] = entry;
+    if (leaves[next].level == level)
+      return HemisphereSampler::kLeafEntry | static_cast<uint32_t>(next++);
+    const auto node = static_cast<uint32_t>(tree.size());
+    tree.emplace_back();
+    // children(): (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca).
+    const auto c = t.children();
+    const glm::dvec3 ab = c[0].b, bc = c[1].c, ca = c[0].c;
+    tree[node].cut = {glm::cross(ab, ca), glm::cross(bc, ab), glm::cross(ca, bc)};
+    for (uint32_t k = 0; k < 4; ++k) {
+      const uint32_t entry = parse(c[k], level + 1);
+      tree[node].child[k] = entry;
     }
     return node;
   };
-  for (uint32_t c = 0; c < 4; ++c) tree[c] = parse(0);
+  const auto initial = initialHemisphere();
+  for (uint32_t k = 0; k < 4; ++k) tree[0].child[k] = parse(initial[k], 0);
   if (next != leaves.size()) throw std::logic_error("hemisphere leaves beyond the four triangles");
   return tree;
 }
@@ -104,7 +112,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene) {
   for (size_t p = 0; p < n; ++p) {
     const auto& leaves = hemispheres_[p].leaves;
     rays += hemispheres_[p].probeRays;
-    if (!leaves.empty()) trees_[p] = leafTree(leaves, kLeafEntry);
+    if (!leaves.empty()) trees_[p] = leafTree(leaves);
     fCum_[p].assign(leaves.size() + 1, 0.0);
     rayDensity_[p].assign(leaves.size() + 1, 0.0);
     for (size_t k = 0; k < leaves.size(); ++k) {
@@ -264,27 +272,20 @@ void HemisphereSampler::sample(uint32_t patch, uint64_t count, uint64_t begin, u
 }
 
 uint32_t HemisphereSampler::leafAt(uint32_t patch, const glm::dvec3& d) const {
-  static const auto initial = initialHemisphere();
   const auto& tree = trees_[patch];
+  if (tree.empty()) return 0;
   // The initial triangles are the quadrants (+x +y), (-x +y), (-x -y), (+x -y).
-  uint32_t child = d.x >= 0.0 ? (d.y >= 0.0 ? 0 : 3) : (d.y >= 0.0 ? 1 : 2);
-  SphericalTriangle t = initial[child];
-  uint32_t entry = tree[child];
+  uint32_t entry = tree[0].child[d.x >= 0.0 ? (d.y >= 0.0 ? 0 : 3) : (d.y >= 0.0 ? 1 : 2)];
   while (!(entry & kLeafEntry)) {
-    // children(): (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca); a
-    // corner child is the parent on its side of the inner edge it has.
-    const auto c = t.children();
-    const glm::dvec3 ab = c[0].b, bc = c[1].c, ca = c[0].c;
-    if (glm::dot(glm::cross(ab, ca), d) > 0.0)
-      child = 0;
-    else if (glm::dot(glm::cross(bc, ab), d) > 0.0)
-      child = 1;
-    else if (glm::dot(glm::cross(ca, bc), d) > 0.0)
-      child = 2;
-    else
-      child = 3;
-    t = c[child];
-    entry = tree[4 * entry + child];
+    // A corner child is the parent on its side of the inner edge it has.
+    const LookupNode& node = tree[entry];
+    uint32_t k = 3;
+    for (uint32_t c = 0; c < 3; ++c)
+      if (glm::dot(node.cut[c], d) > 0.0) {
+        k = c;
+        break;
+      }
+    entry = node.child[k];
   }
   return entry & ~kLeafEntry;
 }

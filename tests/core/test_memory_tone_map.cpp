@@ -88,7 +88,7 @@ TEST(Memory, PlanFollowsTheStrategyTable) {
 
 TEST(Memory, RefusalNamesTheEstimateTheLimitAndOnlyUsefulAdvice) {
   const SceneDescription d = fourPatches();
-  // MaxLevel 8: 2 x 4^9 leaves = 524288 x kBytesPerLeaf (480 B: 240 MiB).
+  // MaxLevel 8: 2 x 4^9 leaves = 524288 x kBytesPerLeaf (512 B: 256 MiB).
   const MemoryPlan vs = plan(Strategy::VisibleSurface, 8);
   const MemoryEstimate e = estimateMemory(d, vs);
   const double mib = kBytesPerLeaf * 524288 / (1 << 20);

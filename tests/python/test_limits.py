@@ -4,7 +4,7 @@ vtkHemisphereRadiosity (issue #5 parts 5 and 6).
 Memory estimate (documented in HemiRadSceneBuilder.h and the plugin XML), in
 bytes: 292 per triangle + 24 per point + 710 per patch, plus for hemisphere
 strategies GetBytesPerLeaf() (hemirad::kBytesPerLeaf, from the engine's types:
-480 with g++ 12 on x86_64) per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
+512 with g++ 12 on x86_64) per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
 (capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows that
 formula; a limit just above it runs, just below it refuses with one error
 naming the estimate, the limit and what to change; the automatic limit is

@@ -5,6 +5,7 @@
 // the power of every patch exactly conserved.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -81,6 +82,16 @@ struct HemisphereOptions {
 
 class HemisphereSampler : public Sampler {
  public:
+  /// A split spherical triangle of a patch's subdivision, for leafAt: the
+  /// normals of the great circles through its inner edges, each of which
+  /// cuts a corner child off (children() order), and its four children,
+  /// each the index of a node, or of a leaf with kLeafEntry set.
+  struct LookupNode {
+    std::array<glm::dvec3, 3> cut{};
+    std::array<uint32_t, 4> child{};
+  };
+  static constexpr uint32_t kLeafEntry = 0x80000000u;
+
   HemisphereSampler(Strategy strategy, std::unique_ptr<Criterion> criterion,
                     HemisphereOptions options);
   uint64_t prepare(const Scene& scene) override;
@@ -131,11 +142,9 @@ class HemisphereSampler : public Sampler {
   std::vector<PatchHemisphere> hemispheres_;
   std::vector<Strata> strata_;                          ///< per patch, for the current iteration
   std::vector<std::vector<TriangleSampler>> samplers_;  ///< per patch, per leaf
-  /// Per patch, the subdivision as a tree for leafAt: four entries a node
-  /// (node 0: the four initial triangles), each the index of a node, or of a
-  /// leaf with kLeafEntry set.
-  std::vector<std::vector<uint32_t>> trees_;
-  static constexpr uint32_t kLeafEntry = 0x80000000u;
+  /// Per patch, the subdivision as a tree for leafAt (node 0: the four
+  /// initial triangles).
+  std::vector<std::vector<LookupNode>> trees_;
   std::vector<std::vector<double>> fCum_;    ///< per patch: cumulative f_k (L + 1 entries)
   std::vector<std::vector<double>> mixCum_;  ///< per patch: cumulative mixture m_k
   std::vector<char> mixDirty_;               ///< per patch: mixCum_ must be recomputed

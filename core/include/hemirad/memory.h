@@ -49,13 +49,12 @@ MemoryPlan memoryPlan(Strategy strategy, const CriterionOptions& criterion,
 /// Regular subdivision reaches the leaf bound; adaptive usually stays below.
 /// What one hemisphere leaf costs: its region, its TriangleSampler and the
 /// samplers' per-leaf arrays (cumulative shares, mixture, ray density, the
-/// dynamic ratio) and its share of the lookup tree (four entries a node, a
-/// node for at most every three leaves: under two entries a leaf), rounded
-/// up to 16 bytes; from the types themselves, so it stays true when they
-/// change (480 B with g++ 12 on x86_64).
+/// dynamic ratio) and its share of the lookup tree (a node for at most
+/// every three leaves), rounded up to 16 bytes; from the types themselves,
+/// so it stays true when they change (512 B with g++ 12 on x86_64).
 inline constexpr double kBytesPerLeaf =
     static_cast<double>((sizeof(HemisphereRegion) + sizeof(TriangleSampler) + 4 * sizeof(double) +
-                         2 * sizeof(uint32_t) + 15) /
+                         (sizeof(HemisphereSampler::LookupNode) + 2) / 3 + 15) /
                         16 * 16);
 
 struct MemoryEstimate {
