@@ -384,27 +384,26 @@ class Auto final : public Criterion {
  private:
   static constexpr size_t kPilot = 5;
   static constexpr uint64_t kProbeShare = 8;
-  // Whether the pilot promises a saving that repays the hemisphere sampling
-  // (about 1.4x the cost of a cosine ray, bench/RESULTS.md): most of it
-  // escapes (cosine sampling would waste about 3/5 of the rays; with
-  // UniformFraction 0.2 the saving is up to 1 / (1 - 0.8 x 0.6) ~ 1.9x), or
+  // Whether the pilot promises a saving that repays the hemisphere sampling:
   // the patches it reaches differ in importance by 4x or more (in area by
   // 16x or more). Measured, smaller contrasts gain under 10% in MSE at equal
   // rays (the Cornell box's blocks against its walls, 11x in area), less
-  // than the sampling costs. Otherwise the patch keeps plain cosine
-  // sampling: it then costs Uniform plus the pilot.
+  // than the sampling costs. A pilot that mostly escapes used to subdivide
+  // too (cosine sampling wastes those rays on the sky), but with every
+  // other default on (Sobol points, bidirectional transfers, direct light,
+  // the control variate) that lost at all six points measured on the three
+  // open bench scenes: 1.3-2.3x Uniform's time to equal error, the MSE no
+  // better and the spherical-triangle sampling 1.3-1.8x the cost of a
+  // cosine direction (bench/results/variance_g.md). Otherwise the patch
+  // keeps plain cosine sampling: it then costs Uniform plus the pilot.
   static bool worthSubdividing(const std::array<Seen, kPilot>& pilot) {
-    size_t escaped = 0;
     double lo = INFINITY, hi = 0.0;
     for (const auto& s : pilot) {
-      if (s.importance <= 0.0) {
-        ++escaped;
-        continue;
-      }
+      if (s.importance <= 0.0) continue;
       lo = std::min(lo, s.importance);
       hi = std::max(hi, s.importance);
     }
-    return escaped >= 3 || (hi > 0.0 && hi >= 4.0 * lo);
+    return hi > 0.0 && hi >= 4.0 * lo;
   }
   CriterionOptions o_;
 };

@@ -92,6 +92,8 @@ constexpr Allocation kProj = Allocation::Projected, kLeaf = Allocation::PerLeaf;
 // come from the point set through a direct map (the stratum's leaf and the
 // point inside it from two numbers, TriangleSampler's inversion instead of
 // rejection); test_strategies and test_spherical_inversion verify them.
+// Auto on the open boxes changed once more when a pilot that mostly escapes
+// stopped subdividing (measured to lose, criteria.cpp).
 const Case kCases[] = {
     {"Uniform/furnace", "furnace", "Uniform", kAda, kProj, 0x972fe40e17b942b7ull},
     {"Uniform/openBox", "openBox", "Uniform", kAda, kProj, 0xc142f4356d46c23cull},
@@ -109,9 +111,9 @@ const Case kCases[] = {
      0x638106b1c55665bcull},
     {"VisibleSurfaceDynamic", "openBox", "VisibleSurfaceDynamic", kAda, kProj,
      0xebc88b0e11140759ull},
-    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0x2fc49a4d564843b2ull},
+    {"Auto/openBox", "openBox", "Auto", kAda, kProj, 0xc993663515e74a98ull},
     {"Auto/furnace", "furnace", "Auto", kAda, kProj, 0xee0e59aa6e246894ull},
-    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x0d1d1f00dd8b3453ull},
+    {"Auto/openBoxTwoSided", "openBoxTwoSided", "Auto", kAda, kProj, 0x53093155c6734356ull},
 };
 
 }  // namespace

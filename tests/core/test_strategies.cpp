@@ -365,23 +365,15 @@ TEST(Strategies, AutoCostsUniformPlusAPilotOnASimpleScene) {
   UniformSampler uniform;
   const SolverResult ru = run(scene, uniform, 200000 - 5 * scene.patchCount(), 3, 1e-3);
   EXPECT_EQ(ra.radiosity, ru.radiosity);
-  // Two facing squares: most pilot rays escape, so both are subdivided, and
-  // the leaves that see only the sky keep only the UniformFraction share.
+  // Two facing squares: most pilot rays escape, and the one that does not
+  // meets one patch; no contrast to exploit (a pilot that mostly escapes
+  // no longer subdivides, measured to lose): plain cosine sampling.
   const SceneDescription sq = hemirad::test::parallelSquares(1.0);
   Scene open(sq);
   auto open1 = makeSampler(strategyNamed("Auto"), co, ho);
   const SolverResult ro = run(open, *open1, 200000, 3, 1e-3);
-  EXPECT_GT(ro.subdivisionRayCount, 5 * open.patchCount());
-  const auto& leaves = hemi(open1).hemisphere(0).leaves;
-  ASSERT_FALSE(leaves.empty());
-  double skyShare = 0.0, skyF = 0.0;
-  for (const auto& l : leaves)
-    if (l.density == 0.0) {
-      skyShare += l.allocation;
-      skyF += l.projected / kPi;
-    }
-  EXPECT_GT(skyF, 0.3);      // the other square fills under 0.2 of the cosine measure
-  EXPECT_EQ(skyShare, 0.0);  // complexity-driven rays go only where something is seen
+  EXPECT_EQ(ro.subdivisionRayCount, 5u);  // the black receiver never shoots: no pilot
+  for (uint32_t p = 0; p < open.patchCount(); ++p) EXPECT_EQ(open1->complexity(p), 0.0);
 }
 
 TEST(Strategies, AutoIsUniformWhenRaysPerPatchAreTooFewForItsPilot) {
@@ -551,7 +543,7 @@ TEST(Strategies, ASubdividedPatchsDensityIsOneOverItsRaysWeights) {
   // in the leaf it was drawn in, and a density: its cosine-weighted mean
   // over the hemisphere (sum over leaves of f_k rho_k) is 1.
   const Scene scene(hemirad::test::openBox());
-  for (const char* strategy : {"VisibleSurface", "LocalDensity", "Auto"}) {
+  for (const char* strategy : {"VisibleSurface", "LocalDensity", "VisibleSurfaceDynamic"}) {
     SCOPED_TRACE(strategy);
     CriterionOptions co;
     co.maxLevel = 4;
@@ -612,7 +604,7 @@ TEST(Strategies, SubdividedPatchesTakePartInBidirectionalTransfersAndDirectLight
   for (auto& cs : cases) cs.d.emission[1] = glm::dvec3(1.0);
   SceneDescription direct = hemirad::test::parallelSquares(1.0);
   const uint64_t rays = 6000;
-  for (const char* strategy : {"Auto", "VisibleSurface"}) {
+  for (const char* strategy : {"LocalDensity", "VisibleSurface"}) {
     for (const auto& cs : cases) {
       Scene scene(cs.d);
       auto sampler = makeSampler(strategyNamed(strategy), CriterionOptions{}, HemisphereOptions{});

@@ -59,9 +59,9 @@ std::unique_ptr<Criterion> makeVisibleSurfaceNeighboursCriterion(const Criterion
 
 /// Auto: HemiRad's own choice, per patch. A pilot of five probe rays (the
 /// pole and the centres of the four initial triangles) decides whether
-/// subdividing can repay its cost: when at least three escape (the patch
-/// looks mostly at the sky), or when the patches they reach differ in area
-/// by 16x or more. Otherwise the patch keeps plain cosine sampling with no
+/// subdividing can repay its cost: when the patches they reach differ in
+/// area by 16x or more (a pilot that mostly escapes is measured not to
+/// repay it, criteria.cpp). Otherwise the patch keeps plain cosine sampling with no
 /// further probes, so a closed scene of like patches costs Uniform plus five
 /// rays a patch (in such scenes the benchmarks, bench/RESULTS.md, find no
 /// allocation that beats cosine sampling by more than it costs). A
