@@ -49,9 +49,15 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
   const double faces = scene.options().twoSided ? 2.0 : 1.0;
   for (const Patch& P : scene.patches()) shootingArea_.push_back(faces * P.area);
   // Fixed for the solve (the sampler is prepared): IterationView::twoWay.
-  for (uint32_t i = 0; i < scene.patchCount(); ++i)
-    twoWay_.push_back(scene.patch(i).coincidentWith == kNoPatch);
-  if (options.directLight) direct_ = std::make_unique<DirectLight>(scene);
+  // A strategy that learns from each iteration's rays (observes()) knows a
+  // subdivided patch's density only on the process that traces it, so such
+  // patches shoot plainly in every run: distributed stays equal to serial.
+  std::vector<uint8_t> densityKnown(scene.patchCount());
+  for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+    densityKnown[i] = !sampler.observes() || sampler.cosineDistributed(i);
+    twoWay_.push_back(densityKnown[i] && scene.patch(i).coincidentWith == kNoPatch);
+  }
+  if (options.directLight) direct_ = std::make_unique<DirectLight>(scene, densityKnown);
   // The control variate's gathering assumes symmetric visibility, which a
   // surface modelled twice breaks (as for bidirectional transfers).
   fieldGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;

@@ -9,7 +9,8 @@
 
 namespace hemirad::detail {
 
-DirectLight::DirectLight(const Scene& scene) : scene_(scene) {
+DirectLight::DirectLight(const Scene& scene, const std::vector<uint8_t>& densityKnown)
+    : scene_(scene) {
   const size_t n = scene.patchCount();
   receivers_.assign(n, 0.0);
   pick_.assign(n, 0.0);
@@ -23,6 +24,7 @@ DirectLight::DirectLight(const Scene& scene) : scene_(scene) {
       receiverArea_ += P.area;
       continue;
     }
+    if (!densityKnown[p]) continue;  // its light is shot as usual
     for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
       const auto& v = scene.triangleVertices(t);
       power_ += e * 0.5 * glm::length(glm::cross(v[1] - v[0], v[2] - v[0]));

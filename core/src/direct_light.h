@@ -15,7 +15,9 @@
 // (p_L + p_N): unbiased whatever the split, and never worse than either
 // technique alone by more than the balance heuristic's bound. An emitter
 // whose hemisphere is subdivided has p_L times its sampler's relative
-// density towards the receiver (Sampler::relativeDensity). Receivers are the
+// density towards the receiver (Sampler::relativeDensity); one whose density
+// is known only where it is traced (a strategy that learns from the rays)
+// takes no part: its light is shot as usual. Receivers are the
 // non-emitting patches with area, weighted by area. Patches with a
 // coincident copy (Patch::coincidentWith) are neither: visibility is not
 // symmetric there, which the weights assume.
@@ -33,7 +35,9 @@ namespace detail {
 
 class DirectLight {
  public:
-  explicit DirectLight(const Scene& scene);
+  /// densityKnown: per patch, whether an emitter's ray density is known
+  /// here (others take no part: their light is shot as usual).
+  DirectLight(const Scene& scene, const std::vector<uint8_t>& densityKnown);
   /// Whether there is an emitter to aim at and a receiver to aim from.
   bool active() const { return power_ > 0.0 && receiverArea_ > 0.0; }
   /// Per patch: its weight as a receiver (its area; 0 for emitters).
