@@ -33,6 +33,7 @@ if [ "$measure" = 1 ]; then
   fi
   pvpython "$root/bench/strategies.py" $quick --out "$out"
   pvpython "$root/bench/paired.py" $quick --out "$out"
+  pvpython "$root/bench/calibration.py" $quick --out "$out"
   pvpython "$root/bench/scaling.py" $quick --out "$out"
   pvpython "$root/bench/ranks.py" $quick --out "$out"
   if [ -z "$quick" ]; then
@@ -98,6 +99,12 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
   # Issue 13's measurements (bench/paired.py --plan variance, bench/renderpark.py:
   # the commands are in the file), too long for every run.
   if [ -z "$quick" ]; then cat "$root/bench/variance_reduction.md"; echo; fi
+  echo "## Error bars and TargetError (issue 17)"
+  echo
+  echo "Rerun: \`pvpython bench/calibration.py\` (with \`PYTHONPATH=build/python\`)."
+  echo
+  if [ -f "$out/calibration.md" ]; then cat "$out/calibration.md"; else echo "(not measured in this run)"; fi
+  echo
   echo "## Scaling with the mesh and the threads; the matrix method as a peer"
   echo
   echo "Plot: \`scaling.png\`. Rerun: \`pvpython bench/scaling.py\` (with \`PYTHONPATH=build/python\`)."

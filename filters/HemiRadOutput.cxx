@@ -67,7 +67,7 @@ void copyStructure(vtkPolyData* input, const BuiltScene& local, vtkPolyData* out
   for (vtkIdType i = 0; i < n; ++i) out->CopyData(input->GetCellData(), local.patchCell[i], i);
 }
 
-// Radiosity, Irradiance, Emission, Reflectance, RadiosityStdError.
+// Radiosity, Irradiance, Emission, Reflectance, RadiosityStdError, RadiosityError95.
 void addRgbArrays(const ResultCells& c, const std::vector<glm::dvec3>& radiosity, vtkCellData* cd) {
   const vtkIdType n = static_cast<vtkIdType>(radiosity.size());
   const auto& P = c.scene->patches();
@@ -85,6 +85,8 @@ void addRgbArrays(const ResultCells& c, const std::vector<glm::dvec3>& radiosity
          [&](vtkIdType i) { return known(i) ? P[which[i]].reflectance : ld.reflectance[i]; });
   addRgb(cd, "RadiosityStdError", n,
          [&](vtkIdType i) { return known(i) ? r.radiosityStdError[which[i]] : zero; });
+  addRgb(cd, "RadiosityError95", n,
+         [&](vtkIdType i) { return known(i) ? r.radiosityError95[which[i]] : zero; });
 }
 
 // SurfaceId, TransportRays, SubdivisionRays, VisualComplexity.
@@ -183,6 +185,9 @@ void writeFieldData(const SolverResult& r, const RunRecord& record, vtkFieldData
   addField(fd, "Iterations", static_cast<int64_t>(r.iterations));
   addField(fd, "TransportRays", static_cast<int64_t>(r.transportRayCount));
   addField(fd, "SubdivisionRays", static_cast<int64_t>(r.subdivisionRayCount));
+  addField(fd, "TracedRays", static_cast<int64_t>(r.tracedRayCount));
+  addField(fd, "EstimatedError", r.estimatedError);
+  addField(fd, "TargetReached", static_cast<int64_t>(r.targetReached ? 1 : 0));
   addField(fd, "SolveSeconds", r.seconds);
   addField(fd, "Seed", record.seed);
   addField(fd, "Converged", static_cast<int64_t>(r.converged ? 1 : 0));

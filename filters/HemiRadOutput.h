@@ -31,7 +31,7 @@ struct ResultCells {
 
 /// Port 0: the input's polygons and strips (vertex and line cells dropped)
 /// with its cell data and the result arrays Radiosity, Irradiance, Emission,
-/// Reflectance, RadiosityStdError, SurfaceId, TransportRays, SubdivisionRays,
+/// Reflectance, RadiosityStdError, RadiosityError95, SurfaceId, TransportRays, SubdivisionRays,
 /// VisualComplexity and RadiosityColor (Radiosity by the tone map). Output
 /// cell i is local patch i, canonical patch gathered->outputPatch[i]; an
 /// unmatched ghost cell keeps its own materials and no result. Returns the

@@ -59,6 +59,7 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::DirectLight, &Self::DirectLight},
              {Setting::ControlVariate, &Self::ControlVariate},
              {Setting::Rays, &Self::Rays},
+             {Setting::TargetError, &Self::TargetError},
              {Setting::ConvergenceThreshold, &Self::ConvergenceThreshold},
              {Setting::MaxIterations, &Self::MaxIterations},
              {Setting::Seed, &Self::Seed},
@@ -330,6 +331,7 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.solver.controlVariate = this->ControlVariate;
   run.solver.rays = static_cast<uint64_t>(this->Rays);
   run.solver.convergenceThreshold = this->ConvergenceThreshold;
+  run.solver.targetError = this->TargetError;
   run.solver.maxIterations = static_cast<uint32_t>(this->MaxIterations);
   run.solver.seed = static_cast<uint64_t>(this->Seed);
   run.solver.batches = static_cast<uint32_t>(this->Batches);

@@ -27,13 +27,18 @@
  * - `SurfaceId` (int): the surface of each patch
  * - `RadiosityStdError` (RGB, W/m^2): standard error of Radiosity, from the
  *   spread of Batches independent solves
+ * - `RadiosityError95` (RGB, W/m^2): half-width of a 95% interval of
+ *   Radiosity (RadiosityStdError times Student's t for the batches)
  * - `RadiosityColor` (RGB unsigned char): Radiosity tone-mapped to sRGB for
  *   display with Map Scalars off (Exposure, WhitePoint, WhiteBalance)
  * - `TransportRays`: rays shot from the patch; `SubdivisionRays`: rays spent
  *   exploring its hemisphere; `VisualComplexity`: the strategy's estimate
  * and field data `TotalEmittedPower`, `AbsorbedPower`, `BackFacePower`,
  * `EscapedPower`, `UnshotPower` (RGB, W), `EnergyBalanceError` (relative),
- * `Iterations`, `TransportRays`, `SubdivisionRays`, `SolveSeconds`, `Strategy`,
+ * `Iterations`, `TransportRays` (the rays that went into the result),
+ * `SubdivisionRays`, `TracedRays` (every ray traced, batches a TargetError
+ * solve set aside included), `EstimatedError` (the area-weighted relative
+ * RMS standard error of Radiosity), `TargetReached`, `SolveSeconds`, `Strategy`,
  * `Seed`, `Converged`, `Partial`, `MemoryEstimate` (MiB),
  * `RadiosityColorWhitePoint` (W/m^2, the white point RadiosityColor used),
  * `ConvergenceHistory` (one tuple per iteration of every batch, in order:
@@ -204,6 +209,14 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// strategy's hemisphere probes (at most half) come out of this budget.
   hemiradSettingMacro(Rays, vtkIdType);
   vtkGetMacro(Rays, vtkIdType);
+  ///@}
+
+  ///@{
+  /// The area-weighted relative RMS error of Radiosity to reach, in [0, 1]
+  /// (0: off): batches are added until EstimatedError is at most this, Rays
+  /// then being a cap.
+  hemiradSettingMacro(TargetError, double);
+  vtkGetMacro(TargetError, double);
   ///@}
 
   ///@{
@@ -395,6 +408,7 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   bool DirectLight;
   bool ControlVariate;
   vtkIdType Rays;
+  double TargetError;
   double ConvergenceThreshold;
   int MaxIterations;
   vtkIdType Seed;

@@ -41,9 +41,9 @@
           VisibleSurface: triangles are split while their vertex probes see different surfaces,
           then every leaf gets the same rays; VisibleSurfaceNeighbours splits a triangle whose
           surface (seen at its centre) differs from an edge neighbour's. Auto: five pilot
-          rays per patch; a patch that looks mostly at the sky, or at patches 16x apart in area,
-          is subdivided as by VisibleSurface with rays spread by importance (denser towards small
-          patches, fewer into the sky); every other patch keeps plain cosine sampling, so a
+          rays per patch; a patch whose pilot meets patches 16x apart in area is subdivided as
+          by VisibleSurface with rays spread by importance (denser towards small patches, fewer
+          into the sky); every other patch keeps plain cosine sampling, so a
           closed scene costs Uniform plus five rays a patch. Auto's probes take at most 1/16 of
           a patch's mean share of Rays (none below 160 rays a patch: then it is Uniform). The Dynamic variants also steer each iteration's
           rays by how many distinct patches each region's rays reached in the previous one. All
@@ -133,6 +133,14 @@
           strategy's hemisphere probe rays (at most half) come out of this budget. The error of
           Radiosity falls like 1/sqrt(Rays); the run time grows linearly with it.</Documentation>
       </IdTypeVectorProperty>
+      <DoubleVectorProperty name="TargetError" command="SetTargetError" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Ask for an accuracy instead of a ray count: the area-weighted relative RMS
+          error of Radiosity to reach (0.02 for 2%), as estimated from the spread of independent
+          batches (the EstimatedError field). Batches are added until it is reached; Rays is then
+          the most the solve may spend, and a warning says so if that stopped it first. 0: off,
+          the solve spends Rays.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="ConvergenceThreshold" command="SetConvergenceThreshold" number_of_elements="1" default_values="0.001">
         <DoubleRangeDomain name="range" min="0" max="0.999"/>
         <Documentation>Stop shooting when the power still to be shot falls below this fraction of
@@ -245,6 +253,7 @@
         <Property name="DirectLight"/>
         <Property name="ControlVariate"/>
         <Property name="Rays"/>
+        <Property name="TargetError"/>
         <Property name="ConvergenceThreshold"/>
         <Property name="MaxIterations"/>
         <Property name="Seed"/>

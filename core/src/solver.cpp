@@ -34,6 +34,18 @@ double EnergyTotals::balanceError() const {
 
 namespace {
 
+// Batches a TargetError solve may run: a point set's stream holds the batch
+// in 8 bits (batch.h's streamOf).
+constexpr uint32_t kMaxTargetBatches = 256;
+// The rays of each of a TargetError solve's first batches: at least
+// kPilotBatchRays and kPilotRaysPerPatch a patch (batches that leave too
+// much power unshot grow, see runToTarget).
+constexpr uint64_t kPilotBatchRays = 10000;
+constexpr uint64_t kPilotRaysPerPatch = 4;
+// A TargetError batch may leave unshot at most this share of the target (as
+// a fraction of the emitted power): the light it misses is a bias.
+constexpr double kUnshotShare = 0.1;
+
 using detail::BatchOutput;
 using detail::sum3;
 
@@ -55,6 +67,7 @@ void checkOptions(const SolverOptions& o) {
   if (error.empty()) error = rangeError(Setting::ConvergenceThreshold, o.convergenceThreshold);
   if (error.empty()) error = rangeError(Setting::MaxIterations, o.maxIterations);
   if (error.empty()) error = rangeError(Setting::Batches, o.batches);
+  if (error.empty()) error = rangeError(Setting::TargetError, o.targetError);
   if (error.empty()) error = rangeError(Setting::NumberOfThreads, o.threads);
   if (!error.empty()) throw std::invalid_argument(error);
 }
@@ -85,7 +98,11 @@ class Solve {
  private:
   bool prepare();
   void runBatches();
+  void runToTarget(detail::BatchRunner& runner, uint64_t transport);
+  bool runBatch(detail::BatchRunner& runner, uint32_t b, uint64_t budget, const std::string& phase);
+  void restartSeries();
   void merge(uint32_t batch, const BatchOutput& o);
+  void warnTargetMissed(uint64_t seriesRays, bool batchLimit);
   void finish();
   void warnNotConverged();
   void warnCoincident();
@@ -116,6 +133,7 @@ class Solve {
   double worstUnshot_ = 0.0;   ///< the largest unshot fraction of a merged batch
   uint64_t tracedRays_ = 0;    ///< transport rays traced, those of an aborted batch included
   uint64_t spentBefore_ = 0;   ///< rays (all processes) of the batches before this one
+  uint64_t raysBefore_ = 0;    ///< transport budgets of the batches before this one
 };
 
 Solve::Solve(const Scene& scene, Sampler& sampler, const SolverOptions& opt)
@@ -129,6 +147,7 @@ Solve::Solve(const Scene& scene, Sampler& sampler, const SolverOptions& opt)
   res_.radiosity.assign(n, glm::dvec3(0.0));
   res_.irradiance.assign(n, glm::dvec3(0.0));
   res_.radiosityStdError.assign(n, glm::dvec3(0.0));
+  res_.radiosityError95.assign(n, glm::dvec3(0.0));
   res_.transportRays.assign(n, 0);
   res_.complexity.assign(n, 0.0);
   m2_.assign(n, glm::dvec3(0.0));
@@ -198,29 +217,124 @@ void Solve::runBatches() {
   batches_ = static_cast<uint32_t>(std::min<uint64_t>(batches_, transport));
   const auto estimator = makeEstimator(opt_.estimator);
   detail::BatchRunner runner(scene_, sampler_, *estimator, opt_, *points_, frames_);
-  uint64_t before = 0;
-  for (uint32_t b = 0; b < batches_ && !res_.aborted; ++b) {
+  if (opt_.targetError > 0.0) return runToTarget(runner, transport);
+  for (uint32_t b = 0; b < batches_; ++b) {
     const uint64_t budget = transport / batches_ + (b < transport % batches_ ? 1 : 0);
-    const std::string phase = "Shooting rays: batch " + std::to_string(b + 1) + " of " +
-                              std::to_string(batches_) + ", iteration ";
-    auto progress = [&](uint64_t raysDone, uint32_t iteration) {
-      const double traced = static_cast<double>(res_.subdivisionRayCount + before + raysDone);
-      return report(std::min(1.0, traced / static_cast<double>(opt_.rays)),
-                    phase + std::to_string(iteration + 1));
-    };
-    const BatchOutput o = runner.run(b, budget, progress);
-    before += budget;
-    for (const uint64_t r : o.rays) tracedRays_ += r;
-    for (const auto& step : o.steps)
-      res_.history.push_back(
-          {b, step.iteration, spentBefore_ + step.rays, since(step.when), step.unshotFraction});
-    spentBefore_ += o.spent;
-    res_.aborted = o.aborted;
-    // An aborted batch stopped part-way through an iteration, so it is
-    // biased low; it is used only when no batch finished (marked partial).
-    if (o.aborted && done_ > 0) break;
-    merge(b, o);
+    if (!runBatch(runner, b, budget,
+                  "Shooting rays: batch " + std::to_string(b + 1) + " of " +
+                      std::to_string(batches_) + ", iteration "))
+      return;
   }
+}
+
+// One batch, merged unless aborted (an aborted batch stopped part-way
+// through an iteration, so it is biased low; it is used only when no batch
+// finished, marked partial). False when the solve stops.
+bool Solve::runBatch(detail::BatchRunner& runner, uint32_t b, uint64_t budget,
+                     const std::string& phase) {
+  auto progress = [&](uint64_t raysDone, uint32_t iteration) {
+    const double traced = static_cast<double>(res_.subdivisionRayCount + raysBefore_ + raysDone);
+    return report(std::min(1.0, traced / static_cast<double>(opt_.rays)),
+                  phase + std::to_string(iteration + 1));
+  };
+  const BatchOutput o = runner.run(b, budget, progress);
+  raysBefore_ += budget;
+  for (const uint64_t r : o.rays) tracedRays_ += r;
+  for (const auto& step : o.steps)
+    res_.history.push_back(
+        {b, step.iteration, spentBefore_ + step.rays, since(step.when), step.unshotFraction});
+  spentBefore_ += o.spent;
+  res_.aborted = o.aborted;
+  if (o.aborted && done_ > 0) return false;
+  merge(b, o);
+  return !o.aborted;
+}
+
+// TargetError. The batches of a series all have one size (independent and
+// identically distributed, so the spread of their mean is estimated without
+// bias and its Student t interval holds); they are added one at a time and
+// the series stops as soon as the relative error of their mean is at most
+// the target (at least Batches batches first). The first series is a
+// pilot of small batches (kPilotBatchRays, kPilotRaysPerPatch). When
+// a series would need more than 4 x Batches
+// batches of its size, a new one starts with batches large enough for
+// about 2 x Batches of them (the error taken to fall like 1/sqrt(rays),
+// which randomised QMC beats), and the batches so far are set aside: their
+// rays count as traced, not in the result. So are batches too small to
+// shoot all but kUnshotShare x the target of the power (what they leave
+// unshot is missing from all of them alike, a bias their spread cannot
+// show): the size doubles. The cap (Rays) is never passed.
+void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
+  const uint32_t least = batches_;
+  uint64_t size = std::max<uint64_t>(
+      1, std::min<uint64_t>(
+             transport / least,
+             std::max<uint64_t>(kPilotBatchRays, kPilotRaysPerPatch * scene_.patchCount())));
+  uint64_t left = transport, seriesRays = 0;
+  for (uint32_t b = 0; b < kMaxTargetBatches && left >= size; ++b) {
+    std::ostringstream phase;
+    phase << "Shooting rays: batch " << done_ + 1 << " (estimated error ";
+    phase << (done_ >= 2 ? formatNumber(100.0 * res_.estimatedError) + "%" : "not yet known")
+          << ", target " << formatNumber(100.0 * opt_.targetError) << "%), iteration ";
+    if (!runBatch(runner, b, size, phase.str())) return;
+    left -= size;
+    seriesRays += size;
+    if (worstUnshot_ > kUnshotShare * opt_.targetError && !iterationsReached_ &&
+        2 * size <= left / least) {
+      // The batch spent its rays with more power unshot than a tenth of the
+      // target: every batch of this size misses about that much light
+      // alike, a bias no spread shows. Twice the size, afresh.
+      size *= 2;
+      seriesRays = 0;
+      restartSeries();
+      continue;
+    }
+    if (done_ < least) continue;
+    const double e = res_.estimatedError =
+        relativeError(scene_.patches(), res_.radiosity, m2_, done_);
+    if (e <= opt_.targetError) {
+      res_.targetReached = true;
+      return;
+    }
+    const double need = done_ * (e / opt_.targetError) * (e / opt_.targetError);
+    if (need <= 4.0 * least) continue;
+    const auto grown = static_cast<uint64_t>(std::min<double>(
+        static_cast<double>(size) * need / (2.0 * least), static_cast<double>(left / least)));
+    if (grown <= size) continue;  // what is left allows no larger batches
+    size = grown;
+    seriesRays = 0;
+    restartSeries();
+  }
+  if (!res_.aborted) warnTargetMissed(seriesRays, left >= size);
+}
+
+// A new series of batches: the merged state starts afresh.
+void Solve::restartSeries() {
+  const size_t n = scene_.patchCount();
+  res_.radiosity.assign(n, glm::dvec3(0.0));
+  res_.irradiance.assign(n, glm::dvec3(0.0));
+  res_.transportRays.assign(n, 0);
+  m2_.assign(n, glm::dvec3(0.0));
+  res_.energy = EnergyTotals{};
+  res_.iterations = 0;
+  res_.estimatedError = 0.0;
+  done_ = notConverged_ = 0;
+  worstUnshot_ = 0.0;
+  budgetSpent_ = iterationsReached_ = false;
+}
+
+void Solve::warnTargetMissed(uint64_t seriesRays, bool batchLimit) {
+  const double e = res_.estimatedError, t = opt_.targetError;
+  std::ostringstream s;
+  s << "TargetError " << formatNumber(t) << " not reached: the estimated error is "
+    << (done_ >= 2 ? formatNumber(e) : std::string("unknown")) << " after " << tracedRays_
+    << " transport rays, "
+    << (batchLimit ? "the " + std::to_string(kMaxTargetBatches) + " batches a solve may run"
+                   : "all that Rays (" + std::to_string(opt_.rays) + ") allows");
+  if (done_ >= 2 && e > 0.0)
+    s << "; about " << formatNumber(static_cast<double>(seriesRays) * (e / t) * (e / t))
+      << " rays would reach it (raise Rays)";
+  res_.warnings.push_back(s.str());
 }
 
 // A finished batch (or the partial first one) into the running mean and
@@ -274,8 +388,11 @@ void Solve::finish() {
     // as the (conservative) error rather than a false zero.
     res_.radiosityStdError[i] = done_ >= 2 ? glm::sqrt(m2_[i] / (k * (k - 1.0)))
                                            : glm::abs(res_.radiosity[i] - patches[i].emission);
+    res_.radiosityError95[i] =
+        res_.radiosityStdError[i] * (done_ >= 2 ? studentT975(done_ - 1) : 1.0);
     res_.transportRayCount += res_.transportRays[i];
   }
+  res_.estimatedError = relativeError(patches, res_.radiosity, m2_, done_);
   res_.converged = done_ > 0 && notConverged_ == 0 && !res_.aborted;
   res_.worstUnshotFraction = worstUnshot_;
   res_.tracedRayCount = res_.subdivisionRayCount + tracedRays_;
@@ -328,6 +445,25 @@ void Solve::warnNotConverged() {
 }
 
 }  // namespace
+
+double studentT975(uint32_t dof) {
+  // Exact to the printed digits up to 30 degrees of freedom; beyond, the
+  // Cornish-Fisher expansion in 1/dof about the normal quantile (error
+  // below 1e-6 there).
+  static constexpr double kTable[30] = {12.7062047, 4.30265273, 3.18244631, 2.77644511, 2.57058184,
+                                        2.44691185, 2.36462425, 2.30600414, 2.26215716, 2.22813885,
+                                        2.20098516, 2.17881283, 2.16036866, 2.14478669, 2.13144955,
+                                        2.11990530, 2.10981558, 2.10092204, 2.09302405, 2.08596345,
+                                        2.07961384, 2.07387307, 2.06865761, 2.06389856, 2.05953855,
+                                        2.05552944, 2.05183052, 2.04840714, 2.04522964, 2.04227246};
+  if (dof == 0) throw std::invalid_argument("Student t needs at least 1 degree of freedom");
+  if (dof <= 30) return kTable[dof - 1];
+  const double z = 1.959963984540054, n = dof;
+  const double z2 = z * z, z3 = z2 * z, z5 = z3 * z2, z7 = z5 * z2, z9 = z7 * z2;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n) +
+         (79 * z9 + 776 * z7 + 1482 * z5 - 1920 * z3 - 945 * z) / (92160 * n * n * n * n);
+}
 
 SolverResult solve(const Scene& scene, Sampler& sampler, const SolverOptions& opt) {
   checkOptions(opt);

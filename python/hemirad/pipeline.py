@@ -206,14 +206,17 @@ def _array_value(a):
 
 
 def summary(data, seconds=None):
-    """One line: patches, rays, iterations, seconds, energy balance."""
+    """One line: patches, rays, iterations, seconds, estimated error, energy balance."""
     emitted = sum(field_value(data, "TotalEmittedPower") or (0, 0, 0))
     unshot = sum(field_value(data, "UnshotPower") or (0, 0, 0))
-    return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, "
+    error = field_value(data, "EstimatedError")
+    return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, estimated error %s, "
             "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
                 data.GetNumberOfCells(), field_value(data, "TransportRays"),
                 field_value(data, "Iterations"), field_value(data, "SolveSeconds"),
                 "" if seconds is None else " (%.2f s total)" % seconds,
+                ("%.2g%%" % (100 * error) if error else "unknown") +
+                (" (target reached)" if field_value(data, "TargetReached") else ""),
                 unshot / emitted if emitted > 0 else 0.0,
                 field_value(data, "EnergyBalanceError"), field_value(data, "Strategy"),
                 field_value(data, "Seed"),

@@ -354,7 +354,7 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
       gControl = points.id != PointSetKind::Sobol || estimator.id != EstimatorKind::Shooting;
       SCOPED_TRACE(std::string(points.name) + "/" + estimator.name + (gDirect ? "/direct" : "") +
                    (gControl ? "/control" : ""));
-      for (const char* strategy : {"Uniform", "Auto", "VisibleSurface"}) {
+      for (const char* strategy : {"Uniform", "Auto", "VisibleSurface", "VisibleSurfaceDynamic"}) {
         SCOPED_TRACE(strategy);
         const SolverResult serial = runSerial(d, strategy);
         const auto runs =
@@ -374,4 +374,31 @@ TEST(Distributed, EveryPointSetAndEstimatorEqualsTheSerialSolve) {
   gEstimator = EstimatorKind::Shooting;
   gDirect = false;
   gControl = false;
+}
+
+TEST(Distributed, TargetErrorEqualsTheSerialSolve) {
+  // The decisions (batches added, a larger series) come from the merged
+  // estimate, the same on every process: the same result as serial.
+  const SceneDescription d = test::openBox();
+  Scene scene(d);
+  auto sampler = makeSampler("Uniform");
+  SolverOptions o = baseOptions();
+  o.targetError = 0.004;
+  o.rays = 20000000;
+  const SolverResult serial = solve(scene, *sampler, o);
+  ASSERT_TRUE(serial.targetReached);
+  ASSERT_GT(serial.batchHistory.size(), 8u);
+  const auto runs = runRanks(
+      3, d, "Uniform", [](uint32_t i) { return static_cast<int>(scramble(i) % 3); },
+      [](int, SceneDescription&, SolverOptions& ro) {
+        ro.targetError = 0.004;
+        ro.rays = 20000000;
+      });
+  for (const auto& run : runs) {
+    ASSERT_EQ(run.error, "");
+    expectEqualsSerial(serial, run.result);
+    EXPECT_NEAR(serial.estimatedError, run.result.estimatedError, 1e-12 * serial.estimatedError);
+    EXPECT_EQ(serial.batchHistory.size(), run.result.batchHistory.size());
+  }
+  expectRanksIdentical(runs);
 }

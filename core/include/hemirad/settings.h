@@ -59,6 +59,7 @@ enum class Setting : uint8_t {
   DirectLight,
   ControlVariate,
   Rays,
+  TargetError,
   ConvergenceThreshold,
   MaxIterations,
   Seed,
@@ -153,6 +154,10 @@ inline constexpr SettingSpec kSettings[] = {
     detail::number("Rays", "rays", SettingKind::Integer, 1e6, 1, kMaxRays, "Solver", false, "",
                    "rays of the whole solve, hemisphere probes included (the error falls like "
                    "1/sqrt(Rays))"),
+    detail::number("TargetError", "target_error", SettingKind::Real, 0, 0, 1, "Solver", false, "",
+                   "area-weighted relative RMS error of Radiosity to reach (0.02: 2%), estimated "
+                   "from the batches; rays are added until it is reached, Rays then being the "
+                   "most the solve may spend (0: off, spend Rays)"),
     detail::number("ConvergenceThreshold", "threshold", SettingKind::Real, 1e-3, 0, 0.999, "Solver",
                    false, "",
                    "stop a batch when its unshot power falls below this fraction of the emitted "

@@ -68,8 +68,11 @@ struct SolverOptions {
   double convergenceThreshold = settingDefault<double>(Setting::ConvergenceThreshold);
   uint32_t maxIterations = settingDefault<uint32_t>(Setting::MaxIterations);  ///< per batch
   uint64_t seed = settingDefault<uint64_t>(Setting::Seed);
-  /// Independent solves for the standard error.
+  /// Independent solves for the standard error; with targetError, the
+  /// fewest batches the error is estimated from.
   uint32_t batches = settingDefault<uint32_t>(Setting::Batches);
+  /// > 0: add batches until EstimatedError is at most this (Rays a cap).
+  double targetError = settingDefault<double>(Setting::TargetError);
   int threads = settingDefault<int>(Setting::NumberOfThreads);  ///< 0: all cores
   /// How traced rays become received power (estimator.h's table).
   EstimatorKind estimator = settingDefault<EstimatorKind>(Setting::Estimator);
@@ -89,9 +92,10 @@ struct SolverOptions {
   /// poll interval at most; the result is then partial and marked so. The
   /// subdivision itself (Sampler::prepare) is not interrupted.
   std::function<bool(double fraction, const std::string& phase)> progress;
-  /// Empty: serial. Otherwise see Distribution; the sampler then sees only
-  /// the rays of owned patches (beginIteration gets 0 for the others) and
-  /// the result, complete and identical on every process, is the global one.
+  /// Empty: serial. Otherwise see Distribution; the sampler then samples and
+  /// observes only the rays of owned patches (beginIteration still gets
+  /// every patch's count) and the result, complete and identical on every
+  /// process, is the global one.
   Distribution distribution;
 };
 
@@ -115,6 +119,9 @@ struct SolverResult {
   std::vector<glm::dvec3> radiosity;   ///< B = E + rho H, W/m^2
   std::vector<glm::dvec3> irradiance;  ///< H, W/m^2
   std::vector<glm::dvec3> radiosityStdError;
+  /// Half-width of a 95% interval of the radiosity: the standard error times
+  /// the Student t quantile for the batches' degrees of freedom.
+  std::vector<glm::dvec3> radiosityError95;
   std::vector<uint64_t> transportRays;  ///< rays shot from the patch
   std::vector<double> complexity;       ///< the sampler's estimate
 
@@ -130,6 +137,11 @@ struct SolverResult {
   double seconds = 0.0;
   bool converged = false;  ///< every batch (at least one) reached the threshold
   bool aborted = false;    ///< stopped by the progress callback: partial result
+  /// The area-weighted relative RMS standard error of the radiosity
+  /// (SolverResult::Batch::relativeError of the result; 0 below 2 batches).
+  double estimatedError = 0.0;
+  /// With targetError: whether the estimated error reached it.
+  bool targetReached = false;
   std::vector<std::string> warnings;
 
   /// One record per shooting iteration of every batch, in order (at most
@@ -154,6 +166,11 @@ struct SolverResult {
   };
   std::vector<Batch> batchHistory;
 };
+
+/// The 97.5% quantile of Student's t with `degreesOfFreedom` (>= 1): the
+/// factor from a standard error of the mean of dof + 1 batches to the
+/// half-width of a 95% interval (1.96 in the limit).
+double studentT975(uint32_t degreesOfFreedom);
 
 /// Runs the solve. Throws std::invalid_argument for bad options (on every
 /// process of a distributed solve alike, including when processes disagree
