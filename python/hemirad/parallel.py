@@ -1,9 +1,13 @@
 """Parallel runs of the command line under MPI: each process's piece of the
 scene, the result gathered on process 0 or written as one .pvtu."""
 import os
+import sys
 
+import numpy
 from vtkmodules.vtkCommonDataModel import vtkPolyData
 
+from .atomic import (install, prepare_target, remove_quietly, run_vtk_writer, temporary_beside,
+                     write_atomically)
 from .errors import PipelineError
 from .pipeline import to_unstructured_grid
 
@@ -123,21 +127,130 @@ def gather_result(controller, surface, result, tag=4711):
 
 
 def write_pvtu(result, path, controller=None):
-    """Each process writes its piece; process 0 also writes the .pvtu that
-    lists them (VTK's parallel XML writer, inline binary as write_vtu)."""
-    from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    """Each process writes its piece (<name without .pvtu>_<process>.vtu,
+    VTK's naming, inline binary as write_vtu) and process 0 the .pvtu that
+    lists them, atomically: every piece goes to a temporary file beside it;
+    only when every process has written its piece are they renamed into
+    place, and then the .pvtu is written (hemirad.atomic). A reader sees
+    the old .pvtu or the new one, each piece complete; only a failure
+    between the pieces' renames and the .pvtu's leaves the old .pvtu with
+    new pieces. Raises PipelineError naming the file and the cause (on
+    process 0 also when another process failed: that one says why)."""
     rank = controller.GetLocalProcessId() if controller else 0
     size = controller.GetNumberOfProcesses() if controller else 1
-    writer = vtkXMLPUnstructuredGridWriter()
-    writer.SetFileName(path)
-    writer.SetInputData(to_unstructured_grid(result))
-    writer.SetNumberOfPieces(size)
-    writer.SetStartPiece(rank)
-    writer.SetEndPiece(rank)
-    if controller:
-        writer.SetController(controller)
+    grid = to_unstructured_grid(result)
+    piece = _piece_path(path, rank)
+    temporary, error, moved = None, None, False
+    try:
+        temporary, error = _stage_piece(grid, piece)
+        # _all_ok is collective and answers alike everywhere: every process
+        # takes the same branches.
+        if _all_ok(controller, error is None):
+            error = _attempt(lambda: install(piece, temporary, os.path.realpath(piece)))
+            moved = _all_ok(controller, error is None)
+    finally:
+        if temporary:
+            remove_quietly(temporary)
+    if error:
+        raise error
+    if rank == 0 and not moved:
+        raise PipelineError("cannot write '%s': another process could not write its piece" % path)
+    if rank == 0:
+        write_atomically(path, lambda temporary: _write_summary(grid, path, size, temporary))
+
+
+def _piece_path(path, rank):
+    return "%s_%d.vtu" % (os.path.splitext(path)[0], rank)
+
+
+def _stage_piece(grid, piece):
+    """(temporary file holding this process's piece, None), or (None or the
+    temporary file, PipelineError)."""
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+    try:
+        target = prepare_target(piece)
+        if os.path.exists(target) and not os.path.isfile(target):
+            raise PipelineError("cannot write '%s': not a regular file" % piece)
+        temporary = temporary_beside(piece, target)
+    except PipelineError as e:
+        return None, e
+    writer = vtkXMLUnstructuredGridWriter()
+    writer.SetInputData(grid)
     writer.SetDataModeToBinary()
     writer.SetCompressorTypeToZLib()
-    if not writer.Write():
-        raise PipelineError("cannot write '%s'" % path)
+    return temporary, _attempt(lambda: run_vtk_writer(writer, temporary, piece))
+
+
+#: numpy's dtype (kind, bytes) -> the VTK XML type name.
+_XML_TYPES = {("f", 4): "Float32", ("f", 8): "Float64", ("i", 1): "Int8", ("u", 1): "UInt8",
+              ("i", 2): "Int16", ("u", 2): "UInt16", ("i", 4): "Int32", ("u", 4): "UInt32",
+              ("i", 8): "Int64", ("u", 8): "UInt64"}
+
+
+def _write_summary(grid, path, pieces, temporary):
+    """The .pvtu of `pieces` pieces of data like `grid` (VTK's parallel
+    unstructured grid format: the arrays' names, types and components, and
+    the piece files; the data is in the pieces)."""
+    import xml.etree.ElementTree as ET
+    root = ET.Element("VTKFile", type="PUnstructuredGrid", version="0.1",
+                      byte_order="LittleEndian" if sys.byteorder == "little" else "BigEndian",
+                      header_type="UInt32", compressor="vtkZLibDataCompressor")
+    top = ET.SubElement(root, "PUnstructuredGrid", GhostLevel="0")
+    for tag, data in (("PPointData", grid.GetPointData()), ("PCellData", grid.GetCellData())):
+        element = ET.SubElement(top, tag, _active_attributes(data))
+        for i in range(data.GetNumberOfArrays()):
+            _array_element(element, data.GetAbstractArray(i))
+    points = grid.GetPoints()
+    if points is not None:
+        _array_element(ET.SubElement(top, "PPoints"), points.GetData(), "Points")
+    for r in range(pieces):
+        ET.SubElement(top, "Piece", Source=os.path.basename(_piece_path(path, r)))
+    ET.indent(root)
+    ET.ElementTree(root).write(temporary, encoding="utf-8", xml_declaration=True)
+
+
+def _active_attributes(data):
+    """{"Scalars": name, ...} of the active attributes of point or cell data."""
+    out = {}
+    for kind in ("Scalars", "Vectors", "Normals", "Tensors", "TCoords"):
+        a = getattr(data, "Get" + kind)()
+        if a is not None and a.GetName():
+            out[kind] = a.GetName()
+    return out
+
+
+def _array_element(parent, array, name=None):
+    import xml.etree.ElementTree as ET
+    from vtkmodules.util.numpy_support import get_numpy_array_type
+    if array.IsA("vtkStringArray"):
+        kind = "String"
+    else:
+        dtype = numpy.dtype(get_numpy_array_type(array.GetDataType()))
+        kind = _XML_TYPES[(dtype.kind if dtype.kind != "b" else "u", dtype.itemsize)]
+    ET.SubElement(parent, "PDataArray", type=kind, Name=name or array.GetName() or "",
+                  NumberOfComponents=str(array.GetNumberOfComponents()))
+
+
+def _all_ok(controller, ok):
+    """True on every process when `ok` is true on every process (collective)."""
+    if controller is None:
+        return ok
+    return _all_reduce(controller, 1 if ok else 0, "MIN_OP") == 1
+
+
+def _all_reduce(controller, value, op):
+    from vtkmodules.vtkCommonCore import vtkIntArray
+    from vtkmodules.vtkParallelCore import vtkCommunicator
+    mine, out = vtkIntArray(), vtkIntArray()
+    mine.InsertNextValue(value)
+    controller.AllReduce(mine, out, getattr(vtkCommunicator, op))
+    return out.GetValue(0)
+
+
+def _attempt(step):
+    """Runs step(); returns its PipelineError, or None."""
+    try:
+        step()
+    except PipelineError as e:
+        return e
+    return None

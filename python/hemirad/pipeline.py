@@ -7,8 +7,6 @@ options of :mod:`hemirad.options`) -> write_vtu / write_vtp -> pictures
 ``hemirad.solve`` returning (output, warnings). The readers' and pictures'
 functions are here too, for the scripts that use them as pipeline.<name>.
 """
-import os
-
 from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkUnstructuredGrid
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
@@ -18,6 +16,7 @@ from . import materials as _materials
 from . import options as _options
 from . import readers
 from .HemiRadFilters import vtkHemisphereRadiosity
+from .atomic import run_vtk_writer, write_atomically
 from .errors import PipelineError, collect, strip_vtk_prefix
 from .options import STRATEGIES
 from .readers import cornell_box, read_surface
@@ -136,25 +135,26 @@ def to_unstructured_grid(polydata):
 
 
 def _write(writer, data, path):
-    """Writes inline binary, not appended: Debian 12's expat security update
-    (reparse deferral) breaks ParaView 5.11's reading of appended XML data,
-    so files in appended mode would not open in ParaView on such machines."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    writer.SetFileName(path)
+    """Writes `data` with an XML writer, atomically (see hemirad.atomic).
+
+    Inline binary, not appended: Debian 12's expat security update (reparse
+    deferral) breaks ParaView 5.11's reading of appended XML data, so files
+    in appended mode would not open in ParaView on such machines."""
     writer.SetInputData(data)
     writer.SetDataModeToBinary()
     writer.SetCompressorTypeToZLib()
-    if not writer.Write():
-        raise PipelineError("cannot write '%s'" % path)
+    write_atomically(path, lambda temporary: run_vtk_writer(writer, temporary, path))
 
 
 def write_vtu(polydata, path):
-    """Writes a vtkPolyData as .vtu (an unstructured grid, cell and field data kept)."""
+    """Writes a vtkPolyData as .vtu (an unstructured grid, cell and field data
+    kept), atomically; PipelineError naming the path and the cause."""
     _write(vtkXMLUnstructuredGridWriter(), to_unstructured_grid(polydata), path)
 
 
 def write_vtp(polydata, path):
-    """Writes a vtkPolyData as .vtp."""
+    """Writes a vtkPolyData as .vtp, atomically; PipelineError naming the path
+    and the cause."""
     _write(vtkXMLPolyDataWriter(), polydata, path)
 
 

@@ -5,8 +5,7 @@ The one tone map is the filter's: RadiosityColor (its Exposure, WhitePoint
 and WhiteBalance) is drawn byte for byte, unlit, as the GUI shows it with
 Map Scalars off.
 """
-import os
-
+from .atomic import run_vtk_writer, write_atomically
 from .errors import PipelineError
 
 COLORS = "RadiosityColor"
@@ -100,12 +99,12 @@ def _write_png(ren, size, path):
     grab.SetInput(win)
     grab.ReadFrontBufferOff()
     grab.Update()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     writer = vtkPNGWriter()
-    writer.SetFileName(path)
     writer.SetInputConnection(grab.GetOutputPort())
-    writer.Write()
-    win.Finalize()
+    try:
+        write_atomically(path, lambda temporary: run_vtk_writer(writer, temporary, path))
+    finally:
+        win.Finalize()
 
 
 def _glyph_actor(glyphs):
@@ -186,9 +185,10 @@ def plot_convergence(result, path):
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(fontsize=8)
     fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    try:
+        write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=80, format="png"))
+    finally:
+        plt.close(fig)
 
 
 # The Cornell data set's camera (metres), field of view about 39.3 degrees.
