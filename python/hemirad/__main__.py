@@ -8,6 +8,8 @@ command line's own. run() is the pipeline for the parsed arguments.
 """
 import argparse
 import os
+import re
+import signal
 import sys
 import time
 
@@ -172,7 +174,8 @@ def _complete(p, args):
 
 
 def main(argv=None):
-    """Parses, checks and runs; returns the exit status (2: bad input or options)."""
+    """Parses, checks and runs; returns the exit status (2: bad input or
+    options, or a file that could not be written; 130: interrupted)."""
     p = parser()
     args = p.parse_args(argv)
     try:
@@ -180,21 +183,102 @@ def main(argv=None):
     except OptionError as e:
         p.error(str(e))
     _complete(p, args)
+    interrupt = Interrupt()
+    interrupt.install()
     try:
-        return run(args, settings)
+        return run(args, settings, interrupt)
     except PipelineError as e:
         print("error: %s" % e, file=sys.stderr)
         return 2
+    except Interrupted as e:
+        print(str(e), file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+# --- Ctrl-C -----------------------------------------------------------------
+
+class Interrupted(Exception):
+    """The solve was interrupted (SIGINT): the message says after how many rays."""
+
+
+class Interrupt:
+    """SIGINT (Ctrl-C) on the command line: one line and exit status 130.
+
+    pvpython initialises vtkLogger (loguru), which installs its own SIGINT
+    handler: it prints "Loguru caught a signal: SIGINT" and a stack trace of
+    some 50 lines, and Python's handler is then not installed
+    (signal.getsignal(SIGINT) is None). signal.signal() replaces it at the
+    system level (sigaction), so install() must run after ParaView is
+    initialised: main() calls it.
+
+    During the solve (inside solve()), SIGINT is a request: the filter's
+    progress callback, which runs Python in the thread that runs the filter
+    (Python runs the handler there), answers True, the filter aborts at its
+    next poll (at most 65536 rays apart, see pipeline.run_filter) and
+    solve() raises Interrupted. Raising KeyboardInterrupt inside a VTK
+    observer would make VTK end the process instead. Elsewhere SIGINT raises
+    KeyboardInterrupt: a file being written is left as it was (hemirad.atomic).
+    """
+
+    def __init__(self):
+        self.requested = False
+        self._solving = False
+
+    def install(self):
+        signal.signal(signal.SIGINT, self._handle)
+
+    def _handle(self, signum, frame):
+        if not self._solving:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def progress(self, bar):
+        """The filter's progress callable: draws `bar` (if any), answers
+        whether to stop."""
+        def progress(fraction, text):
+            if bar and not self.requested:
+                bar(fraction, text)
+            return self.requested
+        return progress
+
+    def solve(self, piece, settings, bar):
+        """pipeline.run_filter with SIGINT as a request to stop; raises
+        Interrupted (with the rays traced, from the filter's warning) when
+        it was interrupted."""
+        self._solving = True
+        try:
+            result = pipeline.run_filter(piece, dict(settings, progress=self.progress(bar)))
+        finally:
+            self._solving = False
+            if bar:
+                bar.done()
+        if self.requested:
+            traced = [re.search(r"aborted after (\d+) of", w) for w in result[2]]
+            rays = [m.group(1) for m in traced if m]
+            raise Interrupted("interrupted after %s rays" % rays[0] if rays else "interrupted")
+        return result
 
 
 # --- The run --------------------------------------------------------------
 
+def _stderr():
+    """sys.stderr; under pvpython, whose sys.stderr (a
+    vtkPythonStdStreamCaptureHelper) never says it is a terminal, the
+    process's own stderr when that is one."""
+    if not sys.stderr.isatty() and sys.__stderr__ is not None and sys.__stderr__.isatty():
+        return sys.__stderr__
+    return sys.stderr
+
+
 class ProgressBar:
     """A one-line progress bar on stderr (only when it is a terminal)."""
 
-    def __init__(self, stream=sys.stderr):
-        self.stream = stream
-        self.enabled = stream.isatty()
+    def __init__(self, stream=None):
+        self.stream = stream or _stderr()
+        self.enabled = self.stream.isatty()
         self.last = -1
 
     def __call__(self, fraction, text):
@@ -213,7 +297,7 @@ class ProgressBar:
             self.stream.write("\n")
 
 
-def run(args, settings):
+def run(args, settings, interrupt=None):
     """Runs the pipeline for parsed arguments and their settings; returns the
     exit status.
 
@@ -231,9 +315,7 @@ def run(args, settings):
         return 0
     piece = piece_of(surface, rank, size) if controller else surface
     bar = ProgressBar() if rank == 0 else None
-    result, glyphs, warnings = pipeline.run_filter(piece, dict(settings, progress=bar))
-    if bar:
-        bar.done()
+    result, glyphs, warnings = (interrupt or Interrupt()).solve(piece, settings, bar)
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)

@@ -268,7 +268,8 @@ PYTHON_ONLY = [
            "{\"floor\": {\"reflectance\": 0.7}, \"lamp\": {\"emission\": [50, 40, 30]}} "
            "(emission in W/m^2; see hemirad.materials)", group="Materials"),
     Option("progress", "callable", None,
-           "callable(fraction, text) called as the solve advances", group="Resources"),
+           "callable(fraction, text) called as the solve advances; returning True stops "
+           "it (a partial result, Partial = 1)", group="Resources"),
 ]
 
 #: keyword -> Option: every option of hemirad.solve.

@@ -84,15 +84,20 @@ def make_filter(surface, settings):
 def run_filter(surface, settings):
     """Runs vtkHemisphereRadiosity on a vtkPolyData: (output, hemispheres,
     warnings). settings: options.resolve's dict (its progress callable, if
-    any, is called as the solve advances). Raises PipelineError with the
-    filter's message when it rejects the input."""
+    any, is called as progress(fraction, text) as the solve advances; when it
+    returns True the solve stops at its next poll, at most 65536 rays later,
+    with a partial result: Partial = 1 and a warning "the solve was aborted
+    after N of M rays"). Raises PipelineError with the filter's message when
+    it rejects the input."""
     f = make_filter(surface, settings)
     errors = collect(f, vtkCommand.ErrorEvent)
     warnings = collect(f, vtkCommand.WarningEvent)
     progress = settings.get("progress")
     if progress:
-        f.AddObserver(vtkCommand.ProgressEvent,
-                      lambda caller, ev: progress(caller.GetProgress(), caller.GetProgressText()))
+        def on_progress(caller, ev):
+            if progress(caller.GetProgress(), caller.GetProgressText()):
+                caller.SetAbortExecute(1)  # polled by the solve: a partial result, Partial = 1
+        f.AddObserver(vtkCommand.ProgressEvent, on_progress)
     f.Update()
     if errors:
         raise PipelineError(strip_vtk_prefix(errors[0]))

@@ -31,6 +31,8 @@ hemirad_python_test(python.materials test_materials.py)
 hemirad_python_test(python.api test_api.py)
 # Writes whole or not at all: failed, killed and concurrent writes (hemirad.atomic).
 hemirad_python_test(python.writes test_writes.py)
+# Ctrl-C during a solve: one line, exit 130, no output (the filter's abort path).
+hemirad_python_test(python.interrupt test_interrupt.py)
 # One options table (hemirad.options) behind hemirad.solve and the command line.
 hemirad_python_test(python.options test_options.py)
 # The package's modules import each other without a cycle.
