@@ -332,6 +332,8 @@ def _scene(args, settings, rank):
     """(surface with the material file applied, camera or None)."""
     if args.scene:
         surface, camera = read_surface(args.scene, settings["surface_array"]), None
+        if surface.GetNumberOfCells() == 0 and rank == 0:
+            print("warning: '%s' holds no cells: the result is empty" % args.scene, file=sys.stderr)
     else:
         surface, camera = cornell_box(args.resolution), CORNELL_CAMERA
     if args.materials:

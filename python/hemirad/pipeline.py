@@ -211,15 +211,17 @@ def _array_value(a):
 
 
 def summary(data, seconds=None):
-    """One line: patches, rays, iterations, seconds, energy balance."""
-    emitted = sum(field_value(data, "TotalEmittedPower") or (0, 0, 0))
-    unshot = sum(field_value(data, "UnshotPower") or (0, 0, 0))
+    """One line: patches, rays, iterations, seconds, energy balance (0 and
+    '-' for what an empty result has no field data for)."""
+    def value(name, default=0):
+        v = field_value(data, name)
+        return default if v is None else v
+    emitted = sum(value("TotalEmittedPower", (0, 0, 0)))
+    unshot = sum(value("UnshotPower", (0, 0, 0)))
     return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, "
             "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
-                data.GetNumberOfCells(), field_value(data, "TransportRays"),
-                field_value(data, "Iterations"), field_value(data, "SolveSeconds"),
-                "" if seconds is None else " (%.2f s total)" % seconds,
-                unshot / emitted if emitted > 0 else 0.0,
-                field_value(data, "EnergyBalanceError"), field_value(data, "Strategy"),
-                field_value(data, "Seed"),
-                "" if field_value(data, "Converged") else " (not converged)"))
+                data.GetNumberOfCells(), value("TransportRays"), value("Iterations"),
+                value("SolveSeconds"), "" if seconds is None else " (%.2f s total)" % seconds,
+                unshot / emitted if emitted > 0 else 0.0, value("EnergyBalanceError"),
+                value("Strategy", "-"), value("Seed"),
+                "" if value("Converged", 1) else " (not converged)"))

@@ -17,6 +17,8 @@ cell array ``SurfaceId`` with their names in the field array
   (names from a ``SurfaceNames`` field array, if any).
 - ``.stl``/``.ply`` and files without any of these: no surfaces.
 """
+import contextlib
+import io
 import os
 
 import numpy as np
@@ -27,6 +29,7 @@ from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkPolyData
 
 from .HemiRadFilters import vtkCornellBoxSource
 from .errors import PipelineError, collect, strip_vtk_prefix
+from .mesh_checks import check_file, check_ply, check_stl, check_xml_end, obj_statements
 
 READERS = {
     ".vtp": ("vtkmodules.vtkIOXML", "vtkXMLPolyDataReader"),
@@ -39,6 +42,10 @@ READERS = {
     ".vtpc": ("vtkmodules.vtkIOXML", "vtkXMLPartitionedDataSetCollectionReader"),
 }
 SURFACE_NAMES = "SurfaceNames"
+#: The checks made before VTK reads a file (see hemirad.mesh_checks); the
+#: .obj one also returns each face's usemtl and g names.
+CHECKS = {".obj": obj_statements, ".stl": check_stl, ".ply": check_ply, ".vtp": check_xml_end,
+          ".vtu": check_xml_end, ".vtm": check_xml_end, ".vtpc": check_xml_end}
 
 
 # --- Files and sources ----------------------------------------------------
@@ -51,14 +58,16 @@ def read_surface(path, surface_array="SurfaceId"):
     blocks become the integer cell array `surface_array` with their names in
     the field array SurfaceNames; blocks are merged into one vtkPolyData.
     Other data sets: their outer surface. Raises PipelineError for a file
-    that is missing, of an unknown kind or unreadable.
+    that is missing, a directory, empty, of an unknown kind or unreadable,
+    and for an .obj, .stl or .ply file with a non-finite number or cut short
+    (naming the line or the element: hemirad.mesh_checks).
     """
     ext = os.path.splitext(path)[1].lower()
     if ext not in READERS:
         raise PipelineError("cannot read '%s': the extension must be one of %s"
                             % (path, " ".join(sorted(READERS))))
-    if not os.path.isfile(path):
-        raise PipelineError("no such file: '%s'" % path)
+    check_file(path)
+    checked = CHECKS[ext](path) if ext in CHECKS else None
     data = _read(path, ext)
     if data.IsA("vtkCompositeDataSet"):
         try:
@@ -66,7 +75,7 @@ def read_surface(path, surface_array="SurfaceId"):
         except PipelineError as e:
             raise PipelineError("'%s': %s" % (path, e)) from None
     if isinstance(data, vtkPolyData) and ext == ".obj":
-        obj_surfaces(data, path, surface_array)
+        obj_surfaces(data, path, surface_array, faces=checked)
     return as_surface(data, surface_array)
 
 
@@ -76,9 +85,16 @@ def _read(path, ext):
     reader = getattr(__import__(module, fromlist=[cls]), cls)()
     reader.SetFileName(path)
     errors = collect(reader, vtkCommand.ErrorEvent)
-    reader.Update()
+    failed = collect(reader.GetExecutive(), vtkCommand.ErrorEvent)  # its dump: not printed
+    with _output_window() as shown:
+        reader.Update()
+    # The legacy reader's inner reader (not observable) only warns "Error
+    # reading ascii data. Possible mismatch of datasize with declaration."
+    # for a file cut short, and returns what it read.
+    errors += ["%s (truncated?)" % line for line in shown.getvalue().splitlines()
+               if line.startswith("Error reading")]
     data = reader.GetOutputDataObject(0)
-    if errors or data is None:
+    if errors or failed or data is None:
         hint = ""
         if ext in (".vtp", ".vtu") and _has_appended_data(path):
             hint = (" (a known problem of ParaView 5.11 with Debian 12's expat: XML files with"
@@ -86,6 +102,22 @@ def _read(path, ext):
         raise PipelineError("cannot read '%s': %s%s" % (
             path, strip_vtk_prefix(errors[-1]) if errors else "no data", hint))
     return data
+
+
+@contextlib.contextmanager
+def _output_window():
+    """What VTK's objects without an observer say meanwhile, as a StringIO
+    (its messages are also logged on the terminal by vtkLogger, as before)."""
+    from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+    before = vtkOutputWindow.GetInstance()
+    window = vtkStringOutputWindow()
+    vtkOutputWindow.SetInstance(window)
+    text = io.StringIO()
+    try:
+        yield text
+    finally:
+        vtkOutputWindow.SetInstance(before)
+        text.write(window.GetOutput())
 
 
 def _has_appended_data(path):
@@ -154,36 +186,12 @@ def surface_names(polydata):
     return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
 
 
-def _obj_statements(path):
-    """(material name or None, group name or None) of each face ('f' line) of
-    an OBJ file, in order, with '\\' line continuations joined."""
-    faces = []
-    material, group = None, None
-    with open(path, "r", errors="replace") as f:
-        pending = ""
-        for raw in f:
-            line = pending + raw.rstrip("\r\n")
-            if line.endswith("\\"):
-                pending = line[:-1] + " "
-                continue
-            pending = ""
-            words = line.split()
-            if not words:
-                continue
-            if words[0] == "usemtl":
-                material = " ".join(words[1:]) or "NO_MATERIAL"
-            elif words[0] == "g":
-                group = " ".join(words[1:]) or "default"
-            elif words[0] == "f":
-                faces.append((material, group))
-    return faces
-
-
-def obj_surfaces(polydata, path, surface_array="SurfaceId"):
+def obj_surfaces(polydata, path, surface_array="SurfaceId", faces=None):
     """SurfaceId and SurfaceNames from an OBJ file's usemtl (or else g)
-    statements; returns the names, or [] when the file has neither (or when
-    its faces do not match the reader's polygons, which is then left alone)."""
-    faces = _obj_statements(path)
+    statements (`faces`: mesh_checks.obj_statements(path), read again when
+    None); returns the names, or [] when the file has neither (or when its
+    faces do not match the reader's polygons, which is then left alone)."""
+    faces = obj_statements(path) if faces is None else faces
     nv, nl = polydata.GetNumberOfVerts(), polydata.GetNumberOfLines()
     if not faces or len(faces) != polydata.GetNumberOfPolys() or polydata.GetNumberOfStrips():
         return []

@@ -33,6 +33,8 @@ hemirad_python_test(python.api test_api.py)
 hemirad_python_test(python.writes test_writes.py)
 # Ctrl-C during a solve: one line, exit 130, no output (the filter's abort path).
 hemirad_python_test(python.interrupt test_interrupt.py)
+# Mesh and material files that cannot be read: named, one line, no traceback.
+hemirad_python_test(python.reader_errors test_reader_errors.py)
 # One options table (hemirad.options) behind hemirad.solve and the command line.
 hemirad_python_test(python.options test_options.py)
 # The package's modules import each other without a cycle.

@@ -88,13 +88,13 @@ check(found is None, "no import cycle%s" % ("" if found is None else ": " + " ->
 for low, high in (("readers", "materials"), ("render", "pipeline"), ("options", "pipeline"),
                   ("pipeline", "parallel"), ("pipeline", "__main__"), ("parallel", "__main__")):
     check(low in edges[high] and high not in edges[low], "%s uses %s, not the other way" % (high, low))
-# The bottom: errors, and beside it the atomic writes.
-for low in ("errors", "atomic"):
+# The bottom: errors, and beside it the atomic writes and the mesh-file checks.
+for low in ("errors", "atomic", "mesh_checks"):
     check(not edges[low] - {"errors"}, "%s imports no hemirad module but errors (%s)"
           % (low, sorted(edges[low])))
 for low in ("options", "readers", "render"):
-    check(not edges[low] - {"errors", "atomic"},
-          "%s imports no hemirad module but errors, atomic (%s)"
+    check(not edges[low] - {"errors", "atomic", "mesh_checks"},
+          "%s imports no hemirad module but errors, atomic, mesh_checks (%s)"
           % (low, sorted(edges[low])))
 
 # Each module alone, in a fresh interpreter.

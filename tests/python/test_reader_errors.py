@@ -1,0 +1,165 @@
+"""Readers that reject what they cannot read (hemirad.mesh_checks,
+hemirad.readers): non-finite numbers in .obj, .stl and .ply files name the
+line or the element; empty, truncated files and directories say so.
+"""
+import os
+import shutil
+import struct
+import subprocess
+import tempfile
+
+from hemirad import pipeline, readers
+from testing import check, finish
+from vtkmodules.vtkIOGeometry import vtkSTLWriter
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+from vtkmodules.vtkIOPLY import vtkPLYWriter
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter
+
+PVPYTHON = shutil.which("pvpython")
+work = tempfile.mkdtemp(prefix="hemirad-reader-errors-")
+box = pipeline.cornell_box(2)  # 76 quads
+
+
+def path_of(name):
+    return os.path.join(work, name)
+
+
+def write(name, content):
+    with open(path_of(name), "wb" if isinstance(content, bytes) else "w") as f:
+        f.write(content)
+    return path_of(name)
+
+
+def read_error(path):
+    """read_surface's PipelineError message, or None when it reads."""
+    try:
+        readers.read_surface(path)
+    except pipeline.PipelineError as e:
+        return str(e)
+    return None
+
+
+def rejected(path, *needles, what):
+    message = read_error(path)
+    check(message is not None and message.startswith("cannot read '%s'" % path) and
+          all(n in message for n in needles) and "\n" not in message,
+          "%s: one line naming the file and %s (%s)" % (what, " | ".join(needles), message))
+
+
+def vtk_write(writer, data, name, **modes):
+    writer.SetFileName(path_of(name))
+    writer.SetInputData(data)
+    for mode, value in modes.items():
+        getattr(writer, "Set" + mode)(value)
+    writer.Write()
+    return path_of(name)
+
+
+def cut(path, name, keep):
+    """A copy of the first `keep` bytes (a negative `keep`: all but the last)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    return write(name, data[:keep])
+
+
+# --- Empty files, directories, missing files. ---
+for ext in (".obj", ".stl", ".ply", ".vtp", ".vtu", ".vtk"):
+    rejected(write("empty" + ext, ""), "the file is empty", what="an empty " + ext)
+os.mkdir(path_of("x.vtp"))
+rejected(path_of("x.vtp"), "is a directory", what="a directory named x.vtp")
+check(read_error(path_of("none.obj")) == "no such file: '%s'" % path_of("none.obj"),
+      "a missing file: no such file")
+
+# --- OBJ: non-finite and malformed numbers, faces cut short. ---
+CORNERS = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+for word in ("inf", "nan", "-inf", "1e999"):
+    rejected(write("bad.obj", "# a triangle\nv 0 0 0\nv 1 %s 0\nv 0 1 0\nf 1 2 3\n" % word),
+             "line 3", "'%s' is not a finite number" % word, what="an .obj vertex with %s" % word)
+rejected(write("bad.obj", CORNERS + "vn 0 0 nan\nf 1 2 3\n"), "line 4", "'nan'",
+         what="an .obj normal with nan")
+rejected(write("bad.obj", CORNERS + "v 1 x 0\nf 1 2 3\n"), "line 4", "'x' is not a number",
+         what="an .obj vertex with a word")
+rejected(write("bad.obj", CORNERS + "f 1 2 3\nf 1 2"), "line 5", "3 or more vertices",
+         "truncated", what="an .obj whose last face is cut short")
+rejected(write("bad.obj", CORNERS + "f 1 2 3\nf 1 2 4\n"), "line 5", "vertex 4",
+         "3 vertices", what="an .obj face using a vertex it lacks")
+good = write("good.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nusemtl a\n"
+             "f 1/1/1 2/1/1 3/1/1\nusemtl b\nf 1//1 3//1 4//1\n")
+surface = readers.read_surface(good)
+check(surface.GetNumberOfPolys() == 2 and readers.surface_names(surface) == ["a", "b"],
+      "a good .obj (texture and normal indices) reads, with its materials")
+
+# --- STL, binary and ASCII. ---
+binary = vtk_write(vtkSTLWriter(), box, "box.stl", FileType=2)
+ascii_stl = vtk_write(vtkSTLWriter(), box, "box_ascii.stl", FileType=1)
+check(readers.read_surface(binary).GetNumberOfCells() == 152 and
+      readers.read_surface(ascii_stl).GetNumberOfCells() == 152,
+      "good binary and ASCII .stl files read (152 triangles)")
+data = bytearray(open(binary, "rb").read())
+data[84 + 50 * 7 + 12 + 4:84 + 50 * 7 + 12 + 8] = struct.pack("<f", float("nan"))
+rejected(write("nan.stl", bytes(data)), "facet 7", "non-finite", "nan",
+         what="a binary .stl with a NaN in facet 7")
+rejected(cut(binary, "short.stl", -30), "truncated", "announces 152 facets",
+         what="a binary .stl cut short")
+text = open(ascii_stl).read().splitlines(True)
+line = next(i for i, t in enumerate(text) if t.strip().startswith("vertex"))
+text[line] = "      vertex 0 inf 0\n"
+rejected(write("inf_ascii.stl", "".join(text)), "line %d" % (line + 1), "'inf'",
+         what="an ASCII .stl with inf")
+rejected(cut(ascii_stl, "short_ascii.stl", len(open(ascii_stl).read()) // 2), "truncated",
+         "endsolid", what="an ASCII .stl cut short")
+
+# --- PLY, ASCII and binary. ---
+ascii_ply = vtk_write(vtkPLYWriter(), box, "box_ascii.ply", FileType=1)
+binary_ply = vtk_write(vtkPLYWriter(), box, "box.ply", FileType=2)
+check(readers.read_surface(ascii_ply).GetNumberOfCells() == 76 and
+      readers.read_surface(binary_ply).GetNumberOfCells() == 76, "good .ply files read (76 quads)")
+text = open(ascii_ply).read().splitlines(True)
+first = text.index("end_header\n") + 1
+text[first + 5] = "0 nan 0\n"
+rejected(write("nan.ply", "".join(text)), "line %d" % (first + 6), "vertex 5", "'nan'",
+         what="an ASCII .ply with nan in vertex 5")
+rejected(write("short.ply", "".join(text[:-3]).replace("0 nan 0", "0 0 0")), "truncated",
+         "'face' elements", what="an ASCII .ply cut short (VTK's reader aborts the process)")
+raw = open(binary_ply, "rb").read()
+start = raw.index(b"end_header\n") + len(b"end_header\n")
+check(b"element vertex 171\nproperty float x\nproperty float y\nproperty float z\nelement face"
+      in raw[:start], "vtkPLYWriter's vertices: three floats each")
+data = bytearray(raw)
+order = "<f" if b"little" in raw[:start] else ">f"
+data[start + 3 * 12 + 8:start + 3 * 12 + 12] = struct.pack(order, float("inf"))  # z of vertex 3
+rejected(write("inf.ply", bytes(data)), "z of vertex 3", "inf", what="a binary .ply with inf")
+rejected(cut(binary_ply, "short_binary.ply", -10), "truncated", "'face' elements",
+         what="a binary .ply cut short")
+
+# --- VTK's own formats cut short. ---
+writer = vtkXMLUnstructuredGridWriter()
+writer.SetDataModeToBinary()
+vtu = vtk_write(writer, pipeline.to_unstructured_grid(box), "box.vtu")
+writer = vtkXMLPolyDataWriter()
+writer.SetDataModeToBinary()
+vtp = vtk_write(writer, box, "box.vtp")
+legacy = vtk_write(vtkPolyDataWriter(), box, "box.vtk")
+for path in (vtu, vtp):
+    rejected(cut(path, "short" + path[-4:], len(open(path, "rb").read()) * 2 // 3), "truncated",
+             "</VTKFile>", what="a %s cut short" % path[-4:])
+rejected(cut(legacy, "short.vtk", 3000), "truncated?", what="a legacy .vtk cut short")
+check(readers.read_surface(legacy).GetNumberOfCells() == 76, "a good legacy .vtk reads")
+
+# --- The command line: one line, exit 2; a file without cells: a warning, exit 0. ---
+p = subprocess.run([PVPYTHON, "-m", "hemirad", write("inf.obj", CORNERS.replace("1 0 0", "inf 0 0")
+                    + "f 1 2 3\n"), "-o", path_of("o.vtu"), "--rays", "1000"],
+                   capture_output=True, text=True, timeout=300)
+check(p.returncode == 2 and p.stderr.strip() == "error: cannot read '%s': line 2: coordinate "
+      "'inf' is not a finite number" % path_of("inf.obj"),
+      "CLI on an .obj with inf: exit 2, one line (%s)" % p.stderr.strip()[-300:])
+p = subprocess.run([PVPYTHON, "-m", "hemirad", write("comment.obj", "# nothing\n"), "-o",
+                    path_of("o.vtu"), "--rays", "1000"], capture_output=True, text=True,
+                   timeout=300)
+check(p.returncode == 0 and "holds no cells" in p.stderr and "0 patches" in p.stdout and
+      "Traceback" not in p.stderr,
+      "CLI on an .obj without faces: a warning and an empty result, no traceback (%s)"
+      % p.stderr.strip()[-300:])
+
+shutil.rmtree(work)
+finish()
