@@ -26,6 +26,7 @@ is named "flor"; the surfaces are ...``).
 import json
 import math
 import os
+import re
 
 import numpy as np
 
@@ -43,15 +44,20 @@ PROPERTIES = ("reflectance", "emission")
 
 # --- The material file ----------------------------------------------------
 
+#: The tokens _key_lines needs: strings (and the colon after a key), brackets, newlines.
+_TOKENS = re.compile(r'("(?:[^"\\]|\\.)*")(\s*:)?|[{}\[\]\n]')
+
+
 def _key_lines(text):
     """{key path (tuple of object keys): line number} for every object key of
-    a JSON text that json.loads accepted (the first occurrence of a path)."""
+    a JSON text that json.loads accepted (the first occurrence of a path).
+    One pass of a regular expression over the text: linear in its size."""
     lines = {}
     stack = []  # one entry per open '{' (its current key) or '[' (None marker)
     kinds = []
-    i, line, n = 0, 1, len(text)
-    while i < n:
-        c = text[i]
+    line = 1
+    for m in _TOKENS.finditer(text):
+        c = m.group(0)[0]
         if c == "\n":
             line += 1
         elif c == "{" or c == "[":
@@ -60,21 +66,12 @@ def _key_lines(text):
         elif c == "}" or c == "]":
             kinds.pop()
             stack.pop()
-        elif c == '"':
-            j = i + 1
-            while text[j] != '"':
-                j += 2 if text[j] == "\\" else 1
-            k = j + 1
-            while k < n and text[k] in " \t\r\n":
-                k += 1
-            if k < n and text[k] == ":" and kinds and kinds[-1] == "{":
-                key = json.loads(text[i:j + 1])
-                stack[-1] = key
+        else:  # a string; a key when a colon follows it inside an object
+            if m.group(2) and kinds and kinds[-1] == "{":
+                stack[-1] = json.loads(m.group(1))
                 path = tuple(s for s, kind in zip(stack, kinds) if kind == "{")
                 lines.setdefault(path, line)
-            line += text.count("\n", i, j)
-            i = j
-        i += 1
+            line += (m.group(2) or "").count("\n")
     return lines
 
 
@@ -115,61 +112,82 @@ def _rgb(value, low_ok, high, what):
 
 def parse(text, source="<materials>"):
     """Parses a material file's text; raises MaterialError naming the line
-    and the key of the first mistake."""
-    def no_duplicates(pairs):
-        keys = [k for k, _ in pairs]
-        for k in keys:
-            if keys.count(k) > 1:
-                import re
+    and the key of the first mistake. Linear in the size of the text."""
+    try:
+        data = json.loads(text, object_pairs_hook=_unique_keys(text, source),
+                          parse_constant=lambda c: float(c))
+    except json.JSONDecodeError as e:
+        raise MaterialError("%s line %d, column %d: malformed JSON: %s"
+                            % (source, e.lineno, e.colno, e.msg)) from None
+    except RecursionError:
+        raise MaterialError("%s: nested too deeply; a material file is an object of materials, "
+                            "each an object of numbers or lists of 3" % source) from None
+    mf = MaterialFile({}, _key_lines(text), source)
+    if not isinstance(data, dict):
+        raise MaterialError("%s: the file must be a JSON object mapping surface names or ids to "
+                            "materials, e.g. {\"floor\": {\"reflectance\": 0.7}}" % source)
+    for key, props in data.items():
+        mf.entries[key] = _entry(mf, key, props)
+    return mf
+
+
+def _unique_keys(text, source):
+    """json.loads' object_pairs_hook: the object as a dict; MaterialError
+    naming the lines of a key that appears twice in one object."""
+    def hook(pairs):
+        out = dict(pairs)
+        if len(out) == len(pairs):
+            return out
+        seen = set()
+        for k, _ in pairs:
+            if k in seen:
                 at = [text.count("\n", 0, m.start()) + 1 for m in
                       re.finditer(re.escape(json.dumps(k)) + r"\s*:", text)]
                 where = " line %d," % at[1] if len(at) > 1 else ""
                 also = " (also line %d)" % at[0] if len(at) > 1 else ""
                 raise MaterialError("%s%s key \"%s\" appears more than once%s"
                                     % (source, where, k, also))
-        return dict(pairs)
+            seen.add(k)
+    return hook
 
-    try:
-        data = json.loads(text, object_pairs_hook=no_duplicates,
-                          parse_constant=lambda c: float(c))
-    except json.JSONDecodeError as e:
-        raise MaterialError("%s line %d, column %d: malformed JSON: %s"
-                            % (source, e.lineno, e.colno, e.msg)) from None
-    lines = _key_lines(text)
-    mf = MaterialFile({}, lines, source)
-    if not isinstance(data, dict):
-        raise MaterialError("%s: the file must be a JSON object mapping surface names or ids to "
-                            "materials, e.g. {\"floor\": {\"reflectance\": 0.7}}" % source)
-    for key, props in data.items():
-        if not isinstance(props, dict):
-            raise MaterialError("%s: the material must be an object such as "
-                                "{\"reflectance\": 0.5, \"emission\": [10, 10, 10]}, not %s"
-                                % (mf.where(key), json.dumps(props)))
-        entry = {}
-        for prop, value in props.items():
-            if prop not in PROPERTIES:
-                raise MaterialError("%s: unknown property; a material has \"reflectance\" "
-                                    "and/or \"emission\"" % mf.where(key, prop))
-            try:
-                if prop == "reflectance":
-                    entry[prop] = _rgb(value, True, 1.0, "a reflectance is in [0, 1)")
-                else:
-                    entry[prop] = _rgb(value, True, None,
-                                       "an emission (W/m^2) is finite and >= 0")
-            except ValueError as e:
-                raise MaterialError("%s: %s" % (mf.where(key, prop), e)) from None
-        mf.entries[key] = entry
-    return mf
+
+def _entry(mf, key, props):
+    """One material: {"reflectance": rgb, "emission": rgb} (those given)."""
+    if not isinstance(props, dict):
+        raise MaterialError("%s: the material must be an object such as "
+                            "{\"reflectance\": 0.5, \"emission\": [10, 10, 10]}, not %s"
+                            % (mf.where(key), json.dumps(props)))
+    entry = {}
+    for prop, value in props.items():
+        if prop not in PROPERTIES:
+            raise MaterialError("%s: unknown property; a material has \"reflectance\" "
+                                "and/or \"emission\"" % mf.where(key, prop))
+        try:
+            if prop == "reflectance":
+                entry[prop] = _rgb(value, True, 1.0, "a reflectance is in [0, 1)")
+            else:
+                entry[prop] = _rgb(value, True, None, "an emission (W/m^2) is finite and >= 0")
+        except ValueError as e:
+            raise MaterialError("%s: %s" % (mf.where(key, prop), e)) from None
+    return entry
 
 
 def load(path):
-    """Reads and parses a material file (MaterialError on any mistake)."""
+    """Reads and parses a material file, JSON in UTF-8 (MaterialError on any
+    mistake, naming the file)."""
+    name = os.path.basename(path)
     try:
-        with open(path, "r") as f:
-            text = f.read()
+        with open(path, "rb") as f:
+            raw = f.read()
     except OSError as e:
         raise MaterialError("cannot read the material file '%s': %s" % (path, e.strerror)) from None
-    return parse(text, os.path.basename(path))
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise MaterialError("%s line %d: byte 0x%02x is not UTF-8 text; a material file is JSON "
+                            "in UTF-8" % (name, raw.count(b"\n", 0, e.start) + 1, raw[e.start])
+                            ) from None
+    return parse(text, name)
 
 
 def _array3(polydata, name, fill):
@@ -187,69 +205,107 @@ def _array3(polydata, name, fill):
     return v.copy()
 
 
+def material_file(materials):
+    """A MaterialFile from a MaterialFile, a dict of the same form or a
+    path (str or os.PathLike); TypeError naming the accepted types otherwise."""
+    if isinstance(materials, MaterialFile):
+        return materials
+    if isinstance(materials, (str, os.PathLike)):
+        return load(os.fspath(materials))
+    if isinstance(materials, dict):
+        try:
+            text = json.dumps(materials, indent=1)
+        except RecursionError:
+            raise MaterialError("<materials dict>: nested too deeply") from None
+        except (TypeError, ValueError) as e:
+            raise MaterialError("<materials dict>: not JSON data: %s" % e) from None
+        return parse(text, "<materials dict>")
+    raise TypeError("materials must be a material file's path (str or os.PathLike), a dict of "
+                    "its form or a hemirad.materials.MaterialFile, not %s"
+                    % type(materials).__name__)
+
+
 def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Reflectance",
           emission_array="Emission", default_reflectance=0.5):
     """Writes the cell arrays `reflectance_array` and `emission_array` (RGB)
     of `polydata` (in place) from a MaterialFile (or a dict of the same form,
-    or a path). Keys are matched against SurfaceNames, then as integer ids
-    against `surface_array`; "*" covers every other cell. Returns
-    {key: number of cells it set}."""
-    if isinstance(materials, str):
-        materials = load(materials)
-    elif isinstance(materials, dict):
-        materials = parse(json.dumps(materials, indent=1), "<materials dict>")
-    n = polydata.GetNumberOfCells()
-    names = surface_names(polydata)
-    sid_arr = polydata.GetCellData().GetArray(surface_array)
-    sid = None if sid_arr is None else vtk_to_numpy(sid_arr).reshape(n, -1)[:, 0]
-    refl = _array3(polydata, reflectance_array, [default_reflectance] * 3)
-    emis = _array3(polydata, emission_array, [0.0] * 3)
-    listed = np.zeros(n, dtype=bool)
+    or a path; TypeError for anything else). Keys are matched against
+    SurfaceNames, then as integer ids against `surface_array`; "*" covers
+    every other cell. Returns {key: number of cells it set}. Linear in the
+    number of keys and of cells."""
+    materials = material_file(materials)
+    surfaces = _Surfaces(polydata, surface_array)
+    keys = [k for k in materials.entries if k != "*"]
+    slot = np.full(len(surfaces.ids), -1, dtype=np.int64)  # the key of each surface
     counts = {}
-
-    def describe():
-        if sid is None:
-            return "the mesh has no \"%s\" cell array, so only \"*\" applies" % surface_array
-        ids = sorted(set(int(v) for v in np.unique(sid)) - {-1})
-        named = ["%s (%d)" % (names[i], i) for i in ids if 0 <= i < len(names)]
-        return "the surfaces are " + (", ".join(named) if named else
-                                      "ids " + ", ".join(str(i) for i in ids))
-
-    selections = []
-    for key, entry in materials.entries.items():
-        if key == "*":
-            continue
-        if key in names:
-            sel = sid == names.index(key) if sid is not None else np.zeros(n, dtype=bool)
-        else:
-            try:
-                number = int(key)
-            except ValueError:
-                raise MaterialError("%s: no surface is named \"%s\"; %s"
-                                    % (materials.where(key), key, describe())) from None
-            if sid is None or not (sid == number).any():
-                raise MaterialError("%s: no cell has %s %d; %s"
-                                    % (materials.where(key), surface_array, number, describe()))
-            sel = sid == number
-        if not sel.any():
-            raise MaterialError("%s: surface \"%s\" has no cells" % (materials.where(key), key))
-        if (listed & sel).any():
+    for k, key in enumerate(keys):
+        position = surfaces.position(key, materials)
+        if slot[position] >= 0:
             raise MaterialError("%s: these cells already have a material from another key (a "
                                 "surface named by its name and by its id?)" % materials.where(key))
-        selections.append((key, entry, sel))
-        listed |= sel
-    rest = ~listed
+        slot[position] = k
+        counts[key] = int(surfaces.counts[position])
+    cell_key = slot[surfaces.inverse] if len(slot) else np.full(surfaces.cells, -1)
     if "*" in materials.entries:
-        selections.append(("*", materials.entries["*"], rest))
-    for key, entry, sel in selections:
-        if "reflectance" in entry:
-            refl[sel] = entry["reflectance"]
-        if "emission" in entry:
-            emis[sel] = entry["emission"]
-        counts[key] = int(sel.sum())
-    for name, values in ((reflectance_array, refl), (emission_array, emis)):
+        keys.append("*")
+        counts["*"] = int((cell_key < 0).sum())
+        cell_key = np.where(cell_key < 0, len(keys) - 1, cell_key)
+    entries = [materials.entries[k] for k in keys]
+    for name, prop, fill in ((reflectance_array, "reflectance", [default_reflectance] * 3),
+                             (emission_array, "emission", [0.0] * 3)):
+        values = _array3(polydata, name, fill)
+        table = np.array([e.get(prop, (np.nan,) * 3) for e in entries] + [(np.nan,) * 3])
+        given = table[cell_key]  # cell_key -1: the last row, nothing given
+        chosen = ~np.isnan(given[:, 0])
+        values[chosen] = given[chosen]
         arr = numpy_to_vtk(np.ascontiguousarray(values), deep=1)
         arr.SetName(name)
         polydata.GetCellData().RemoveArray(name)
         polydata.GetCellData().AddArray(arr)
     return counts
+
+
+class _Surfaces:
+    """The surfaces of a mesh for apply(): its distinct surface ids (`ids`,
+    with their cell `counts`; `inverse`: each cell's index into them) and
+    names (SurfaceNames)."""
+
+    def __init__(self, polydata, surface_array):
+        self.cells = polydata.GetNumberOfCells()
+        self.array = surface_array
+        self.names = surface_names(polydata)
+        self.by_name = {}
+        for i, name in enumerate(self.names):
+            self.by_name.setdefault(name, i)
+        a = polydata.GetCellData().GetArray(surface_array)
+        self.sid = None if a is None else vtk_to_numpy(a).reshape(self.cells, -1)[:, 0]
+        values = self.sid if self.sid is not None else np.zeros(0, dtype=np.int64)
+        self.ids, self.inverse, self.counts = np.unique(values, return_inverse=True,
+                                                        return_counts=True)
+        self.where = {int(v): i for i, v in enumerate(self.ids)}
+
+    def position(self, key, materials):
+        """The index into `ids` of the surface `key` names (a name, else an
+        id); MaterialError when it names none or one without cells."""
+        if key in self.by_name:
+            number = self.by_name[key]
+            if number not in self.where:
+                raise MaterialError("%s: surface \"%s\" has no cells" % (materials.where(key), key))
+            return self.where[number]
+        try:
+            number = int(key)
+        except ValueError:
+            raise MaterialError("%s: no surface is named \"%s\"; %s"
+                                % (materials.where(key), key, self.describe())) from None
+        if number not in self.where:
+            raise MaterialError("%s: no cell has %s %d; %s"
+                                % (materials.where(key), self.array, number, self.describe()))
+        return self.where[number]
+
+    def describe(self):
+        if self.sid is None:
+            return "the mesh has no \"%s\" cell array, so only \"*\" applies" % self.array
+        ids = sorted(set(int(v) for v in self.ids) - {-1})
+        named = ["%s (%d)" % (self.names[i], i) for i in ids if 0 <= i < len(self.names)]
+        return "the surfaces are " + (", ".join(named) if named else
+                                      "ids " + ", ".join(str(i) for i in ids))

@@ -26,6 +26,11 @@ class OptionError(PipelineError):
     names the option, the value and what it accepts)."""
 
 
+class OptionTypeError(OptionError, TypeError):
+    """An option's value of the wrong type (materials=42): an OptionError
+    that is also a TypeError."""
+
+
 def show(value, compact=False):
     """A value as help texts and messages write it: 'quoted' texts, 2^62 for
     huge powers of two, reals with 15 significant digits; compact: 1e9 for
@@ -90,7 +95,8 @@ class Option:
             "choice": "one of " + ", ".join(self.choices),
             "text": "a text",
             "ids": "a list of cell ids, each an integer in " + span,
-            "materials": "None, a material file's path or a dict of its form",
+            "materials": "None, a material file's path (str or os.PathLike), a dict of its "
+                         "form or a hemirad.materials.MaterialFile",
             "callable": "None or a callable",
         }[self.kind]
 
@@ -120,9 +126,10 @@ class Option:
         it must be <accepted>' (label: the keyword unless given)."""
         try:
             return _CONVERT[self.kind](self, value)
-        except (TypeError, ValueError):
-            raise OptionError("%s is %s; it must be %s"
-                              % (label or self.keyword, show(value), self.accepted())) from None
+        except (TypeError, ValueError) as e:
+            error = OptionTypeError if isinstance(e, TypeError) else OptionError
+            raise error("%s is %s; it must be %s"
+                        % (label or self.keyword, show(value), self.accepted())) from None
 
     def parse(self, text):
         """A command-line word as a value for check(): integers also as 1e6

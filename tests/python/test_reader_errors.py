@@ -1,15 +1,25 @@
 """Readers that reject what they cannot read (hemirad.mesh_checks,
-hemirad.readers): non-finite numbers in .obj, .stl and .ply files name the
-line or the element; empty, truncated files and directories say so.
+hemirad.readers, hemirad.materials): non-finite numbers in .obj, .stl and
+.ply files name the line or the element; empty, truncated files and
+directories say so; material files that are not UTF-8 or nest too deep are
+one-line errors with the file's name; materials= of a wrong type is a
+TypeError naming the accepted types; a material file of 100,000 keys is
+parsed and applied in seconds (it was quadratic: 18 s for 20,000 keys).
 """
+import json
 import os
+import pathlib
 import shutil
 import struct
 import subprocess
 import tempfile
+import time
 
-from hemirad import pipeline, readers
-from testing import check, finish
+import numpy as np
+
+import hemirad
+from hemirad import materials, pipeline, readers
+from testing import check, finish, polydata
 from vtkmodules.vtkIOGeometry import vtkSTLWriter
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
 from vtkmodules.vtkIOPLY import vtkPLYWriter
@@ -161,5 +171,76 @@ check(p.returncode == 0 and "holds no cells" in p.stderr and "0 patches" in p.st
       "CLI on an .obj without faces: a warning and an empty result, no traceback (%s)"
       % p.stderr.strip()[-300:])
 
+
+# --- Material files: not UTF-8, nested too deep, of a wrong type. ---
+def material_error(fn, *args, **kw):
+    try:
+        fn(*args, **kw)
+    except materials.MaterialError as e:
+        return str(e)
+    return None
+
+
+junk = write("junk.json", b'{"floor": {"reflectance": 0.5}}\n\xff\xfe\x00binary')
+message = material_error(materials.load, junk)
+check(message is not None and message.startswith("junk.json line 2:") and "UTF-8" in message
+      and "\n" not in message, "a material file that is not UTF-8: one line (%s)" % message)
+deep = write("deep.json", "[" * 100000 + "]" * 100000)
+message = material_error(materials.load, deep)
+check(message is not None and message.startswith("deep.json:") and "nested too deeply" in message,
+      "a material file nested 100,000 deep: one line, no RecursionError (%s)" % message)
+nested = {}
+for _ in range(100000):
+    nested = {"a": nested}
+message = material_error(hemirad.solve, box, rays=1000, materials=nested)
+check(message is not None and "nested too deeply" in message,
+      "materials= a dict nested 100,000 deep: MaterialError (%s)" % message)
+p = subprocess.run([PVPYTHON, "-m", "hemirad", "--materials", junk, "-o", path_of("o.vtu"),
+                    "--rays", "1000", "--no-render"], capture_output=True, text=True, timeout=300)
+check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "junk.json" in p.stderr,
+      "CLI --materials junk: exit 2, one line (%s)" % p.stderr.strip()[-300:])
+for wrong in (42, 2.5, ["floor"], b"room.json"):
+    try:
+        hemirad.solve(box, rays=1000, materials=wrong)
+        got = None
+    except TypeError as e:
+        got = e
+    check(isinstance(got, TypeError) and isinstance(got, pipeline.PipelineError) and
+          all(t in str(got) for t in ("materials is", "str or os.PathLike", "dict",
+                                       "MaterialFile")),
+          "hemirad.solve(materials=%r): a TypeError naming the accepted types (%s)" % (wrong, got))
+try:
+    materials.apply(pipeline.cornell_box(2), 42)
+    got = None
+except TypeError as e:
+    got = str(e)
+check(got is not None and "str or os.PathLike" in got and "not int" in got,
+      "materials.apply(mesh, 42): TypeError (%s)" % got)
+grey = write("grey.json", '{"*": {"reflectance": 0.25}}')
+result = hemirad.solve(box, rays=1000, materials=pathlib.Path(grey))
+check(result.stats["Iterations"] >= 1 and
+      np.allclose(result.output.GetCellData().GetArray("Reflectance").GetTuple3(0), 0.25),
+      "materials= a pathlib.Path is read")
+
+# --- 100,000 keys: parsed and applied in seconds (linear). ---
+n = 100000
+corners = np.zeros((3 * n, 3))
+corners[:, 0] = np.repeat(np.arange(n), 3) + np.tile([0, 1, 0], n)
+corners[:, 1] = np.tile([0, 0, 1], n)
+mesh = polydata(corners, [(3 * i, 3 * i + 1, 3 * i + 2) for i in range(n)])
+readers.set_surfaces(mesh, np.arange(n), ["s%d" % i for i in range(n)])
+big = write("big.json", json.dumps({"s%d" % i: {"reflectance": (i % 1000) / 1000.0}
+                                    for i in range(n)}, indent=1))
+start = time.time()
+parsed = materials.load(big)
+parsed_in = time.time() - start
+counts = materials.apply(mesh, parsed)
+applied_in = time.time() - start - parsed_in
+refl = mesh.GetCellData().GetArray("Reflectance")
+check(len(counts) == n and refl.GetTuple3(12345)[0] == 0.345 and refl.GetTuple3(99999)[0] == 0.999,
+      "100,000 keys: every surface gets its own material")
+check(parsed_in + applied_in < 20.0,
+      "100,000 keys parsed in %.1f s and applied in %.1f s (bound 20 s; quadratic parsing took "
+      "18 s for 20,000)" % (parsed_in, applied_in))
 shutil.rmtree(work)
 finish()
