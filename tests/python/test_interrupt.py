@@ -1,8 +1,9 @@
 """Ctrl-C (SIGINT) during a solve from the command line: one line
 ("interrupted after N rays"), exit status 130, no stack trace (neither
 Python's nor the 'FATL Signal: SIGINT' of pvpython's logger), no output
-file; and hemirad.solve's progress callable stops a solve the same way
-(the filter's abort path: a partial result).
+file; during the write: "interrupted", the previous file intact; and
+hemirad.solve's progress callable stops a solve the same way (the filter's
+abort path: a partial result).
 
 The command line's stderr is a pseudo-terminal, so that its progress bar
 says when the rays are being shot: SIGINT is sent after that. (pvpython's
@@ -89,6 +90,20 @@ before = open(out, "rb").read()
 status, messages, text, shooting = interrupted_solve(out)
 check(code == 0 and status == 130 and open(out, "rb").read() == before,
       "interrupted over a previous result: that file is untouched")
+
+# SIGINT while the result is being written (a large mesh, once its temporary
+# file appears): "interrupted", exit 130, the previous file intact.
+p = subprocess.Popen([PVPYTHON, "-m", "hemirad", "--resolution", "96", "--rays", "100000",
+                      "--threshold", "0", "--no-render", "-o", out], cwd=work,
+                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+while not glob.glob(os.path.join(work, ".never.vtu.*.tmp")) and p.poll() is None:
+    time.sleep(0.001)
+p.send_signal(signal.SIGINT)
+_, err = p.communicate(timeout=300)
+check(p.returncode == 130 and err.strip() == "interrupted" and open(out, "rb").read() == before
+      and not glob.glob(os.path.join(work, ".*")),
+      "SIGINT while writing: 'interrupted', exit 130, the previous file intact, no temporary "
+      "file (%s, %s)" % (p.returncode, err.strip()[-200:]))
 
 # hemirad.solve: a progress callable returning True stops the solve through
 # the filter's abort path.

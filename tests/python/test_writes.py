@@ -5,7 +5,8 @@ exit status 2, the previous file intact and no temporary file left.
 Runs as root, which ignores permission bits: the unwritable targets are a
 path under a regular file and a path in /proc; the full device is /dev/full
 (which must stay a device) and, for a write into a directory that fails part
-way, a file-size limit (RLIMIT_FSIZE) on the process. Then a SIGKILL while
+way, a file-size limit (RLIMIT_FSIZE) on the process and, where root may
+mount one, a full 64 KiB tmpfs. Then a SIGKILL while
 the result is being written, and two processes writing the same -o at once:
 the target is always the old file or a complete new one, read back by
 vtkXMLUnstructuredGridReader with its cell count.
@@ -132,6 +133,23 @@ for name, limit in (("full.vtu", 65536), ("full.vtp", 65536)):
     else:
         check(open(path).read() == "the previous file\n", "%s: the previous file is intact" % name)
     check(not temporaries(), "%s: no temporary file left" % name)
+# A full file system: a 64 KiB tmpfs, where this machine lets root mount one.
+small = os.path.join(work, "small")
+os.mkdir(small)
+if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", small],
+                  capture_output=True).returncode == 0:
+    try:
+        path = os.path.join(small, "x.vtu")
+        old_result(os.path.join("small", "x.vtu"))
+        code, out, err = cli("--resolution", 16, *QUICK, "-o", path)
+        check(code == 2 and one_error(err, "cannot write '%s'" % path, "no space left on device")
+              and read_cells(path) == cells(2) and not temporaries(small),
+              "a full file system: exit 2, one line, the previous file intact, no temporary file "
+              "(%s)" % err.strip()[-300:])
+    finally:
+        subprocess.run(["umount", small])
+else:
+    print("skipped: a full tmpfs (mounting is not allowed here)")
 pieces = os.path.join(work, "pieces.pvtu")
 code, out, err = cli("--resolution", 16, *QUICK, "-o", pieces, limit=65536)
 check(code == 2 and one_error(err, "cannot write '%s'" % os.path.join(work, "pieces_0.vtu"),
