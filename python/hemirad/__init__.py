@@ -13,9 +13,11 @@
 - ``pvpython -m hemirad --help``: the command line (:mod:`hemirad.__main__`).
 
 Modules import each other in one direction only (tests/python/test_imports.py
-checks there is no cycle): errors <- options, readers, render; readers <-
-materials; all of those <- pipeline <- parallel; options, pipeline <- api;
-everything <- __main__ (the command line) <- pvbatch_main.
+checks there is no cycle): errors <- atomic (every file written whole or not
+at all), mesh_checks (mesh files checked before VTK reads them); those <-
+options, readers, render; readers <- materials; all of those <- pipeline <-
+parallel; options, pipeline <- api; everything <- __main__ (the command
+line) <- pvbatch_main.
 """
 from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity  # noqa: F401
 from .api import Solution, solve  # noqa: F401
