@@ -101,8 +101,10 @@ def run_vtk_writer(writer, path, shown=None):
 
     In memory because ParaView 5.11's XML writers crash (a double free in
     vtkXMLUnstructuredDataWriter::DeletePositionArrays) when a write fails
-    part way, as on a full disk; Python's write reports the error instead.
-    The cost: the file's bytes in memory (inline binary is base64 text)."""
+    part way, as on a full disk, and vtkPNGWriter deletes the file it was
+    writing when it runs out of space (as root, a target /dev/full itself);
+    Python's write reports the error instead. The cost: the file's bytes in
+    memory (inline binary is base64 text)."""
     shown = shown or path
     if hasattr(writer, "SetWriteToOutputString"):
         writer.SetWriteToOutputString(1)

@@ -3,10 +3,10 @@
 exit status 2, the previous file intact and no temporary file left.
 
 Runs as root, which ignores permission bits: the unwritable targets are a
-path under a regular file and a path in /proc; the full device is /dev/full
-(which must stay a device) and, for a write into a directory that fails part
-way, a file-size limit (RLIMIT_FSIZE) on the process and, where root may
-mount one, a full 64 KiB tmpfs. Then a SIGKILL while
+path under a regular file and a path in /proc; the full device is a node
+like /dev/full's (which must stay a device); a write into a directory that
+fails part way is cut by a file-size limit (RLIMIT_FSIZE) on the process
+and, where root may mount one, by a full 64 KiB tmpfs. Then a SIGKILL while
 the result is being written, and two processes writing the same -o at once:
 the target is always the old file or a complete new one, read back by
 vtkXMLUnstructuredGridReader with its cell count.
@@ -82,6 +82,15 @@ def old_result(name, resolution=2):
 # --- Targets that cannot be written: one line, exit 2, nothing left behind. ---
 with open(os.path.join(work, "afile"), "w") as f:
     f.write("a regular file\n")
+# A full device of our own (the node of /dev/full, char 1, 7): vtkPNGWriter
+# deletes its file when it runs out of space, and as root that file was
+# /dev/full itself (--render /dev/full did so before hemirad.atomic).
+# /dev/full where mknod is not allowed.
+FULL = os.path.join(work, "full")
+try:
+    os.mknod(FULL, 0o666 | stat.S_IFCHR, os.makedev(1, 7))
+except OSError:
+    FULL = "/dev/full"
 FLAGS = (("-o", ".vtu"), ("--prepare", ".vtp"), ("--glyphs", ".vtu"), ("--plot", ".png"))
 TARGETS = (("adir{}", "is a directory"), ("afile/x{}", "'afile' is not a directory"),
            ("/proc/hemirad-test{}", "no such file or directory"),
@@ -91,7 +100,7 @@ for ext in (".vtu", ".vtp", ".png"):
 for flag, ext in FLAGS:
     targets = [(t.format(ext), cause) for t, cause in TARGETS]
     if flag in ("-o", "--plot"):  # the others must end with .vtp / .vtu
-        targets.append(("/dev/full", "no space left on device"))
+        targets.append((FULL, "no space left on device"))
     for name, cause in targets:
         args = ["--resolution", 2, *QUICK, "--strategy", "VisibleSurface"]
         args += ["-o", name] if flag == "-o" else ["-o", "ok.vtu", flag, name]
@@ -102,11 +111,11 @@ for flag, ext in FLAGS:
               % (flag, name, cause, code, err.strip()[-300:]))
 check(all(not os.listdir(os.path.join(work, "adir" + ext)) for ext in (".vtu", ".vtp", ".png")),
       "the directory targets are left as they were")
-check(stat.S_ISCHR(os.stat("/dev/full").st_mode), "/dev/full is still a device, not replaced")
+check(stat.S_ISCHR(os.stat(FULL).st_mode), "%s is still a device, not replaced" % FULL)
 check(not temporaries() and not glob.glob(os.path.join(tempfile.gettempdir(), ".full.*.tmp")),
       "no temporary file left (%s)" % temporaries())
 if XVFB:
-    for target, cause in (("adir.png", "is a directory"), ("/dev/full", "no space left on device")):
+    for target, cause in (("adir.png", "is a directory"), (FULL, "no space left on device")):
         code, out, err = cli("--resolution", 2, "--rays", 20000, "--threshold", 0, "-o", "ok.vtu",
                              "--render", target, xvfb=True)
         check(code == 2 and one_error(err, "cannot write '%s'" % target, cause),
