@@ -7,8 +7,6 @@ options of :mod:`hemirad.options`) -> write_vtu / write_vtp -> pictures
 ``hemirad.solve`` returning (output, warnings). The readers' and pictures'
 functions are here too, for the scripts that use them as pipeline.<name>.
 """
-import os
-
 from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkUnstructuredGrid
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
@@ -18,6 +16,7 @@ from . import materials as _materials
 from . import options as _options
 from . import readers
 from .HemiRadFilters import vtkHemisphereRadiosity
+from .atomic import run_vtk_writer, write_atomically
 from .errors import PipelineError, collect, strip_vtk_prefix
 from .options import STRATEGIES
 from .readers import cornell_box, read_surface
@@ -85,15 +84,20 @@ def make_filter(surface, settings):
 def run_filter(surface, settings):
     """Runs vtkHemisphereRadiosity on a vtkPolyData: (output, hemispheres,
     warnings). settings: options.resolve's dict (its progress callable, if
-    any, is called as the solve advances). Raises PipelineError with the
-    filter's message when it rejects the input."""
+    any, is called as progress(fraction, text) as the solve advances; when it
+    returns True the solve stops at its next poll, at most 65536 rays later,
+    with a partial result: Partial = 1 and a warning "the solve was aborted
+    after N of M rays"). Raises PipelineError with the filter's message when
+    it rejects the input."""
     f = make_filter(surface, settings)
     errors = collect(f, vtkCommand.ErrorEvent)
     warnings = collect(f, vtkCommand.WarningEvent)
     progress = settings.get("progress")
     if progress:
-        f.AddObserver(vtkCommand.ProgressEvent,
-                      lambda caller, ev: progress(caller.GetProgress(), caller.GetProgressText()))
+        def on_progress(caller, ev):
+            if progress(caller.GetProgress(), caller.GetProgressText()):
+                caller.SetAbortExecute(1)  # polled by the solve: a partial result, Partial = 1
+        f.AddObserver(vtkCommand.ProgressEvent, on_progress)
     f.Update()
     if errors:
         raise PipelineError(strip_vtk_prefix(errors[0]))
@@ -136,25 +140,26 @@ def to_unstructured_grid(polydata):
 
 
 def _write(writer, data, path):
-    """Writes inline binary, not appended: Debian 12's expat security update
-    (reparse deferral) breaks ParaView 5.11's reading of appended XML data,
-    so files in appended mode would not open in ParaView on such machines."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    writer.SetFileName(path)
+    """Writes `data` with an XML writer, atomically (see hemirad.atomic).
+
+    Inline binary, not appended: Debian 12's expat security update (reparse
+    deferral) breaks ParaView 5.11's reading of appended XML data, so files
+    in appended mode would not open in ParaView on such machines."""
     writer.SetInputData(data)
     writer.SetDataModeToBinary()
     writer.SetCompressorTypeToZLib()
-    if not writer.Write():
-        raise PipelineError("cannot write '%s'" % path)
+    write_atomically(path, lambda temporary: run_vtk_writer(writer, temporary, path))
 
 
 def write_vtu(polydata, path):
-    """Writes a vtkPolyData as .vtu (an unstructured grid, cell and field data kept)."""
+    """Writes a vtkPolyData as .vtu (an unstructured grid, cell and field data
+    kept), atomically; PipelineError naming the path and the cause."""
     _write(vtkXMLUnstructuredGridWriter(), to_unstructured_grid(polydata), path)
 
 
 def write_vtp(polydata, path):
-    """Writes a vtkPolyData as .vtp."""
+    """Writes a vtkPolyData as .vtp, atomically; PipelineError naming the path
+    and the cause."""
     _write(vtkXMLPolyDataWriter(), polydata, path)
 
 
@@ -206,18 +211,20 @@ def _array_value(a):
 
 
 def summary(data, seconds=None):
-    """One line: patches, rays, iterations, seconds, estimated error, energy balance."""
-    emitted = sum(field_value(data, "TotalEmittedPower") or (0, 0, 0))
-    unshot = sum(field_value(data, "UnshotPower") or (0, 0, 0))
-    error = field_value(data, "EstimatedError")
+    """One line: patches, rays, iterations, seconds, estimated error, energy
+    balance (0 and '-' for what an empty result has no field data for)."""
+    def value(name, default=0):
+        v = field_value(data, name)
+        return default if v is None else v
+    emitted = sum(value("TotalEmittedPower", (0, 0, 0)))
+    unshot = sum(value("UnshotPower", (0, 0, 0)))
+    error = value("EstimatedError")
     return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, estimated error %s, "
             "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
-                data.GetNumberOfCells(), field_value(data, "TransportRays"),
-                field_value(data, "Iterations"), field_value(data, "SolveSeconds"),
-                "" if seconds is None else " (%.2f s total)" % seconds,
+                data.GetNumberOfCells(), value("TransportRays"), value("Iterations"),
+                value("SolveSeconds"), "" if seconds is None else " (%.2f s total)" % seconds,
                 ("%.2g%%" % (100 * error) if error else "unknown") +
-                (" (target reached)" if field_value(data, "TargetReached") else ""),
-                unshot / emitted if emitted > 0 else 0.0,
-                field_value(data, "EnergyBalanceError"), field_value(data, "Strategy"),
-                field_value(data, "Seed"),
-                "" if field_value(data, "Converged") else " (not converged)"))
+                (" (target reached)" if value("TargetReached") else ""),
+                unshot / emitted if emitted > 0 else 0.0, value("EnergyBalanceError"),
+                value("Strategy", "-"), value("Seed"),
+                "" if value("Converged", 1) else " (not converged)"))
