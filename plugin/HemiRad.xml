@@ -131,7 +131,8 @@
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
         <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
           strategy's hemisphere probe rays (at most half) come out of this budget. The error of
-          Radiosity falls like 1/sqrt(Rays); the run time grows linearly with it.</Documentation>
+          Radiosity falls like 1/sqrt(Rays) or faster; the run time grows linearly with it. With
+          TargetError set, the most rays the solve may spend.</Documentation>
       </IdTypeVectorProperty>
       <DoubleVectorProperty name="TargetError" command="SetTargetError" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="1"/>

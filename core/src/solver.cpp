@@ -271,6 +271,13 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
              transport / least,
              std::max<uint64_t>(kPilotBatchRays, kPilotRaysPerPatch * scene_.patchCount())));
   uint64_t left = transport, seriesRays = 0;
+  if (opt_.convergenceThreshold > kUnshotShare * opt_.targetError)
+    res_.warnings.push_back("ConvergenceThreshold " + formatNumber(opt_.convergenceThreshold) +
+                            " leaves up to that fraction of the light unshot, a bias more than a "
+                            "tenth of TargetError " +
+                            formatNumber(opt_.targetError) +
+                            " that no error estimate shows; lower it to " +
+                            formatNumber(kUnshotShare * opt_.targetError) + " or less");
   for (uint32_t b = 0; b < kMaxTargetBatches && left >= size; ++b) {
     std::ostringstream phase;
     phase << "Shooting rays: batch " << done_ + 1 << " (estimated error ";
@@ -279,8 +286,8 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
     if (!runBatch(runner, b, size, phase.str())) return;
     left -= size;
     seriesRays += size;
-    if (worstUnshot_ > kUnshotShare * opt_.targetError && !iterationsReached_ &&
-        2 * size <= left / least) {
+    if (notConverged_ > 0 && worstUnshot_ > kUnshotShare * opt_.targetError &&
+        !iterationsReached_ && 2 * size <= left / least) {
       // The batch spent its rays with more power unshot than a tenth of the
       // target: every batch of this size misses about that much light
       // alike, a bias no spread shows. Twice the size, afresh.

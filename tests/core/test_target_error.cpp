@@ -158,3 +158,29 @@ TEST(TargetError, BatchesTooSmallToConvergeAreSetAside) {
   // error of 7% (measured).
   EXPECT_LT(std::sqrt(e2 / (3.0 * r.radiosity.size())) / 20.0, 1.25 * 0.05);
 }
+
+TEST(TargetError, TwoFacingSquaresReachTheirAnalyticRadiosity) {
+  // Two parallel unit squares a unit apart, each emitting 1 with
+  // reflectance 0.5: B = 1 + 0.5 F B on both, B = 1 / (1 - 0.5 F). An
+  // open scene (most light escapes) with every default option on.
+  SceneDescription d = test::parallelSquares(1.0);
+  d.emission[1] = glm::dvec3(1.0);
+  for (auto& r : d.reflectance) r = glm::dvec3(0.5);
+  const Scene scene(d);
+  const double F = test::parallelRectanglesF(1, 1, 1), B = 1.0 / (1.0 - 0.5 * F);
+  for (const double target : {0.0004, 0.0002}) {
+    SCOPED_TRACE(target);
+    UniformSampler sampler;
+    SolverOptions o = options(target, 50000000, 21);
+    o.convergenceThreshold = 1e-6;
+    o.controlVariate = true;
+    const SolverResult r = solve(scene, sampler, o);
+    ASSERT_TRUE(r.targetReached);
+    EXPECT_GT(r.batchHistory.size(), 8u);  // the pilot alone is not enough
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+    double e2 = 0.0;
+    for (const auto& b : r.radiosity)
+      for (int c = 0; c < 3; ++c) e2 += (b[c] - B) * (b[c] - B);
+    EXPECT_LT(std::sqrt(e2 / (3.0 * r.radiosity.size())) / B, 1.25 * target);
+  }
+}
