@@ -2,6 +2,8 @@
 
     pvpython bench/calibration.py [--quick] [--seeds N] [--scenes a,b] [--name calibration]
 
+(--quick: cornell_r4, 4 seeds, the 5% target; for bench/run.sh --quick.)
+
 Per bench scene, with the default settings, against the reference of
 strategies.py (the furnace: exact):
 - coverage: the fraction of (patch, channel) values within RadiosityError95
@@ -85,9 +87,9 @@ def needed_rays(fixed, error):
     return r0 * (e0 / error) ** (1.0 / a), a
 
 
-def target_rows(name, pd, ref, area, seeds, fixed, cap):
+def target_rows(name, pd, ref, area, seeds, fixed, cap, targets):
     rows = []
-    for target in TARGETS:
+    for target in targets:
         true2, traced, reached = 0.0, [], 0
         for seed in seeds:
             r = run(pd, seed, rays=cap, target_error=target)
@@ -139,7 +141,8 @@ def main():
     ap.add_argument("--cap", type=float, default=2e8, help="Rays of the TargetError runs (a cap)")
     ap.add_argument("--name", default="calibration")
     args = ap.parse_args()
-    names = args.scenes.split(",") if args.scenes else SCENES
+    # --quick: the scene whose reference the quick paired.py run computed.
+    names = args.scenes.split(",") if args.scenes else (["cornell_r4"] if args.quick else SCENES)
     builders = {n: (b, e) for n, b, e in scene_lib.all_scenes(False) + scene_lib.all_scenes(True)}
     seeds = list(range(301, 301 + (4 if args.quick else args.seeds)))
     rows = []
@@ -153,7 +156,8 @@ def main():
                 name, pd, os.path.join(args.out, "cache"), 200000 if args.quick else 2000000)
         fixed = fixed_rows(name, pd, ref, area, seeds)
         rows += fixed
-        rows += target_rows(name, pd, ref, area, seeds, fixed, int(args.cap))
+        rows += target_rows(name, pd, ref, area, seeds, fixed, int(args.cap),
+                            TARGETS[:1] if args.quick else TARGETS)
     keys = sorted({k for r in rows for k in r})
     write_rows(os.path.join(args.out, args.name + ".csv"), [{k: r.get(k, "") for k in keys} for r in rows])
     report(rows, args.out, args.name)
