@@ -21,5 +21,6 @@ line) <- pvbatch_main.
 """
 from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity  # noqa: F401
 from .api import Solution, solve  # noqa: F401
+from .errors import HemiRadWarning  # noqa: F401
 
-__all__ = ["Solution", "solve", "vtkCornellBoxSource", "vtkHemisphereRadiosity"]
+__all__ = ["HemiRadWarning", "Solution", "solve", "vtkCornellBoxSource", "vtkHemisphereRadiosity"]

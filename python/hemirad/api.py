@@ -5,20 +5,23 @@ For pvpython (or pvbatch) scripts without ParaView proxies::
     import hemirad
     from hemirad import pipeline
     mesh = pipeline.read_surface("room.obj")          # any vtkPolyData will do
-    out, stats = hemirad.solve(mesh, strategy="Auto", rays=2_000_000, seed=1,
+    out, stats = hemirad.solve(mesh, target_error=0.02, rays=50_000_000, seed=1,
                                materials="room.json")
-    print(stats["Iterations"], stats["UnshotPower"])  # every field-data value
+    print(stats["EstimatedError"], stats["UnshotPower"])  # every field-data value
     pipeline.write_vtu(out, "room.vtu")
 
 The returned object unpacks as (output, stats) and also carries
 ``.hemispheres`` (the filter's second port) and ``.warnings``. The options
 are those of :data:`hemirad.options.OPTIONS` (the engine's settings table).
 """
+import warnings as _warnings
+
 from . import options as _options
 from . import pipeline
+from .errors import HemiRadWarning
 from .options import OPTIONS
 
-__all__ = ["OPTIONS", "Solution", "solve"]
+__all__ = ["OPTIONS", "HemiRadWarning", "Solution", "solve"]
 
 
 class Solution(tuple):
@@ -33,7 +36,8 @@ class Solution(tuple):
     EnergyBalanceError, Iterations, TransportRays, SubdivisionRays,
     SolveSeconds, Strategy, Seed, Converged, Partial, MaxLevel.
     hemispheres: vtkPolyData of hemisphere glyphs (empty for Uniform).
-    warnings: the filter's warnings (list of str).
+    warnings: the filter's warnings (list of str); hemirad.solve also issues
+    each one through Python's warnings module as a HemiRadWarning.
     """
 
     def __new__(cls, output, stats, hemispheres, warnings):
@@ -70,8 +74,10 @@ def solve(polydata, **options):
     """
     settings = _options.resolve(options, "hemirad.solve()")
     surface = pipeline.prepare(polydata, settings)
-    out, glyphs, warnings = pipeline.run_filter(surface, settings)
-    return Solution(out, pipeline.field_values(out), glyphs, warnings)
+    out, glyphs, messages = pipeline.run_filter(surface, settings)
+    for message in messages:
+        _warnings.warn(message, HemiRadWarning, stacklevel=2)
+    return Solution(out, pipeline.field_values(out), glyphs, messages)
 
 
 solve.__doc__ = solve.__doc__.format(options=_options.describe(" " * 6))

@@ -10,6 +10,12 @@ class PipelineError(RuntimeError):
     """A problem with the user's input or options, reported without a traceback."""
 
 
+class HemiRadWarning(UserWarning):
+    """A warning of the solve (suspicious geometry, a budget that stopped it,
+    a target not reached), issued by hemirad.solve through Python's
+    warnings module; filter it with warnings.simplefilter(..., HemiRadWarning)."""
+
+
 def collect(obj, event):
     """Observes error or warning events of a VTK object; returns the list
     their messages are appended to."""

@@ -1,4 +1,5 @@
 """hemirad.solve: the Python API without proxies (output, statistics dict, hemispheres)."""
+import warnings
 import numpy as np
 
 import hemirad
@@ -54,8 +55,14 @@ dark = hemirad.solve(parallel_squares(), strategy="Uniform", rays=1000)
 check(dark.warnings == [], "no warnings for a lit scene")
 unlit = parallel_squares()
 unlit.GetCellData().RemoveArray("Emission")
-check(any("no patch emits" in w for w in hemirad.solve(unlit, rays=1000).warnings),
+with warnings.catch_warnings(record=True) as issued:
+    warnings.simplefilter("always")
+    unlit_solution = hemirad.solve(unlit, rays=1000)
+check(any("no patch emits" in w for w in unlit_solution.warnings),
       "the filter's warnings are in Solution.warnings")
+check([str(w.message) for w in issued if issubclass(w.category, hemirad.HemiRadWarning)] ==
+      unlit_solution.warnings and all(w.filename == __file__ for w in issued),
+      "each warning is issued through Python's warnings module, at the caller's line")
 
 seen = []
 hemirad.solve(scene, rays=20000, progress=lambda f, text: seen.append((f, text)))
