@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Sets up (installs missing Debian packages, builds) and runs HemiRad.
-#   ./run.sh                      Cornell box to 2% estimated error -> out/cornell_box.vtu + .png
-#                                 (the same as ./run.sh --target-error 0.02 --rays 2e7)
+#   ./run.sh                      Cornell box to 1% estimated error -> out/cornell_box.vtu + .png
+#                                 (the same as ./run.sh --target-error 0.01 --rays 2e7)
 #   ./run.sh SCENE -o OUT.vtu [--rays N] [--seed S] [--png PNG] ...   (./run.sh --help)
 set -euo pipefail
 root=$(cd "$(dirname "$0")" && pwd)
 "$root/scripts/setup.sh"
 export PYTHONPATH="$root/build/python${PYTHONPATH:+:$PYTHONPATH}"
-# The demo asks for an accuracy, not a ray count: 2%, at most 2e7 rays.
-if [ $# -eq 0 ]; then set -- --target-error 0.02 --rays 2e7; fi
+# The demo asks for an accuracy, not a ray count: 1% (patches: median under 2%, 90th
+# percentile under 4%), at most 2e7 rays.
+if [ $# -eq 0 ]; then set -- --target-error 0.01 --rays 2e7; fi
 # pvpython renders through X: give it a virtual display when there is none.
 if [ -z "${DISPLAY:-}" ]; then
   exec xvfb-run -a -s "-screen 0 1280x1024x24" pvpython -m hemirad "$@"

@@ -7,6 +7,8 @@ options of :mod:`hemirad.options`) -> write_vtu / write_vtp -> pictures
 ``hemirad.solve`` returning (output, warnings). The readers' and pictures'
 functions are here too, for the scripts that use them as pipeline.<name>.
 """
+import numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkUnstructuredGrid
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
@@ -210,9 +212,25 @@ def _array_value(a):
     return row[0] if len(row) == 1 else tuple(row)
 
 
+def patch_errors(data):
+    """Median and 90th percentile over the non-emitting patches with light of
+    each patch's relative standard error (of the mean over RGB), or None."""
+    cd = data.GetCellData()
+    arrays = [cd.GetArray(n) for n in ("Radiosity", "RadiosityStdError", "Emission")]
+    if any(a is None for a in arrays) or data.GetNumberOfCells() == 0:
+        return None
+    b, se, e = (vtk_to_numpy(a).reshape(data.GetNumberOfCells(), -1).mean(1) for a in arrays)
+    keep = (e <= 0) & (b > 0)
+    if not keep.any():
+        return None
+    rel = se[keep] / b[keep]
+    return float(numpy.median(rel)), float(numpy.percentile(rel, 90))
+
+
 def summary(data, seconds=None):
-    """One line: patches, rays, iterations, seconds, estimated error, energy
-    balance (0 and '-' for what an empty result has no field data for)."""
+    """One line: patches, rays, iterations, seconds, estimated error (and the
+    patches' median and 90th percentile), energy balance (0 and '-' for what
+    an empty result has no field data for)."""
     def value(name, default=0):
         v = field_value(data, name)
         return default if v is None else v
@@ -224,7 +242,10 @@ def summary(data, seconds=None):
                 data.GetNumberOfCells(), value("TransportRays"), value("Iterations"),
                 value("SolveSeconds"), "" if seconds is None else " (%.2f s total)" % seconds,
                 ("%.2g%%" % (100 * error) if error else "unknown") +
-                (" (target reached)" if value("TargetReached") else ""),
+                (" (target reached)" if value("TargetReached") else "") +
+                ("" if not error or patch_errors(data) is None else
+                 " (patches: median %.2g%%, 90th percentile %.2g%%)" %
+                 tuple(100 * x for x in patch_errors(data))),
                 unshot / emitted if emitted > 0 else 0.0, value("EnergyBalanceError"),
                 value("Strategy", "-"), value("Seed"),
                 "" if value("Converged", 1) else " (not converged)"))
