@@ -94,6 +94,10 @@ def run_filter(surface, settings):
     f = make_filter(surface, settings)
     errors = collect(f, vtkCommand.ErrorEvent)
     warnings = collect(f, vtkCommand.WarningEvent)
+    # The executive's "returned failure for request: vtkInformation ..." (a
+    # ten-line dump after every rejected input) goes to an observer too, so
+    # only the filter's own message reaches the user.
+    collect(f.GetExecutive(), vtkCommand.ErrorEvent)
     progress = settings.get("progress")
     if progress:
         def on_progress(caller, ev):

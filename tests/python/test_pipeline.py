@@ -9,6 +9,7 @@ import numpy as np
 from hemirad import pipeline, vtkCornellBoxSource
 from hemirad.__main__ import ProgressBar, parser
 from testing import cell_array, check, field, finish, png_pixels, polydata
+from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
@@ -109,6 +110,19 @@ code, out, err = cli(empty, "-o", "empty_out.vtu")
 check(code == 0 and read_vtu(os.path.join(work, "empty_out.vtu")).GetNumberOfCells() == 0,
       "only vertex cells: exit 0 and an empty VTU (%s)" % err.strip()[-200:])
 check("Ignored 2 vertex cells: " in err, "only vertex cells: the warning says they were ignored")
+# An input the filter rejects: the filter's message alone, one line, without
+# the executive's "returned failure for request: vtkInformation" dump.
+bad = vtkPolyData()
+bad.DeepCopy(scene)
+bad_reflectance = bad.GetCellData().GetArray("Reflectance")
+bad_reflectance.SetComponent(25, 0, 1.5)
+w.SetFileName(os.path.join(work, "bad.vtp"))
+w.SetInputData(bad)
+w.Write()
+code, out, err = cli(os.path.join(work, "bad.vtp"), "-o", "x.vtu", "--rays", 1000)
+check(code == 2 and "cell 25: Reflectance array" in err and "vtkInformation" not in err and
+      "vtkExecutive" not in err and len(err.strip().splitlines()) == 1,
+      "a rejected input is one line, no executive dump (%s)" % err.strip()[-300:])
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5; it must be an integer in [0, 2^63 - 1]" in err,
       "a negative seed is refused, not clamped")
