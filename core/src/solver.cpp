@@ -407,10 +407,11 @@ void Solve::finish() {
     res_.warnings.push_back("no patch emits light: every radiosity is zero");
   if (scene_.coincidentPatchCount() > 0) warnCoincident();
   if (res_.aborted)
-    res_.warnings.push_back("the solve was aborted after " + std::to_string(res_.tracedRayCount) +
-                            " of " + std::to_string(opt_.rays) + " rays: the result is partial (" +
-                            std::to_string(done_) + " of " + std::to_string(batches_) + " batches" +
-                            (done_ <= 1 ? ", the error estimate is unreliable" : "") + ")");
+    res_.warnings.push_back(
+        "the solve was aborted after " + std::to_string(res_.tracedRayCount) + " of " +
+        std::to_string(opt_.rays) + " rays: the result is partial (" + std::to_string(done_) +
+        (opt_.targetError > 0.0 ? "" : " of " + std::to_string(batches_)) + " batches" +
+        (done_ <= 1 ? ", the error estimate is unreliable" : "") + ")");
   // With threshold 0 the budget is meant to end the solve: no warning then.
   if (notConverged_ > 0 && !res_.aborted && opt_.convergenceThreshold > 0.0) warnNotConverged();
 }
