@@ -23,6 +23,7 @@ import time
 import hemirad
 from hemirad import pipeline
 from testing import check, finish
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 
 PVPYTHON = shutil.which("pvpython")
 work = tempfile.mkdtemp(prefix="hemirad-interrupt-")
@@ -100,10 +101,24 @@ while not glob.glob(os.path.join(work, ".never.vtu.*.tmp")) and p.poll() is None
     time.sleep(0.001)
 p.send_signal(signal.SIGINT)
 _, err = p.communicate(timeout=300)
-check(p.returncode == 130 and err.strip() == "interrupted" and open(out, "rb").read() == before
+# On a loaded machine the signal may land just after the rename: then the
+# new file is there, whole (the atomic write's promise: the old file or a
+# complete new one, never a broken one).
+after = open(out, "rb").read()
+if after != before:
+    reader = vtkXMLUnstructuredGridReader()
+    reader.SetFileName(out)
+    reader.Update()
+    whole = reader.GetErrorCode() == 0 and reader.GetOutput().GetNumberOfCells() == 19 * 96 * 96
+else:
+    whole = True
+check(p.returncode == 130 and err.strip() == "interrupted" and whole
       and not glob.glob(os.path.join(work, ".*")),
-      "SIGINT while writing: 'interrupted', exit 130, the previous file intact, no temporary "
-      "file (%s, %s)" % (p.returncode, err.strip()[-200:]))
+      "SIGINT while writing: 'interrupted', exit 130, the previous file intact (or, the signal "
+      "just after the rename, the complete new one), no temporary file (%s, %s, %s, left: %s)"
+      % (p.returncode, err.strip()[-200:], ("old file" if after == before else "new file, whole"
+                                            if whole else "new file, broken"),
+         glob.glob(os.path.join(work, ".*"))))
 
 # hemirad.solve: a progress callable returning True stops the solve through
 # the filter's abort path.
