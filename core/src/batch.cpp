@@ -61,6 +61,7 @@ BatchRunner::BatchRunner(const Scene& scene, Sampler& sampler, const Estimator& 
   // The control variate's gathering assumes symmetric visibility, which a
   // surface modelled twice breaks (as for bidirectional transfers).
   fieldGathers_ = options.controlVariate && scene.coincidentPatchCount() == 0;
+  mixesLines_ = options.estimator == EstimatorKind::Bidirectional;
   // Patches without area (no triangle left) neither shoot nor receive.
   for (const Patch& P : scene.patches()) {
     hasArea_.push_back(P.triangleCount > 0 && P.area > 0.0);
@@ -232,7 +233,7 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
                               ? RayOutcome::Miss
                               : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
             rec.delivered = 1.0;
-            rec.reverseDensity = rec.outcome == RayOutcome::Front
+            rec.reverseDensity = mixesLines_ && rec.outcome == RayOutcome::Front
                                      ? reverseDensity(plan, hit.patch, hit.triangle, dir)
                                      : 1.0;
             if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() &&
@@ -251,7 +252,9 @@ void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
 // triangle's frame, the side it was met from mirrored onto the normal.
 double BatchRunner::reverseDensity(const IterationPlan& plan, uint32_t j, uint32_t triangle,
                                    const glm::dvec3& dir) const {
-  if (plan.counts[j] == 0 || sampler_.cosineDistributed(j)) return 1.0;
+  // Read only for lines both ends of which are two-way (and for next-event
+  // emitters, which are): nothing to look up otherwise.
+  if (plan.counts[j] == 0 || !twoWay_[j] || sampler_.cosineDistributed(j)) return 1.0;
   const Frame frame = scene_.patch(j).planar
                           ? frames_[j]
                           : turnedFrame(frames_[j], scene_.triangleNormal(triangle));

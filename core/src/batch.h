@@ -128,8 +128,9 @@ class BatchRunner {
   std::vector<double> shootingArea_;  ///< m^2 per patch: area times the faces that shoot
   std::vector<uint8_t> twoWay_;       ///< per patch: IterationView::twoWay
   bool fieldGathers_ = false;         ///< the control variate may be used (no coincident patches)
-  std::vector<uint8_t> hasArea_;      ///< per patch: it has triangles of positive area
-  uint64_t areaPatches_ = 0;          ///< how many have
+  bool mixesLines_ = false;       ///< the estimator reads RayRecord::reverseDensity (Bidirectional)
+  std::vector<uint8_t> hasArea_;  ///< per patch: it has triangles of positive area
+  uint64_t areaPatches_ = 0;      ///< how many have
   std::unique_ptr<DirectLight> direct_;  ///< null without SolverOptions::directLight
 };
 

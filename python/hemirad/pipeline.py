@@ -241,15 +241,15 @@ def summary(data, seconds=None):
     emitted = sum(value("TotalEmittedPower", (0, 0, 0)))
     unshot = sum(value("UnshotPower", (0, 0, 0)))
     error = value("EstimatedError")
+    spread = patch_errors(data) if error else None
     return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, estimated error %s, "
             "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
                 data.GetNumberOfCells(), value("TransportRays"), value("Iterations"),
                 value("SolveSeconds"), "" if seconds is None else " (%.2f s total)" % seconds,
                 ("%.2g%%" % (100 * error) if error else "unknown") +
                 (" (target reached)" if value("TargetReached") else "") +
-                ("" if not error or patch_errors(data) is None else
-                 " (patches: median %.2g%%, 90th percentile %.2g%%)" %
-                 tuple(100 * x for x in patch_errors(data))),
+                ("" if spread is None else " (patches: median %.2g%%, 90th percentile %.2g%%)" %
+                 tuple(100 * x for x in spread)),
                 unshot / emitted if emitted > 0 else 0.0, value("EnergyBalanceError"),
                 value("Strategy", "-"), value("Seed"),
                 "" if value("Converged", 1) else " (not converged)"))
