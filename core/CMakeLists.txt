@@ -11,6 +11,8 @@ add_library(hemirad_core STATIC
   src/philox_points.cpp
   src/sobol_points.cpp
   src/ray_plan.cpp
+  src/ray_caster.cpp
+  src/view_factors.cpp
   src/sampling.cpp
   src/scene.cpp
   src/settings.cpp

@@ -5,6 +5,7 @@ add_executable(hemirad_core_tests
   core/test_points.cpp
   core/test_variance_reduction.cpp
   core/test_target_error.cpp
+  core/test_view_factors.cpp
   core/test_scene.cpp
   core/test_solver.cpp
   core/test_hemisphere.cpp

@@ -13,6 +13,7 @@
 #include "hemirad/ray_plan.h"
 #include "hemirad/sampler.h"
 #include "hemirad/scene.h"
+#include "ray_caster.h"
 
 namespace hemirad::detail {
 
@@ -190,61 +191,44 @@ bool BatchRunner::shoot(State& s, const Progress& progress, BatchOutput& out) {
 // each ray is a pure function of its (stream, patch, index).
 void BatchRunner::trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
                         std::vector<RayRecord>& records) const {
-  const bool twoSided = scene_.options().twoSided;
-  const auto& patches = scene_.patches();
   const auto& offsets = plan.offsets;
+  const RayCaster caster(scene_, sampler_, points_, frames_);
   tbb::parallel_for(
       tbb::blocked_range<uint64_t>(begin, end, 256), [&](const tbb::blocked_range<uint64_t>& r) {
         std::vector<DirectionSample> dirs;
-        std::vector<double> starts;  // kOriginTriangle, kOriginU, kOriginV, kSide per ray
+        std::vector<double> scratch;
+        std::vector<CastRay> rays;
         auto p = static_cast<uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), r.begin()) -
                                        offsets.begin() - 1);
         for (uint64_t a = r.begin(); a < r.end();) {
           while (offsets[p + 1] <= a) ++p;
           const uint64_t segEnd = std::min<uint64_t>(r.end(), offsets[p + 1]);
-          const uint64_t first = a - offsets[p];
-          dirs.resize(segEnd - a);
-          sampler_.sample(p, plan.traced[p], first, first + (segEnd - a), points_, plan.stream,
-                          dirs.data());
-          starts.resize(4 * (segEnd - a));
-          points_.getRun({plan.stream, p, first}, segEnd - a, kOriginTriangle, 4, starts.data());
-          const bool planar = patches[p].planar;
-          for (uint64_t q = a; q < segEnd; ++q) {
-            const double* u = starts.data() + 4 * (q - a);
-            const DirectionSample& d = dirs[q - a];
-            const SurfacePoint from = scene_.samplePoint(p, u[0], u[1], u[2]);
-            // Directions are cosine-distributed about the normal of the point
-            // they leave: the patch frame, turned onto the triangle's normal
-            // where the patch is not flat.
-            const Frame frame =
-                planar ? frames_[p] : turnedFrame(frames_[p], scene_.triangleNormal(from.triangle));
-            // Two-sided patches shoot from either face with probability 1/2.
-            const double side = (twoSided && u[3] < 0.5) ? -1.0 : 1.0;
-            const glm::dvec3 dir = glm::normalize(d.local.x * frame.t + d.local.y * frame.b +
-                                                  side * d.local.z * frame.n);
-            const glm::dvec3 origin =
-                from.position + (side * scene_.triangleOffset(from.triangle)) * frame.n;
-            const Hit hit = scene_.traceFrom(p, from, origin, dir);
-            RayRecord& rec = records[q - begin];
-            rec.weight = d.weight;
-            rec.region = d.region;
-            rec.hit = hit.patch;
-            rec.outcome = hit.patch == kNoPatch
-                              ? RayOutcome::Miss
-                              : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
-            rec.delivered = 1.0;
-            rec.reverseDensity = mixesLines_ && rec.outcome == RayOutcome::Front
-                                     ? reverseDensity(plan, hit.patch, hit.triangle, dir)
-                                     : 1.0;
-            if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() &&
-                plan.nextEvent[hit.patch] > 0)
-              rec.delivered = deliveredShare(
-                  plan, p, rec, d.local.z,
-                  std::abs(glm::dot(dir, scene_.triangleNormal(hit.triangle))), hit.distance);
-          }
+          rays.resize(segEnd - a);
+          caster.castRun(p, plan.traced[p], a - offsets[p], segEnd - a, plan.stream, rays.data(),
+                         dirs, scratch);
+          for (uint64_t q = a; q < segEnd; ++q) record(plan, p, rays[q - a], records[q - begin]);
           a = segEnd;
         }
       });
+}
+
+// A cast ray of patch p as the estimators see it.
+void BatchRunner::record(const IterationPlan& plan, uint32_t p, const CastRay& ray,
+                         RayRecord& rec) const {
+  const Hit& hit = ray.hit;
+  rec.weight = ray.sample.weight;
+  rec.region = ray.sample.region;
+  rec.hit = hit.patch;
+  rec.outcome = hit.patch == kNoPatch ? RayOutcome::Miss
+                                      : (hit.frontFace ? RayOutcome::Front : RayOutcome::Back);
+  rec.delivered = 1.0;
+  rec.reverseDensity = mixesLines_ && rec.outcome == RayOutcome::Front
+                           ? reverseDensity(plan, hit.patch, hit.triangle, ray.dir)
+                           : 1.0;
+  if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() && plan.nextEvent[hit.patch] > 0)
+    rec.delivered =
+        deliveredShare(plan, p, rec, ray.sample.local.z,
+                       std::abs(glm::dot(ray.dir, scene_.triangleNormal(hit.triangle))), hit.distance);
 }
 
 // The density of patch j's rays back along a line of direction `dir` that

@@ -26,6 +26,8 @@ class Scene;
 
 namespace detail {
 
+struct CastRay;  // ray_caster.h
+
 /// Rays traced between two progress polls; also the unit of the serial,
 /// ray-ordered accumulation that makes results independent of thread count.
 constexpr uint64_t kBlockRays = uint64_t{1} << 16;
@@ -102,6 +104,8 @@ class BatchRunner {
   bool shoot(State& s, const Progress& progress, BatchOutput& out);
   void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
              std::vector<RayRecord>& records) const;
+  void record(const IterationPlan& plan, uint32_t p, const CastRay& ray,
+              RayRecord& rec) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
   void gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const;
   void planCounts(State& s, bool nextEvent);

@@ -68,6 +68,8 @@ enum class Setting : uint8_t {
   TwoSided,
   ReflectanceArrayName,
   EmissionArrayName,
+  TemperatureArrayName,
+  EmissivityArrayName,
   SurfaceIdArrayName,
   DefaultReflectance,
   GlyphPatchIds,
@@ -77,6 +79,10 @@ enum class Setting : uint8_t {
   Exposure,
   WhitePoint,
   WhiteBalance,
+  ViewFactors,
+  ViewFactorRaysPerPatch,
+  ViewFactorClosure,
+  ViewFactorPatchIds,
   Count
 };
 
@@ -177,6 +183,12 @@ inline constexpr SettingSpec kSettings[] = {
                  "input cell array of diffuse reflectances in [0, 1) (1 or 3 components)"),
     detail::text("EmissionArrayName", "emission_array", "Emission", "Materials", false,
                  "input cell array of emitted exitance, W/m^2 (1 or 3 components)"),
+    detail::text("TemperatureArrayName", "temperature_array", "Temperature", "Materials", false,
+                 "input cell array of surface temperatures, K: grey-body mode with Emissivity "
+                 "(Emission = Emissivity sigma T^4, Reflectance = 1 - Emissivity)"),
+    detail::text("EmissivityArrayName", "emissivity_array", "Emissivity", "Materials", false,
+                 "input cell array of grey-body emissivities in (0, 1] (absent with a "
+                 "temperature array: 1, black)"),
     detail::text("SurfaceIdArrayName", "surface_array", "SurfaceId", "Materials", true,
                  "input integer cell array of surface ids (absent: surfaces from the mesh)"),
     detail::number("DefaultReflectance", "default_reflectance", SettingKind::Real, 0.5, 0, 0.999,
@@ -211,6 +223,32 @@ inline constexpr SettingSpec kSettings[] = {
     detail::number("WhiteBalance", "white_balance", SettingKind::Boolean, 1, 0, 1, "Color", true,
                    "",
                    "RadiosityColor divided by the emitters' mean colour, so the light looks white"),
+    detail::number("ViewFactors", "compute_view_factors", SettingKind::Boolean, 0, 0, 1,
+                   "ViewFactors", false, "",
+                   "also compute view factors from the same kind of rays: the ViewFactors table "
+                   "(i, j, F_ij, standard error) and the ViewFactorRowSum and SkyViewFactor cell "
+                   "arrays"),
+    detail::number("ViewFactorRaysPerPatch", "view_factor_rays", SettingKind::Integer, 4096, 2,
+                   1099511627776.0, "ViewFactors", false, "",
+                   "rays each patch traces for its row of view factors (the standard error falls "
+                   "like 1/sqrt of it)"),
+    detail::number("ViewFactorClosure", "view_factor_closure", SettingKind::Boolean, 0, 0, 1,
+                   "ViewFactors", false, "",
+                   "scale the factors so each row sums to 1 - sky - back-face factor (1 in a "
+                   "closed enclosure), keeping reciprocity; reports the largest correction"),
+    {"ViewFactorPatchIds",
+     "view_factor_patches",
+     SettingKind::IdList,
+     0,
+     0,
+     kInt64Max,
+     "",
+     {},
+     "ViewFactors",
+     true,
+     "",
+     "input cell ids whose rows of view factors are computed (empty: every cell); rows computed "
+     "alone are not made reciprocal"},
 };
 static_assert(std::size(kSettings) == static_cast<size_t>(Setting::Count),
               "one row of kSettings per Setting, in its order");
