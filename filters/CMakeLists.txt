@@ -8,9 +8,11 @@ vtk_module_add_module(HemiRad::Filters
     HemiRadGlyphs.cxx
     HemiRadOutput.cxx
     HemiRadSceneBuilder.cxx
+    HemiRadViewFactors.cxx
   PRIVATE_HEADERS
     HemiRadDistributed.h
     HemiRadGlyphs.h
     HemiRadOutput.h
-    HemiRadSceneBuilder.h)
+    HemiRadSceneBuilder.h
+    HemiRadViewFactors.h)
 vtk_module_link(HemiRad::Filters PRIVATE hemirad_core)

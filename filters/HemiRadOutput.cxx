@@ -174,6 +174,10 @@ ToneMap writeCellArrays(const ResultCells& c, const ToneMapOptions& toneMap, vtk
   return tone;
 }
 
+void writeInputCells(const ResultCells& c, vtkPolyData* output) {
+  copyStructure(c.input, *c.local, output);
+}
+
 void writeFieldData(const SolverResult& r, const RunRecord& record, vtkFieldData* fd) {
   addField(fd, "TotalEmittedPower", r.energy.emitted);
   addField(fd, "AbsorbedPower", r.energy.absorbed);

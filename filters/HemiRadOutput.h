@@ -39,6 +39,10 @@ struct ResultCells {
 ToneMap writeCellArrays(const ResultCells& cells, const ToneMapOptions& toneMap,
                         vtkPolyData* output);
 
+/// Port 0 without a radiosity solve (view factors alone): the input's
+/// polygons and strips with their cell data.
+void writeInputCells(const ResultCells& cells, vtkPolyData* output);
+
 /// What the field data records besides the result.
 struct RunRecord {
   std::string strategy;  ///< its table name

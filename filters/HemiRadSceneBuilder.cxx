@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <sstream>
 
+#include "hemirad/grey_body.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -61,6 +62,16 @@ vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const c
   return a;
 }
 
+// A grey-body cell array (Temperature, Emissivity): 1 component, or nullptr.
+vtkDataArray* greyArray(vtkPolyData* input, const std::string& name, const char* role) {
+  vtkDataArray* a = materialArray(input, name, role);
+  if (a && a->GetNumberOfComponents() != 1)
+    throw InputError(std::string(role) + " cell array '" + name + "' has " +
+                     std::to_string(a->GetNumberOfComponents()) +
+                     " components; a grey body takes 1 number per cell");
+  return a;
+}
+
 glm::dvec3 rgb(vtkDataArray* a, vtkIdType cell, double fallback) {
   if (!a) return glm::dvec3(fallback);
   if (a->GetNumberOfComponents() == 1) return glm::dvec3(a->GetComponent(cell, 0));
@@ -84,6 +95,56 @@ std::string formatNumber(double v) {
   s << v;
   return s.str();
 }
+
+/// The materials of a scene: emission and reflectance arrays, or grey-body
+/// temperatures and emissivities (never both kinds).
+struct Materials {
+  vtkDataArray* reflectance = nullptr;
+  vtkDataArray* emission = nullptr;
+  vtkDataArray* temperature = nullptr;
+  vtkDataArray* emissivity = nullptr;
+  const MaterialArrays& names;
+
+  Materials(vtkPolyData* input, const MaterialArrays& n) : names(n) {
+    reflectance = materialArray(input, n.reflectance, "Reflectance");
+    emission = materialArray(input, n.emission, "Emission");
+    temperature = greyArray(input, n.temperature, "Temperature");
+    emissivity = greyArray(input, n.emissivity, "Emissivity");
+    if (emissivity && !temperature)
+      throw InputError("Emissivity cell array '" + n.emissivity +
+                       "' without a temperature array ('" + n.temperature +
+                       "'): a grey body takes a Temperature (K) per cell");
+    if (temperature && (reflectance || emission)) {
+      const std::string other = emission ? "Emission array '" + n.emission + "'"
+                                         : "Reflectance array '" + n.reflectance + "'";
+      throw InputError("cell 0 has both a Temperature array ('" + n.temperature + "') and an " +
+                       other +
+                       ": a cell takes either Temperature and Emissivity (grey body) or Emission "
+                       "and Reflectance; remove one kind, or clear its array name");
+    }
+  }
+  bool greyBody() const { return temperature != nullptr; }
+  /// The cell's emission and reflectance (checked for a grey body).
+  void of(vtkIdType cell, glm::dvec3& e, glm::dvec3& rho) const {
+    if (!temperature) {
+      rho = rgb(reflectance, cell, names.defaultReflectance);
+      e = rgb(emission, cell, 0.0);
+      return;
+    }
+    const double t = temperature->GetComponent(cell, 0);
+    const double eps = emissivity ? emissivity->GetComponent(cell, 0) : 1.0;
+    std::string why = temperatureError(t);
+    if (!why.empty())
+      throw InputError("cell " + std::to_string(cell) + ": Temperature array '" +
+                       names.temperature + "' is " + formatNumber(t) + "; it " + why);
+    why = emissivityError(eps);
+    if (!why.empty())
+      throw InputError("cell " + std::to_string(cell) + ": Emissivity array '" + names.emissivity +
+                       "' is " + formatNumber(eps) + "; it " + why);
+    e = glm::dvec3(greyBodyEmission(t, eps));
+    rho = glm::dvec3(greyBodyReflectance(eps));
+  }
+};
 
 glm::dvec3 point(vtkPoints* pts, vtkIdType id) {
   double p[3];
@@ -160,6 +221,19 @@ class Triangulator {
   vtkNew<vtkIdList> tris_;
 };
 
+// The SurfaceId cell array (numeric, 1 component), or nullptr when absent.
+vtkDataArray* surfaceArray(vtkPolyData* input, const std::string& name) {
+  if (name.empty()) return nullptr;
+  vtkAbstractArray* s = input->GetCellData()->GetAbstractArray(name.c_str());
+  if (!s) return nullptr;
+  vtkDataArray* surface = vtkDataArray::SafeDownCast(s);
+  if (!surface || surface->GetNumberOfComponents() != 1)
+    throw InputError("SurfaceId cell array '" + name +
+                     "' must be numeric with 1 component (an integer per cell)");
+  checkTuples(surface, input, "SurfaceId");
+  return surface;
+}
+
 }  // namespace
 
 BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
@@ -172,22 +246,16 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   d.points.resize(nPoints);
   for (vtkIdType i = 0; i < nPoints; ++i) d.points[i] = point(pts, i);
 
-  vtkDataArray* reflectance = materialArray(input, names.reflectance, "Reflectance");
-  vtkDataArray* emission = materialArray(input, names.emission, "Emission");
-  vtkDataArray* surface = nullptr;
-  if (!names.surfaceId.empty()) {
-    vtkAbstractArray* s = input->GetCellData()->GetAbstractArray(names.surfaceId.c_str());
-    if (s) {
-      surface = vtkDataArray::SafeDownCast(s);
-      if (!surface || surface->GetNumberOfComponents() != 1)
-        throw InputError("SurfaceId cell array '" + names.surfaceId +
-                         "' must be numeric with 1 component (an integer per cell)");
-      checkTuples(surface, input, "SurfaceId");
-    }
-  }
+  const Materials materials(input, names);
+  vtkDataArray* surface = surfaceArray(input, names.surfaceId);
   out.hasSurfaceIds = surface != nullptr;
-  if (reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
-  if (emission) d.emissionName = "Emission array '" + names.emission + "'";
+  out.greyBody = materials.greyBody();
+  if (materials.reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
+  if (materials.emission) d.emissionName = "Emission array '" + names.emission + "'";
+  if (out.greyBody) {
+    d.emissionName = "Emission (from Temperature array '" + names.temperature + "')";
+    d.reflectanceName = "Reflectance (1 - Emissivity)";
+  }
 
   const vtkIdType nVerts = input->GetNumberOfVerts(), nLines = input->GetNumberOfLines();
   out.droppedCells = nVerts + nLines;
@@ -197,8 +265,10 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   auto addPatch = [&](vtkIdType cell) {
     const uint32_t patch = static_cast<uint32_t>(out.patchCell.size());
     out.patchCell.push_back(cell);
-    d.reflectance.push_back(rgb(reflectance, cell, names.defaultReflectance));
-    d.emission.push_back(rgb(emission, cell, 0.0));
+    glm::dvec3 e, rho;
+    materials.of(cell, e, rho);
+    d.reflectance.push_back(rho);
+    d.emission.push_back(e);
     d.patchLabel.push_back(cell);
     if (surface) {
       const double s = surface->GetComponent(cell, 0);

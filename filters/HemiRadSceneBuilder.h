@@ -22,6 +22,10 @@ namespace adapter {
 struct MaterialArrays {
   std::string reflectance = settingSpec(Setting::ReflectanceArrayName).defaultText;
   std::string emission = settingSpec(Setting::EmissionArrayName).defaultText;
+  /// Grey-body mode (hemirad/grey_body.h): temperatures (K) and emissivities
+  /// instead of emission and reflectance.
+  std::string temperature = settingSpec(Setting::TemperatureArrayName).defaultText;
+  std::string emissivity = settingSpec(Setting::EmissivityArrayName).defaultText;
   std::string surfaceId = settingSpec(Setting::SurfaceIdArrayName).defaultText;
   double defaultReflectance = settingDefault<double>(Setting::DefaultReflectance);
 };
@@ -33,6 +37,9 @@ struct BuiltScene {
   vtkIdType vertexCells = 0;         ///< of droppedCells: vertex and polyvertex cells
   vtkIdType lineCells = 0;           ///< of droppedCells: line and polyline cells
   bool hasSurfaceIds = false;
+  /// Materials from Temperature and Emissivity (Emission = eps sigma T^4,
+  /// Reflectance = 1 - eps).
+  bool greyBody = false;
 };
 
 /// Throws hemirad::InputError with a message naming the array, cell and value.

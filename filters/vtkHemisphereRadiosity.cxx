@@ -12,6 +12,7 @@
 #include "HemiRadGlyphs.h"
 #include "HemiRadOutput.h"
 #include "HemiRadSceneBuilder.h"
+#include "HemiRadViewFactors.h"
 #include "hemirad/criteria.h"
 #include "hemirad/hemisphere_sampler.h"
 #include "hemirad/memory.h"
@@ -20,6 +21,7 @@
 #include "hemirad/settings.h"
 #include "hemirad/solver.h"
 #include "hemirad/tone_map.h"
+#include "hemirad/view_factors.h"
 #include "vtkCellData.h"
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkInformation.h"
@@ -29,6 +31,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkTable.h"
 #include "vtksys/SystemInformation.hxx"
 
 vtkStandardNewMacro(vtkHemisphereRadiosity);
@@ -68,6 +71,8 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::TwoSided, &Self::TwoSided},
              {Setting::ReflectanceArrayName, &Self::ReflectanceArrayName},
              {Setting::EmissionArrayName, &Self::EmissionArrayName},
+             {Setting::TemperatureArrayName, &Self::TemperatureArrayName},
+             {Setting::EmissivityArrayName, &Self::EmissivityArrayName},
              {Setting::SurfaceIdArrayName, &Self::SurfaceIdArrayName},
              {Setting::DefaultReflectance, &Self::DefaultReflectance},
              {Setting::GlyphPatchIds, &Self::GlyphPatchIds},
@@ -76,7 +81,11 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::MemoryLimit, &Self::MemoryLimit},
              {Setting::Exposure, &Self::Exposure},
              {Setting::WhitePoint, &Self::WhitePoint},
-             {Setting::WhiteBalance, &Self::WhiteBalance}}};
+             {Setting::WhiteBalance, &Self::WhiteBalance},
+             {Setting::ViewFactors, &Self::ViewFactors},
+             {Setting::ViewFactorRaysPerPatch, &Self::ViewFactorRaysPerPatch},
+             {Setting::ViewFactorClosure, &Self::ViewFactorClosure},
+             {Setting::ViewFactorPatchIds, &Self::ViewFactorPatchIds}}};
   }
   static constexpr bool inTableOrder() {
     const auto rows = all();
@@ -124,7 +133,7 @@ Setting settingOf(const SettingSpec& s) { return static_cast<Setting>(&s - hemir
 
 vtkHemisphereRadiosity::vtkHemisphereRadiosity() {
   static_assert(Property::inTableOrder(), "one property per settings-table row, in its order");
-  this->SetNumberOfOutputPorts(2);
+  this->SetNumberOfOutputPorts(3);
   for (const Property& p : Property::all())
     std::visit([&](auto member) { assignDefault(this->*member, hemirad::settingSpec(p.setting)); },
                p.member);
@@ -199,22 +208,39 @@ std::string vtkHemisphereRadiosity::ClampReport() const {
   return s.str();
 }
 
+namespace {
+// The id-list properties' element setters (ParaView sets them one by one).
+bool resizeIds(std::vector<vtkIdType>& ids, int n) {
+  if (static_cast<int>(ids.size()) == n) return false;
+  ids.resize(std::max(0, n), 0);
+  return true;
+}
+bool setId(std::vector<vtkIdType>& ids, int i, vtkIdType id) {
+  if (i < 0 || i >= static_cast<int>(ids.size()) || ids[i] == id) return false;
+  ids[i] = id;
+  return true;
+}
+}  // namespace
+
+void vtkHemisphereRadiosity::SetNumberOfViewFactorPatchIds(int n) {
+  if (resizeIds(this->ViewFactorPatchIds, n)) this->Modified();
+}
+
+void vtkHemisphereRadiosity::SetViewFactorPatchId(int i, vtkIdType id) {
+  if (setId(this->ViewFactorPatchIds, i, id)) this->Modified();
+}
+
 void vtkHemisphereRadiosity::SetGlyphPatchIds(const vtkIdType* ids, int n) {
   this->GlyphPatchIds.assign(ids, ids + std::max(0, n));
   this->Modified();
 }
 
 void vtkHemisphereRadiosity::SetNumberOfGlyphPatchIds(int n) {
-  if (static_cast<int>(this->GlyphPatchIds.size()) == n) return;
-  this->GlyphPatchIds.resize(std::max(0, n), 0);
-  this->Modified();
+  if (resizeIds(this->GlyphPatchIds, n)) this->Modified();
 }
 
 void vtkHemisphereRadiosity::SetGlyphPatchId(int i, vtkIdType id) {
-  if (i < 0 || i >= static_cast<int>(this->GlyphPatchIds.size()) || this->GlyphPatchIds[i] == id)
-    return;
-  this->GlyphPatchIds[i] = id;
-  this->Modified();
+  if (setId(this->GlyphPatchIds, i, id)) this->Modified();
 }
 
 double vtkHemisphereRadiosity::GetBytesPerLeaf() { return hemirad::kBytesPerLeaf; }
@@ -238,6 +264,11 @@ bool vtkHemisphereRadiosity::AbortRequested() {
 
 int vtkHemisphereRadiosity::FillInputPortInformation(int, vtkInformation* info) {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+int vtkHemisphereRadiosity::FillOutputPortInformation(int port, vtkInformation* info) {
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 2 ? "vtkTable" : "vtkPolyData");
   return 1;
 }
 
@@ -267,6 +298,8 @@ struct vtkHemisphereRadiosity::Run {
   std::unique_ptr<hemirad::Scene> engineScene;
   // Solve.
   hemirad::SolverResult result;
+  // ComputeViewFactors (empty unless asked for).
+  hemirad::ViewFactorResult viewFactors;
 };
 
 int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** inputVector,
@@ -274,11 +307,13 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   vtkDataSet* given = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* glyphs = vtkPolyData::GetData(outputVector, 1);
-  if (!given || !output || !glyphs) {
-    vtkErrorMacro("The input must be a vtkDataSet and the outputs vtkPolyData.");
+  vtkTable* factors = vtkTable::GetData(outputVector, 2);
+  if (!given || !output || !glyphs || !factors) {
+    vtkErrorMacro("The input must be a vtkDataSet, the outputs vtkPolyData and a vtkTable.");
     return 0;
   }
   glyphs->Initialize();
+  factors->Initialize();
   Run run;
   run.controller = vtkMultiProcessController::GetGlobalController();
   if (run.controller && run.controller->GetNumberOfProcesses() < 2) run.controller = nullptr;
@@ -292,8 +327,11 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     output->Initialize();
     return 1;
   }
-  if (!this->MakeSettings(run) || !this->GatherScene(run) || !this->Solve(run)) return 0;
-  this->WriteOutputs(run, output, glyphs);
+  const bool solves = this->ViewFactors != static_cast<int>(hemirad::ViewFactorMode::Only);
+  if (!this->MakeSettings(run) || !this->GatherScene(run) || (solves && !this->Solve(run)) ||
+      !this->ComputeViewFactors(run))
+    return 0;
+  this->WriteOutputs(run, output, glyphs, factors);
   return 1;
 }
 
@@ -340,6 +378,8 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.toneMap = {this->Exposure, this->WhitePoint, this->WhiteBalance};
   run.materials.reflectance = this->ReflectanceArrayName;
   run.materials.emission = this->EmissionArrayName;
+  run.materials.temperature = this->TemperatureArrayName;
+  run.materials.emissivity = this->EmissivityArrayName;
   run.materials.surfaceId = this->SurfaceIdArrayName;
   run.materials.defaultReflectance = this->DefaultReflectance;
   run.memoryLimit.mib = static_cast<uint64_t>(this->GetEffectiveMemoryLimit());
@@ -376,6 +416,9 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
     arrays.reflectance =
         !names.reflectance.empty() && icd->GetAbstractArray(names.reflectance.c_str());
     arrays.emission = !names.emission.empty() && icd->GetAbstractArray(names.emission.c_str());
+    // Grey-body materials stand for both arrays.
+    arrays.reflectance = arrays.reflectance || run.local.greyBody;
+    arrays.emission = arrays.emission || run.local.greyBody;
     try {
       // A function of the gathered data alone: it fails on every process alike.
       run.gathered = hemirad::adapter::gatherScene(run.controller, run.input, run.local, arrays);
@@ -474,10 +517,59 @@ bool vtkHemisphereRadiosity::Solve(Run& run) {
   return true;
 }
 
-void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output,
-                                          vtkPolyData* glyphs) {
+// The view factors, with the solve's strategy, point set, estimator,
+// batches and seed (a sampler of their own: it is prepared for them), the
+// rows of ViewFactorPatchIds, and the memory limit. Every process computes
+// every row (each outputs its own cells' rows).
+bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
+  if (this->ViewFactors == static_cast<int>(hemirad::ViewFactorMode::Off)) return true;
+  hemirad::ViewFactorOptions opt;
+  opt.raysPerPatch = static_cast<uint64_t>(this->ViewFactorRaysPerPatch);
+  opt.batches = run.solver.batches;
+  opt.seed = run.solver.seed;
+  opt.threads = run.solver.threads;
+  opt.estimator = run.solver.estimator;
+  opt.points = run.solver.points;
+  opt.closure = this->ViewFactorClosure;
+  opt.memoryLimitMiB = static_cast<double>(run.memoryLimit.mib);
+  opt.progress = [this](double fraction, const std::string& phase) {
+    this->SetProgressText(phase.c_str());
+    this->UpdateProgress(fraction);
+    return !this->AbortRequested();
+  };
+  std::string error;
+  try {
+    opt.rows = hemirad::adapter::viewFactorRows(run.gathered, this->ViewFactorPatchIds);
+    auto sampler = hemirad::makeSampler(run.strategy, run.criterion, run.hemisphere);
+    run.viewFactors = hemirad::computeViewFactors(*run.engineScene, *sampler, opt);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  this->SetProgressText(nullptr);
+  if (!error.empty()) {
+    vtkErrorMacro("View factors failed: " << error);
+    return false;
+  }
+  if (run.viewFactors.aborted) {
+    vtkWarningMacro("View factors interrupted: none are output.");
+    return true;
+  }
+  if (run.lead)
+    for (const auto& w : run.viewFactors.warnings) vtkWarningMacro(<< w << ".");
+  return true;
+}
+
+void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs,
+                                          vtkTable* factors) {
   hemirad::adapter::ResultCells cells{
       run.input, &run.local, &run.gathered, run.engineScene.get(), run.sampler.get(), &run.result};
+  const bool computed = this->ViewFactors != static_cast<int>(hemirad::ViewFactorMode::Off) &&
+                        !run.viewFactors.aborted;
+  if (this->ViewFactors == static_cast<int>(hemirad::ViewFactorMode::Only)) {
+    hemirad::adapter::writeInputCells(cells, output);
+    if (computed) hemirad::adapter::writeViewFactors(cells, run.viewFactors, output, factors);
+    return;
+  }
   const hemirad::ToneMap tone = hemirad::adapter::writeCellArrays(cells, run.toneMap, output);
   if (const auto* hemi = dynamic_cast<const hemirad::HemisphereSampler*>(run.sampler.get())) {
     hemirad::adapter::GlyphRequest request;
@@ -497,4 +589,6 @@ void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output,
   record.memoryMiB = run.memory.total() / (1 << 20);
   record.whitePoint = tone.whitePoint;
   hemirad::adapter::writeFieldData(run.result, record, output->GetFieldData());
+  if (run.local.greyBody) hemirad::adapter::writeGreyBody(cells, output);
+  if (computed) hemirad::adapter::writeViewFactors(cells, run.viewFactors, output, factors);
 }

@@ -88,6 +88,7 @@
 
 class vtkDataSet;
 class vtkPolyData;
+class vtkTable;
 
 /// A setter clamped to the range of the settings-table row `name`
 /// (hemirad/settings.h) that also remembers a request outside it, so that
@@ -267,6 +268,20 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
+  /// Grey-body mode: names of the input cell arrays of temperatures (K) and
+  /// emissivities in (0, 1] (1 when absent). When the temperature array is
+  /// present, Emission = Emissivity sigma T^4 and Reflectance = 1 -
+  /// Emissivity, and the output has NetRadiativeFlux (W/m^2, positive
+  /// leaving) and, in field data, the net power of each surface. An input
+  /// with both a temperature array and an emission or reflectance array is
+  /// an error.
+  vtkSetStdStringFromCharMacro(TemperatureArrayName);
+  vtkGetCharFromStdStringMacro(TemperatureArrayName);
+  vtkSetStdStringFromCharMacro(EmissivityArrayName);
+  vtkGetCharFromStdStringMacro(EmissivityArrayName);
+  ///@}
+
+  ///@{
   /// Reflectance of every patch when the input has no reflectance array.
   hemiradSettingMacro(DefaultReflectance, double);
   vtkGetMacro(DefaultReflectance, double);
@@ -322,6 +337,32 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkBooleanMacro(WhiteBalance, bool);
   ///@}
 
+  ///@{
+  /// View factors (hemirad/view_factors.h): 0 Off, 1 WithRadiosity (after
+  /// the solve), 2 Only (no radiosity solve: port 0 has the input's cells
+  /// and the view-factor arrays alone). When computed, each patch traces
+  /// ViewFactorRaysPerPatch rays (same strategy, point set, estimator,
+  /// batches and seed as the solve) for its row of view factors; output
+  /// port 2 is the table ViewFactors (columns i, j: input cell ids, F, and
+  /// StdError), port 0 gets the cell arrays ViewFactorRowSum,
+  /// ViewFactorRowSumStdError, SkyViewFactor and BackFaceViewFactor.
+  /// ViewFactorClosure scales the factors so rows sum to 1 - sky - back
+  /// (reciprocity kept). ViewFactorPatchIds: the input cells whose rows are
+  /// computed (empty: every cell).
+  hemiradSettingMacro(ViewFactors, int);
+  vtkGetMacro(ViewFactors, int);
+  hemiradSettingMacro(ViewFactorRaysPerPatch, vtkIdType);
+  vtkGetMacro(ViewFactorRaysPerPatch, vtkIdType);
+  vtkSetMacro(ViewFactorClosure, bool);
+  vtkGetMacro(ViewFactorClosure, bool);
+  vtkBooleanMacro(ViewFactorClosure, bool);
+  void SetNumberOfViewFactorPatchIds(int n);
+  void SetViewFactorPatchId(int i, vtkIdType id);
+  int GetNumberOfViewFactorPatchIds() const {
+    return static_cast<int>(this->ViewFactorPatchIds.size());
+  }
+  ///@}
+
   /// The engine's settings and strategy tables as JSON
   /// (hemirad::settingsTableJson): every property's name, keyword, kind,
   /// default, range, choices, group and doc. The Python API and the command
@@ -347,6 +388,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// Any vtkDataSet: polydata is used as it is, other data by its surface
   /// (vtkDataSetSurfaceFilter).
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  /// Ports 0 and 1 vtkPolyData, port 2 the ViewFactors vtkTable.
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
 
  private:
   struct Property;  ///< a settings-table row bound to its member (vtkHemisphereRadiosity.cxx)
@@ -367,8 +410,10 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   static std::string PieceError(const Run& run, const std::string& error);
   void WarnAboutCells(const Run& run);
   bool Solve(Run& run);
+  /// The view factors, when asked for (after the solve).
+  bool ComputeViewFactors(Run& run);
   /// Port 0's cell and field arrays, port 1's glyphs.
-  void WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs);
+  void WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs, vtkTable* factors);
 
   /// The value clamped to the table's range of setting `name`; a clamped
   /// request is recorded for the report (see hemiradSettingMacro).
@@ -417,6 +462,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   bool TwoSided;
   std::string ReflectanceArrayName;
   std::string EmissionArrayName;
+  std::string TemperatureArrayName;
+  std::string EmissivityArrayName;
   std::string SurfaceIdArrayName;
   double DefaultReflectance;
   std::vector<vtkIdType> GlyphPatchIds;
@@ -426,6 +473,10 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   double Exposure;
   double WhitePoint;
   bool WhiteBalance;
+  int ViewFactors;
+  vtkIdType ViewFactorRaysPerPatch;
+  bool ViewFactorClosure;
+  std::vector<vtkIdType> ViewFactorPatchIds;
 };
 
 #endif

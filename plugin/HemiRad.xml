@@ -21,6 +21,7 @@
       </InputProperty>
       <OutputPort name="Radiosity" index="0"/>
       <OutputPort name="Hemispheres" index="1"/>
+      <OutputPort name="ViewFactors" index="2"/>
 
       <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -181,6 +182,17 @@
         <Documentation>Cell array with the emitted exitance (W/m^2, 1 or 3 components, finite and
           >= 0). When absent nothing emits and the result is zero.</Documentation>
       </StringVectorProperty>
+      <StringVectorProperty name="TemperatureArrayName" command="SetTemperatureArrayName" number_of_elements="1" default_values="Temperature">
+        <Documentation>Grey-body mode: cell array of surface temperatures (K, 1 component,
+          finite and >= 0). When present, each cell emits Emissivity sigma T^4 and reflects
+          1 - Emissivity (no Emission or Reflectance array may be given then), and the output has
+          NetRadiativeFlux (W/m^2, positive leaving the surface) and, in field data, the net power
+          of each surface (SurfaceNetPower, by NetPowerSurfaceId).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="EmissivityArrayName" command="SetEmissivityArrayName" number_of_elements="1" default_values="Emissivity">
+        <Documentation>Grey-body mode: cell array of emissivities in (0, 1] (1 component); when
+          absent every cell with a temperature is black (emissivity 1).</Documentation>
+      </StringVectorProperty>
       <StringVectorProperty name="SurfaceIdArrayName" command="SetSurfaceIdArrayName" number_of_elements="1" default_values="SurfaceId" panel_visibility="advanced">
         <Documentation>Integer cell array grouping patches into surfaces (used by VisibleSurface);
           when absent, edge-connected patches with equal materials and normals within 1 degree
@@ -239,6 +251,39 @@
           everything.</Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="ViewFactors" command="SetViewFactors" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="WithRadiosity"/>
+          <Entry value="2" text="Only"/>
+        </EnumerationDomain>
+        <Documentation>Off, WithRadiosity (after the radiosity solve) or Only (no radiosity
+          solve: the Radiosity output has the input's cells with the view-factor arrays alone).
+          View factors F_ij (the fraction of patch i's cosine-weighted
+          view that first meets the front of patch j), from the rays of the same strategy, point
+          set, estimator, batches and seed: the ViewFactors output (a table of input cell ids i,
+          j, F and its StdError, for the spreadsheet view or File > Save Data as CSV) and the cell
+          arrays ViewFactorRowSum, SkyViewFactor (lines that leave the scene) and
+          BackFaceViewFactor. With the Bidirectional estimator A_i F_ij = A_j F_ji holds to
+          rounding.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="ViewFactorRaysPerPatch" command="SetViewFactorRaysPerPatch" number_of_elements="1" default_values="4096">
+        <IntRangeDomain name="range" min="2" max="1099511627776"/>
+        <Documentation>Rays each patch traces for its row of view factors; the standard errors
+          fall like one over its square root.</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="ViewFactorClosure" command="SetViewFactorClosure" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Scale the view factors so that every row sums to 1 - SkyViewFactor -
+          BackFaceViewFactor (1 in a closed enclosure), keeping reciprocity (symmetric scaling);
+          the largest relative change is in the field data (ViewFactorLargestCorrection).</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="ViewFactorPatchIds" command="SetViewFactorPatchId" set_number_command="SetNumberOfViewFactorPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1" panel_visibility="advanced">
+        <Documentation>Input cell ids whose rows of view factors are computed (empty: every
+          cell), for meshes too large for the whole matrix. Rows computed alone come from their
+          own rays only, so they are not made reciprocal.</Documentation>
+      </IdTypeVectorProperty>
+
       <!-- The groups of the settings table (hemirad/settings.h, column group). -->
       <PropertyGroup label="Sampling">
         <Property name="Strategy"/>
@@ -264,6 +309,8 @@
         <Property name="TwoSided"/>
         <Property name="ReflectanceArrayName"/>
         <Property name="EmissionArrayName"/>
+        <Property name="TemperatureArrayName"/>
+        <Property name="EmissivityArrayName"/>
         <Property name="SurfaceIdArrayName"/>
         <Property name="DefaultReflectance"/>
       </PropertyGroup>
@@ -280,6 +327,12 @@
       <PropertyGroup label="Resources">
         <Property name="NumberOfThreads"/>
         <Property name="MemoryLimit"/>
+      </PropertyGroup>
+      <PropertyGroup label="ViewFactors">
+        <Property name="ViewFactors"/>
+        <Property name="ViewFactorRaysPerPatch"/>
+        <Property name="ViewFactorClosure"/>
+        <Property name="ViewFactorPatchIds"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Radiosity"/>

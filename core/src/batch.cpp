@@ -226,9 +226,9 @@ void BatchRunner::record(const IterationPlan& plan, uint32_t p, const CastRay& r
                            ? reverseDensity(plan, hit.patch, hit.triangle, ray.dir)
                            : 1.0;
   if (rec.outcome == RayOutcome::Front && !plan.nextEvent.empty() && plan.nextEvent[hit.patch] > 0)
-    rec.delivered =
-        deliveredShare(plan, p, rec, ray.sample.local.z,
-                       std::abs(glm::dot(ray.dir, scene_.triangleNormal(hit.triangle))), hit.distance);
+    rec.delivered = deliveredShare(plan, p, rec, ray.sample.local.z,
+                                   std::abs(glm::dot(ray.dir, scene_.triangleNormal(hit.triangle))),
+                                   hit.distance);
 }
 
 // The density of patch j's rays back along a line of direction `dir` that

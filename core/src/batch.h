@@ -104,8 +104,7 @@ class BatchRunner {
   bool shoot(State& s, const Progress& progress, BatchOutput& out);
   void trace(const IterationPlan& plan, uint64_t begin, uint64_t end,
              std::vector<RayRecord>& records) const;
-  void record(const IterationPlan& plan, uint32_t p, const CastRay& ray,
-              RayRecord& rec) const;
+  void record(const IterationPlan& plan, uint32_t p, const CastRay& ray, RayRecord& rec) const;
   void estimate(State& s, uint64_t begin, uint64_t end, BatchOutput& out) const;
   void gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const;
   void planCounts(State& s, bool nextEvent);

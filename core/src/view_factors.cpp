@@ -78,7 +78,32 @@ struct Moments {
   }
 };
 
-std::string mib(double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576.0 + 0.5)); }
+// Adds the factors of `row` to those of `dst` (both sorted by column).
+void addRow(std::vector<Entry>& dst, const std::vector<Entry>& row) {
+  if (dst.empty()) {
+    dst = row;
+    return;
+  }
+  std::vector<Entry> merged;
+  merged.reserve(dst.size() + row.size());
+  size_t a = 0, c = 0;
+  while (a < dst.size() || c < row.size()) {
+    if (c == row.size() || (a < dst.size() && dst[a].column < row[c].column)) {
+      merged.push_back(dst[a++]);
+    } else if (a == dst.size() || row[c].column < dst[a].column) {
+      merged.push_back(row[c++]);
+    } else {
+      merged.push_back({dst[a].column, dst[a].value + row[c].value});
+      ++a;
+      ++c;
+    }
+  }
+  dst.swap(merged);
+}
+
+std::string mib(double bytes) {
+  return std::to_string(static_cast<long long>(bytes / 1048576.0 + 0.5));
+}
 
 class ViewFactorRun {
  public:
@@ -90,8 +115,9 @@ class ViewFactorRun {
   bool prepare();
   bool runBatch(uint32_t b);
   bool tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& out, double& doneRays);
-  void traceRow(const detail::RayCaster& caster, uint32_t i, uint64_t count, uint32_t stream, std::vector<Entry>& row, double& sky, double& back,
-                uint32_t* regions, uint32_t* hits) const;
+  void traceRow(const detail::RayCaster& caster, uint32_t i, uint64_t count, uint32_t stream,
+                std::vector<Entry>& row, double& sky, double& back, uint32_t* regions,
+                uint32_t* hits) const;
   void combine(BatchRows& batch) const;
   void accumulate(const BatchRows& batch);
   void checkMemory(size_t batchEntries) const;
@@ -109,9 +135,9 @@ class ViewFactorRun {
   const ViewFactorOptions& opt_;
   const std::unique_ptr<PointSet> points_;
   std::vector<Frame> frames_;
-  std::vector<double> area_;      ///< shooting area (both faces when two-sided)
-  std::vector<uint8_t> twoWay_;   ///< lines usable both ways at the patch
-  std::vector<uint32_t> rowList_;  ///< the rows computed, increasing
+  std::vector<double> area_;        ///< shooting area (both faces when two-sided)
+  std::vector<uint8_t> twoWay_;     ///< lines usable both ways at the patch
+  std::vector<uint32_t> rowList_;   ///< the rows computed, increasing
   std::vector<uint64_t> perBatch_;  ///< rays of each row in each batch (0: not computed)
   uint32_t batches_ = 0;
   double totalRays_ = 0.0;
@@ -149,7 +175,8 @@ ViewFactorRun::ViewFactorRun(const Scene& scene, Sampler& sampler, const ViewFac
 }
 
 void ViewFactorRun::checkOptions() const {
-  std::string error = rangeError(Setting::ViewFactorRaysPerPatch, static_cast<double>(opt_.raysPerPatch));
+  std::string error =
+      rangeError(Setting::ViewFactorRaysPerPatch, static_cast<double>(opt_.raysPerPatch));
   if (error.empty()) error = rangeError(Setting::Batches, opt_.batches);
   if (error.empty()) error = rangeError(Setting::NumberOfThreads, opt_.threads);
   for (const uint32_t r : opt_.rows)
@@ -185,9 +212,9 @@ bool ViewFactorRun::prepare() {
   sampler_.setProbeBudget(static_cast<uint64_t>(totalRays_));
   if (opt_.progress)
     sampler_.setPreparationProgress([&](double fraction) {
-      return opt_.progress(0.0, "Subdividing hemispheres: " +
-                                    std::to_string(static_cast<int>(100.0 * fraction)) +
-                                    "% of the patches");
+      return opt_.progress(
+          0.0, "Subdividing hemispheres: " + std::to_string(static_cast<int>(100.0 * fraction)) +
+                   "% of the patches");
     });
   try {
     res_.subdivisionRays = sampler_.prepare(scene_);
@@ -243,36 +270,22 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
   for (size_t i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + counts[i];
   std::vector<uint32_t> regions(observes ? offsets.back() : 0), hits(regions.size());
   const detail::RayCaster caster(scene_, sampler_, *points_, frames_);
-  const size_t rowsPerGroup = std::max<size_t>(1, detail::kBlockRays / std::max<uint64_t>(1, raysPerRow));
+  const size_t rowsPerGroup =
+      std::max<size_t>(1, detail::kBlockRays / std::max<uint64_t>(1, raysPerRow));
   for (size_t g = 0; g < rowList_.size(); g += rowsPerGroup) {
     const size_t gEnd = std::min(rowList_.size(), g + rowsPerGroup);
-    tbb::parallel_for(tbb::blocked_range<size_t>(g, gEnd, 1), [&](const tbb::blocked_range<size_t>& r) {
-      std::vector<Entry> row;
-      for (size_t k = r.begin(); k < r.end(); ++k) {
-        const uint32_t i = rowList_[k];
-        row.clear();
-        traceRow(caster, i, raysPerRow, stream, row, out.sky[i], out.back[i],
-                 observes ? regions.data() + offsets[i] : nullptr,
-                 observes ? hits.data() + offsets[i] : nullptr);
-        // Merge into the batch's row (sorted by column).
-        std::vector<Entry>& dst = out.rows[i];
-        std::vector<Entry> merged;
-        merged.reserve(dst.size() + row.size());
-        size_t a = 0, c = 0;
-        while (a < dst.size() || c < row.size()) {
-          if (c == row.size() || (a < dst.size() && dst[a].column < row[c].column)) {
-            merged.push_back(dst[a++]);
-          } else if (a == dst.size() || row[c].column < dst[a].column) {
-            merged.push_back(row[c++]);
-          } else {
-            merged.push_back({dst[a].column, dst[a].value + row[c].value});
-            ++a;
-            ++c;
-          }
-        }
-        dst.swap(merged);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(g, gEnd, 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        std::vector<Entry> row;
+                        for (size_t k = r.begin(); k < r.end(); ++k) {
+                          const uint32_t i = rowList_[k];
+                          row.clear();
+                          traceRow(caster, i, raysPerRow, stream, row, out.sky[i], out.back[i],
+                                   observes ? regions.data() + offsets[i] : nullptr,
+                                   observes ? hits.data() + offsets[i] : nullptr);
+                          addRow(out.rows[i], row);
+                        }
+                      });
     doneRays += static_cast<double>(gEnd - g) * static_cast<double>(raysPerRow);
     if (!report(totalRays_ > 0 ? std::min(1.0, doneRays / totalRays_) : 1.0,
                 "View factors: batch " + std::to_string((stream >> 24) + 1) + " of " +
@@ -294,8 +307,8 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
 // patch's front (row, sorted by column), left the scene (sky) or met a
 // back face (back); what each ray met, for a sampler that observes.
 void ViewFactorRun::traceRow(const detail::RayCaster& caster, uint32_t i, uint64_t count,
-                             uint32_t stream, std::vector<Entry>& row,
-                             double& sky, double& back, uint32_t* regions, uint32_t* hits) const {
+                             uint32_t stream, std::vector<Entry>& row, double& sky, double& back,
+                             uint32_t* regions, uint32_t* hits) const {
   std::vector<DirectionSample> dirs;
   std::vector<double> scratch;
   std::vector<detail::CastRay> rays(std::min(count, kCastChunk));
@@ -395,38 +408,38 @@ std::vector<Entry> ViewFactorRun::combineRow(uint32_t i, const std::vector<Entry
 // over batches.
 void ViewFactorRun::accumulate(const BatchRows& batch) {
   lastBatchEntries_ = batch.entries();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, rowList_.size(), 16),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      std::vector<Sums> merged;
-                      for (size_t k = r.begin(); k < r.end(); ++k) {
-                        const uint32_t i = rowList_[k];
-                        const std::vector<Entry>& add = batch.rows[i];
-                        std::vector<Sums>& dst = sums_[i];
-                        merged.clear();
-                        merged.reserve(dst.size() + add.size());
-                        double rowSum = 0.0;
-                        size_t a = 0, c = 0;
-                        while (a < dst.size() || c < add.size()) {
-                          if (c == add.size() || (a < dst.size() && dst[a].column < add[c].column)) {
-                            merged.push_back(dst[a++]);
-                            continue;
-                          }
-                          const double v = add[c].value;
-                          rowSum += v;
-                          if (a < dst.size() && dst[a].column == add[c].column) {
-                            merged.push_back({dst[a].column, dst[a].sum + v, dst[a].sumSq + v * v});
-                            ++a;
-                          } else {
-                            merged.push_back({add[c].column, v, v * v});
-                          }
-                          ++c;
-                        }
-                        dst.assign(merged.begin(), merged.end());
-                        rowSum_[i].add(rowSum);
-                        sky_[i].add(batch.sky[i]);
-                        back_[i].add(batch.back[i]);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, rowList_.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<Sums> merged;
+        for (size_t k = r.begin(); k < r.end(); ++k) {
+          const uint32_t i = rowList_[k];
+          const std::vector<Entry>& add = batch.rows[i];
+          std::vector<Sums>& dst = sums_[i];
+          merged.clear();
+          merged.reserve(dst.size() + add.size());
+          double rowSum = 0.0;
+          size_t a = 0, c = 0;
+          while (a < dst.size() || c < add.size()) {
+            if (c == add.size() || (a < dst.size() && dst[a].column < add[c].column)) {
+              merged.push_back(dst[a++]);
+              continue;
+            }
+            const double v = add[c].value;
+            rowSum += v;
+            if (a < dst.size() && dst[a].column == add[c].column) {
+              merged.push_back({dst[a].column, dst[a].sum + v, dst[a].sumSq + v * v});
+              ++a;
+            } else {
+              merged.push_back({add[c].column, v, v * v});
+            }
+            ++c;
+          }
+          dst.assign(merged.begin(), merged.end());
+          rowSum_[i].add(rowSum);
+          sky_[i].add(batch.sky[i]);
+          back_[i].add(batch.back[i]);
+        }
+      });
   sumEntries_ = 0;
   for (const uint32_t i : rowList_) sumEntries_ += sums_[i].size();
 }
@@ -440,7 +453,8 @@ void ViewFactorRun::checkMemory(size_t sumEntries) const {
   if (lastBatchEntries_ == 0)
     for (const uint32_t i : rowList_)
       batchEntries += static_cast<double>(std::min<uint64_t>(perBatch_[i], scene_.patchCount()));
-  const double bytes = static_cast<double>(sumEntries) * kBytesPerSum + batchEntries * kBytesPerBatchEntry;
+  const double bytes =
+      static_cast<double>(sumEntries) * kBytesPerSum + batchEntries * kBytesPerBatchEntry;
   if (bytes <= opt_.memoryLimitMiB * 1048576.0) return;
   throw std::length_error(
       "the view factors would need about " + mib(bytes) + " MiB (" +
@@ -472,7 +486,8 @@ void ViewFactorRun::finish() {
     }
     std::vector<Sums>().swap(sums_[i]);
   }
-  auto fill = [&](const std::vector<Moments>& m, std::vector<double>& mean, std::vector<double>& se) {
+  auto fill = [&](const std::vector<Moments>& m, std::vector<double>& mean,
+                  std::vector<double>& se) {
     mean.assign(n, 0.0);
     se.assign(n, 0.0);
     for (const uint32_t i : rowList_) {
@@ -517,7 +532,8 @@ void ViewFactorRun::close() {
   if (unreachable > 0)
     res_.warnings.push_back(std::to_string(unreachable) +
                             " rows met no patch, so closure could not give them their target "
-                            "sum (first: " + scene_.describePatch(first) + ")");
+                            "sum (first: " +
+                            scene_.describePatch(first) + ")");
 }
 
 // The symmetric scaling s_i <- sqrt(s_i t_i a_i / (G s)_i) of G_ij = a_i
@@ -528,14 +544,15 @@ void ViewFactorRun::scaleSymmetric(const std::vector<double>& target, std::vecto
   std::vector<double> gs(n);
   double worst = 0.0;
   for (uint32_t it = 0; it < kClosureIterations; ++it) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        double sum = 0.0;
-        for (uint64_t e = res_.rowOffsets[i]; e < res_.rowOffsets[i + 1]; ++e)
-          sum += area_[i] * res_.factor[e] * s[res_.columns[e]];
-        gs[i] = sum;
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t i = r.begin(); i < r.end(); ++i) {
+                          double sum = 0.0;
+                          for (uint64_t e = res_.rowOffsets[i]; e < res_.rowOffsets[i + 1]; ++e)
+                            sum += area_[i] * res_.factor[e] * s[res_.columns[e]];
+                          gs[i] = sum;
+                        }
+                      });
     worst = 0.0;
     for (size_t i = 0; i < n; ++i)
       if (gs[i] > 0.0 && target[i] > 0.0)

@@ -38,7 +38,9 @@ Examples:
   ./run.sh                                          Cornell box -> out/
   ./run.sh room.obj --materials room.json -o out/room.vtu --render out/room.png
   ./run.sh --strategy VisibleSurface --glyphs out/hemispheres.vtu --render-glyphs
-  ./run.sh --rays 1e7 --memory-limit 2048           numbers as 1e7; MiB of memory at most"""
+  ./run.sh --rays 1e7 --memory-limit 2048           numbers as 1e7; MiB of memory at most
+  ./run.sh box.vtp --view-factors out/F.mtx         view factors alone (Matrix Market)
+  ./run.sh box.vtp --materials temps.json -o out/box.vtu   grey body: NetRadiativeFlux"""
 
 
 # --- The parser -----------------------------------------------------------
@@ -111,6 +113,11 @@ def _add_io(g):
                         "--symmetric pvbatch_main.py) gathered on process 0, or .pvtu: one "
                         "piece per process")
     _add_option(g, _CLI["resolution"])
+    g.add_argument("--view-factors", metavar="FILE.mtx",
+                   help="compute the view factors and write F_ij to this Matrix Market file "
+                        "(1-based input cell ids; SciPy, MATLAB, Julia read it) and per row the "
+                        "cell, area, row sum and its standard error, sky and back-face factors "
+                        "to FILE.patches.csv; without -o, no radiosity solve (default: none)")
     g.add_argument("--prepare", metavar="FILE.vtp",
                    help="write the input mesh with its SurfaceId, SurfaceNames and (after "
                         "--materials) Reflectance and Emission arrays to this .vtp and stop "
@@ -158,8 +165,20 @@ def settings_of(args):
     return options.resolve(given, "the command line")
 
 
-def _complete(p, args):
-    """Default output and PNG names; refuses inconsistent flags."""
+def _complete(p, args, settings):
+    """Default output and PNG names, the view-factor mode; refuses
+    inconsistent flags."""
+    if args.view_factors:
+        if not args.view_factors.lower().endswith(".mtx"):
+            p.error("--view-factors is '%s'; it must be a .mtx file" % args.view_factors)
+        if settings["view_factor_mode"] == "Off":
+            settings["view_factor_mode"] = "WithRadiosity" if args.output else "Only"
+    if settings["view_factor_mode"] == "Only":
+        if args.output or args.render or args.plot or args.glyphs:
+            p.error("--view-factor-mode Only runs no radiosity solve: -o, --render, --plot and "
+                    "--glyphs need WithRadiosity")
+        args.no_render = True
+        return
     if args.output is None:
         name = os.path.splitext(os.path.basename(args.scene))[0] if args.scene else "cornell_box"
         args.output = os.path.join("out", name + ".vtu")
@@ -182,7 +201,7 @@ def main(argv=None):
         settings = settings_of(args)
     except OptionError as e:
         p.error(str(e))
-    _complete(p, args)
+    _complete(p, args, settings)
     interrupt = Interrupt()
     interrupt.install()
     try:
@@ -256,7 +275,7 @@ class Interrupt:
             if bar:
                 bar.done()
         if self.requested:
-            traced = [re.search(r"aborted after (\d+) of", w) for w in result[2]]
+            traced = [re.search(r"aborted after (\d+) of", w) for w in result[3]]
             rays = [m.group(1) for m in traced if m]
             raise Interrupted("interrupted after %s rays" % rays[0] if rays else "interrupted")
         return result
@@ -313,12 +332,18 @@ def run(args, settings, interrupt=None):
             pipeline.write_vtp(surface, args.prepare)
             print("wrote %s (%d cells, not solved)" % (args.prepare, surface.GetNumberOfCells()))
         return 0
+    if controller and settings["view_factor_mode"] != "Off":
+        raise PipelineError("view factors are computed serially for now: run without MPI")
     piece = piece_of(surface, rank, size) if controller else surface
     bar = ProgressBar() if rank == 0 else None
-    result, glyphs, warnings = (interrupt or Interrupt()).solve(piece, settings, bar)
+    result, glyphs, table, warnings = (interrupt or Interrupt()).solve(piece, settings, bar)
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)
+    if settings["view_factor_mode"] != "Off":
+        _write_view_factors(args, settings, result, table, warnings)
+        if settings["view_factor_mode"] == "Only":
+            return 0
     result = _write_result(args, controller, surface, result)
     if result is None:
         return 0
@@ -326,6 +351,26 @@ def run(args, settings, interrupt=None):
     print(pipeline.summary(result, time.time() - start) +
           (" (%d processes)" % size if controller else ""))
     return 1 if _non_finite(result) else status
+
+
+def _write_view_factors(args, settings, result, table, warnings):
+    """--view-factors FILE.mtx (and FILE.patches.csv); a summary line."""
+    from .view_factors import ViewFactors, patches_path, write_matrix_market
+    if result.GetCellData().GetArray("ViewFactorRowSum") is None:
+        raise PipelineError("the view factors were not computed")
+    factors = ViewFactors(result, table, warnings, settings)
+    if args.view_factors:
+        write_matrix_market(factors, args.view_factors)
+        print("wrote %s and %s" % (args.view_factors, patches_path(args.view_factors)))
+    rows = factors.row_sum + factors.sky + factors.back_face > 0
+    print("view factors: %d cells, %d factors, row sums %.4g-%.4g, sky factor at most %.3g, "
+          "%s%s, %.2f s" % (
+              rows.sum(), factors.matrix.nnz, factors.row_sum[rows].min(initial=0),
+              factors.row_sum[rows].max(initial=0), factors.sky.max(initial=0),
+              "reciprocal" if factors.reciprocal else "one-sided rows",
+              ", closed (largest correction %.3g)" % factors.largest_correction
+              if settings["view_factor_closure"] else "",
+              factors.stats.get("ViewFactorSeconds", 0.0)))
 
 
 def _scene(args, settings, rank):

@@ -74,7 +74,7 @@ def solve(polydata, **options):
     """
     settings = _options.resolve(options, "hemirad.solve()")
     surface = pipeline.prepare(polydata, settings)
-    out, glyphs, messages = pipeline.run_filter(surface, settings)
+    out, glyphs, _, messages = pipeline.run_filter(surface, settings)
     for message in messages:
         _warnings.warn(message, HemiRadWarning, stacklevel=2)
     return Solution(out, pipeline.field_values(out), glyphs, messages)

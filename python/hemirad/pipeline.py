@@ -10,7 +10,7 @@ functions are here too, for the scripts that use them as pipeline.<name>.
 import numpy
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkUnstructuredGrid
+from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkTable, vtkUnstructuredGrid
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter
 
@@ -85,7 +85,8 @@ def make_filter(surface, settings):
 
 def run_filter(surface, settings):
     """Runs vtkHemisphereRadiosity on a vtkPolyData: (output, hemispheres,
-    warnings). settings: options.resolve's dict (its progress callable, if
+    view_factors, warnings), view_factors the ViewFactors vtkTable (empty
+    unless settings["view_factor_mode"] asks for them). settings: options.resolve's dict (its progress callable, if
     any, is called as progress(fraction, text) as the solve advances; when it
     returns True the solve stops at its next poll, at most 65536 rays later,
     with a partial result: Partial = 1 and a warning "the solve was aborted
@@ -107,7 +108,10 @@ def run_filter(surface, settings):
     f.Update()
     if errors:
         raise PipelineError(strip_vtk_prefix(errors[0]))
-    return _copy(f.GetOutput(0)), _copy(f.GetOutput(1)), [strip_vtk_prefix(w) for w in warnings]
+    table = vtkTable()
+    table.ShallowCopy(f.GetOutputDataObject(2))
+    return (_copy(f.GetOutput(0)), _copy(f.GetOutput(1)), table,
+            [strip_vtk_prefix(w) for w in warnings])
 
 
 def _copy(polydata):
@@ -121,7 +125,7 @@ def solve(data, **options):
     options (see hemirad.options.OPTIONS; the same defaults), the same
     errors."""
     settings = _options.resolve(options, "pipeline.solve()")
-    out, _, warnings = run_filter(prepare(data, settings), settings)
+    out, _, _, warnings = run_filter(prepare(data, settings), settings)
     return out, warnings
 
 

@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hemirad/sampler.h"
 #include "hemirad/criteria.h"
 #include "hemirad/hemisphere_sampler.h"
+#include "hemirad/sampler.h"
 #include "hemirad/strategy.h"
 #include "hemirad/view_factors.h"
 #include "scenes.h"
@@ -108,7 +108,8 @@ TEST(ViewFactors, ParallelSquaresMatchTheAnalyticFactor) {
 
 TEST(ViewFactors, PerpendicularSquaresAndCoaxialDiscs) {
   {
-    const ViewFactorResult r = run(perpendicularSquares(), options(1 << 14, EstimatorKind::Bidirectional));
+    const ViewFactorResult r =
+        run(perpendicularSquares(), options(1 << 14, EstimatorKind::Bidirectional));
     const auto [f, se] = factor(r, 0, 1);
     expectWithin(f, se, 0.2000437, 0.0, "perpendicular F_12");
   }
@@ -207,7 +208,8 @@ TEST(ViewFactors, ClosureMakesRowsSumToOneAndKeepsReciprocity) {
     for (uint64_t e = r.rowOffsets[i]; e < r.rowOffsets[i + 1]; ++e) {
       const uint32_t j = r.columns[e];
       const double gij = scene.patch(i).area * r.factor[e];
-      worstRecip = std::max(worstRecip, std::abs(gij - scene.patch(j).area * factor(r, j, i).first) / gij);
+      worstRecip =
+          std::max(worstRecip, std::abs(gij - scene.patch(j).area * factor(r, j, i).first) / gij);
       applied = std::max(applied, std::abs(r.factor[e] / open.factor[e] - 1.0));
     }
   }
@@ -222,9 +224,10 @@ TEST(ViewFactors, ClosureMakesRowsSumToOneAndKeepsReciprocity) {
 // Subdivided hemispheres (static and dynamic) keep the factors unbiased.
 TEST(ViewFactors, SubdividedHemispheresStayUnbiased) {
   const double exact = parallelRectanglesF(1, 1, 0.5);
-  for (const Strategy s : {Strategy::LocalDensity, Strategy::VisibleSurface,
-                           Strategy::VisibleSurfaceDynamic}) {
-    const ViewFactorResult r = run(parallelSquares(0.5), options(1 << 13, EstimatorKind::Bidirectional), s);
+  for (const Strategy s :
+       {Strategy::LocalDensity, Strategy::VisibleSurface, Strategy::VisibleSurfaceDynamic}) {
+    const ViewFactorResult r =
+        run(parallelSquares(0.5), options(1 << 13, EstimatorKind::Bidirectional), s);
     const auto [f, se] = factor(r, 0, 1);
     expectWithin(f, se, exact, 0.0, strategySpec(s).name);
   }

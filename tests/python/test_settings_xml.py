@@ -79,7 +79,7 @@ def check_domains(s, p):
 def check_property(s, p):
     name = s["name"]
     check(p.tag in ELEMENT[s["kind"]], "%s: a %s (%s in the table)" % (name, p.tag, s["kind"]))
-    command = "SetGlyphPatchId" if s["kind"] == "ids" else "Set" + name
+    command = "Set" + name[:-1] if s["kind"] == "ids" else "Set" + name
     check(p.get("command") == command, "%s: command %s" % (name, p.get("command")))
     check_default(s, p)
     check_domains(s, p)

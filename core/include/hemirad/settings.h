@@ -88,6 +88,10 @@ enum class Setting : uint8_t {
 
 inline constexpr const char* kSubdivisionNames[] = {"Regular", "Adaptive"};
 inline constexpr const char* kAllocationNames[] = {"Projected", "PerLeaf"};
+/// The ViewFactors setting: not computed, with the radiosity solve, or
+/// alone (no radiosity arrays).
+enum class ViewFactorMode : uint8_t { Off = 0, WithRadiosity = 1, Only = 2 };
+inline constexpr const char* kViewFactorModeNames[] = {"Off", "WithRadiosity", "Only"};
 /// 2^62: the most rays a solve may have (ray indices keep two spare bits).
 inline constexpr double kMaxRays = 4611686018427387904.0;
 /// An Integer maximum of this (2^63) means the largest int64 (2^63 - 1).
@@ -223,19 +227,20 @@ inline constexpr SettingSpec kSettings[] = {
     detail::number("WhiteBalance", "white_balance", SettingKind::Boolean, 1, 0, 1, "Color", true,
                    "",
                    "RadiosityColor divided by the emitters' mean colour, so the light looks white"),
-    detail::number("ViewFactors", "compute_view_factors", SettingKind::Boolean, 0, 0, 1,
-                   "ViewFactors", false, "",
-                   "also compute view factors from the same kind of rays: the ViewFactors table "
-                   "(i, j, F_ij, standard error) and the ViewFactorRowSum and SkyViewFactor cell "
-                   "arrays"),
+    detail::choice("ViewFactors", "view_factor_mode", detail::choices(kViewFactorModeNames), 0.0,
+                   "ViewFactors", false,
+                   "view factors from the same kind of rays (the ViewFactors table of i, j, F_ij "
+                   "and its standard error; ViewFactorRowSum and SkyViewFactor cell arrays): Off, "
+                   "WithRadiosity (after the solve) or Only (no radiosity solve)"),
     detail::number("ViewFactorRaysPerPatch", "view_factor_rays", SettingKind::Integer, 4096, 2,
                    1099511627776.0, "ViewFactors", false, "",
                    "rays each patch traces for its row of view factors (the standard error falls "
                    "like 1/sqrt of it)"),
     detail::number("ViewFactorClosure", "view_factor_closure", SettingKind::Boolean, 0, 0, 1,
                    "ViewFactors", false, "",
-                   "scale the factors so each row sums to 1 - sky - back-face factor (1 in a "
-                   "closed enclosure), keeping reciprocity; reports the largest correction"),
+                   "scale the factors so each row sums to what its rays did not lose (1 in a "
+                   "closed enclosure; else 1 - SkyViewFactor - BackFaceViewFactor), keeping "
+                   "reciprocity; reports the largest correction"),
     {"ViewFactorPatchIds",
      "view_factor_patches",
      SettingKind::IdList,

@@ -84,9 +84,9 @@ struct ViewFactorResult {
   std::vector<double> rowSum, rowSumStdError;
   std::vector<double> sky, skyStdError;
   std::vector<double> backFace, backFaceStdError;
-  std::vector<uint8_t> computed;  ///< 1 for the rows computed
-  bool reciprocal = false;        ///< the bidirectional combination was applied
-  bool closed = false;            ///< closure was applied
+  std::vector<uint8_t> computed;   ///< 1 for the rows computed
+  bool reciprocal = false;         ///< the bidirectional combination was applied
+  bool closed = false;             ///< closure was applied
   double largestCorrection = 0.0;  ///< max |s_i s_j - 1| of the closure
   uint32_t closureIterations = 0;
   uint64_t transportRays = 0;
