@@ -355,6 +355,7 @@ def run(args, settings, interrupt=None):
 
 def _write_view_factors(args, settings, result, table, warnings):
     """--view-factors FILE.mtx (and FILE.patches.csv); a summary line."""
+    import numpy
     from .view_factors import ViewFactors, patches_path, write_matrix_market
     if result.GetCellData().GetArray("ViewFactorRowSum") is None:
         raise PipelineError("the view factors were not computed")
@@ -363,10 +364,10 @@ def _write_view_factors(args, settings, result, table, warnings):
         write_matrix_market(factors, args.view_factors)
         print("wrote %s and %s" % (args.view_factors, patches_path(args.view_factors)))
     rows = factors.row_sum + factors.sky + factors.back_face > 0
+    sums = factors.row_sum[rows] if rows.any() else numpy.zeros(1)
     print("view factors: %d cells, %d factors, row sums %.4g-%.4g, sky factor at most %.3g, "
           "%s%s, %.2f s" % (
-              rows.sum(), factors.matrix.nnz, factors.row_sum[rows].min(initial=0),
-              factors.row_sum[rows].max(initial=0), factors.sky.max(initial=0),
+              rows.sum(), factors.matrix.nnz, sums.min(), sums.max(), factors.sky.max(initial=0),
               "reciprocal" if factors.reciprocal else "one-sided rows",
               ", closed (largest correction %.3g)" % factors.largest_correction
               if settings["view_factor_closure"] else "",

@@ -19,7 +19,15 @@ materials; ``"*"`` is every surface (or cell) not listed::
 ``emission``: emitted exitance in W/m^2 (with coordinates in metres), a
 number or [r, g, b], each finite and >= 0. Either may be left out: a listed
 surface without ``reflectance`` keeps the mesh's own (or the default), without
-``emission`` it keeps the mesh's own (or 0). Mistakes are errors naming the
+``emission`` it keeps the mesh's own (or 0).
+
+Grey bodies (thermal radiation): ``temperature`` in K (finite, >= 0) and
+``emissivity`` in (0, 1] (default 1) instead, e.g. ``{"*": {"temperature":
+300, "emissivity": 0.9}, "heater": {"temperature": 450}}``; the filter then
+emits emissivity sigma T^4 and reflects 1 - emissivity (and outputs
+NetRadiativeFlux). A file is one kind or the other, every cell then needs a
+temperature, and the mesh must not have Reflectance or Emission arrays.
+Mistakes are errors naming the
 file, the line and the key (``materials.json line 4, key "flor": no surface
 is named "flor"; the surfaces are ...``).
 """
@@ -39,7 +47,9 @@ class MaterialError(ValueError):
     """A mistake in a material file or in applying it (the message says where)."""
 
 
-PROPERTIES = ("reflectance", "emission")
+PROPERTIES = ("reflectance", "emission", "temperature", "emissivity")
+#: The grey-body properties: a file that uses them uses no other.
+GREY_BODY = ("temperature", "emissivity")
 
 
 # --- The material file ----------------------------------------------------
@@ -76,13 +86,18 @@ def _key_lines(text):
 
 
 class MaterialFile:
-    """A parsed material file: entries {key: {"reflectance": rgb or None,
-    "emission": rgb or None}} and where each key is (for messages)."""
+    """A parsed material file: entries {key: {"reflectance": rgb,
+    "emission": rgb} or {"temperature": (t,) * 3, "emissivity": (e,) * 3}, those
+    given} and where each key is (for messages); grey_body: the second kind."""
 
     def __init__(self, entries, lines, source):
         self.entries = entries
         self.lines = lines
         self.source = source
+
+    @property
+    def grey_body(self):
+        return any(p in GREY_BODY for e in self.entries.values() for p in e)
 
     def where(self, *path):
         line = self.lines.get(tuple(path))
@@ -110,6 +125,20 @@ def _rgb(value, low_ok, high, what):
     return tuple(out * 3 if len(out) == 1 else out)
 
 
+def _grey(value, prop):
+    """A temperature (K, finite, >= 0) or an emissivity (in (0, 1]) as (v,) * 3;
+    raises ValueError with what is wrong."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError("%s is not a number; a grey body's %s is one number"
+                         % (json.dumps(value), prop))
+    if prop == "temperature" and not (math.isfinite(value) and value >= 0):
+        raise ValueError("%s is out of range; a temperature (K) is finite and >= 0"
+                         % json.dumps(value))
+    if prop == "emissivity" and not 0 < value <= 1:
+        raise ValueError("%s is out of range; an emissivity is in (0, 1]" % json.dumps(value))
+    return (float(value),) * 3
+
+
 def parse(text, source="<materials>"):
     """Parses a material file's text; raises MaterialError naming the line
     and the key of the first mistake. Linear in the size of the text."""
@@ -128,7 +157,21 @@ def parse(text, source="<materials>"):
                             "materials, e.g. {\"floor\": {\"reflectance\": 0.7}}" % source)
     for key, props in data.items():
         mf.entries[key] = _entry(mf, key, props)
+    _one_kind(mf)
     return mf
+
+
+def _one_kind(mf):
+    """MaterialError when a file mixes grey-body materials with the others."""
+    kinds = {}
+    for key, entry in mf.entries.items():
+        for prop in entry:
+            kinds.setdefault(prop in GREY_BODY, (key, prop))
+    if len(kinds) == 2:
+        (k1, p1), (k2, p2) = kinds[False], kinds[True]
+        raise MaterialError("%s and %s: a material file gives either reflectance and emission or "
+                            "temperature and emissivity (grey bodies), not both"
+                            % (mf.where(k1, p1), mf.where(k2, p2)))
 
 
 def _unique_keys(text, source):
@@ -161,12 +204,15 @@ def _entry(mf, key, props):
     for prop, value in props.items():
         if prop not in PROPERTIES:
             raise MaterialError("%s: unknown property; a material has \"reflectance\" "
-                                "and/or \"emission\"" % mf.where(key, prop))
+                                "and/or \"emission\", or \"temperature\" and/or "
+                                "\"emissivity\"" % mf.where(key, prop))
         try:
             if prop == "reflectance":
                 entry[prop] = _rgb(value, True, 1.0, "a reflectance is in [0, 1)")
-            else:
+            elif prop == "emission":
                 entry[prop] = _rgb(value, True, None, "an emission (W/m^2) is finite and >= 0")
+            else:
+                entry[prop] = _grey(value, prop)
         except ValueError as e:
             raise MaterialError("%s: %s" % (mf.where(key, prop), e)) from None
     return entry
@@ -226,9 +272,11 @@ def material_file(materials):
 
 
 def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Reflectance",
-          emission_array="Emission", default_reflectance=0.5):
+          emission_array="Emission", default_reflectance=0.5, temperature_array="Temperature",
+          emissivity_array="Emissivity"):
     """Writes the cell arrays `reflectance_array` and `emission_array` (RGB)
-    of `polydata` (in place) from a MaterialFile (or a dict of the same form,
+    of `polydata` (in place), or for a grey-body file `temperature_array` and
+    `emissivity_array` (1 component), from a MaterialFile (or a dict of the same form,
     or a path; TypeError for anything else). Keys are matched against
     SurfaceNames, then as integer ids against `surface_array`; "*" covers
     every other cell. Returns {key: number of cells it set}. Linear in the
@@ -251,6 +299,10 @@ def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Ref
         counts["*"] = int((cell_key < 0).sum())
         cell_key = np.where(cell_key < 0, len(keys) - 1, cell_key)
     entries = [materials.entries[k] for k in keys]
+    if materials.grey_body:
+        _write_grey_body(polydata, materials, entries, cell_key, reflectance_array,
+                         emission_array, temperature_array, emissivity_array)
+        return counts
     for name, prop, fill in ((reflectance_array, "reflectance", [default_reflectance] * 3),
                              (emission_array, "emission", [0.0] * 3)):
         values = _array3(polydata, name, fill)
@@ -263,6 +315,35 @@ def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Ref
         polydata.GetCellData().RemoveArray(name)
         polydata.GetCellData().AddArray(arr)
     return counts
+
+
+def _write_grey_body(polydata, materials, entries, cell_key, reflectance_array, emission_array,
+                     temperature_array, emissivity_array):
+    """apply() for a grey-body file: Temperature (every cell must get one)
+    and Emissivity (default 1) cell arrays."""
+    cd = polydata.GetCellData()
+    for name in (reflectance_array, emission_array):
+        if name and cd.GetAbstractArray(name) is not None:
+            raise MaterialError("%s: a grey-body material file (temperature, emissivity) cannot "
+                                "be combined with the mesh's own \"%s\" cell array; remove it "
+                                "or clear its array name" % (materials.source, name))
+    for name, prop, fill in ((temperature_array, "temperature", np.nan),
+                             (emissivity_array, "emissivity", 1.0)):
+        old = cd.GetArray(name)
+        values = (vtk_to_numpy(old).astype(float).reshape(-1) if old is not None
+                  else np.full(polydata.GetNumberOfCells(), fill))
+        table = np.array([e.get(prop, (np.nan,) * 3)[0] for e in entries] + [np.nan])
+        given = table[cell_key]
+        values = np.where(np.isnan(given), values, given)
+        if prop == "temperature" and np.isnan(values).any():
+            cells = np.flatnonzero(np.isnan(values))
+            raise MaterialError("%s: %d cells get no temperature (the first is cell %d); give "
+                                "their surfaces one, or \"*\"" % (materials.source, len(cells),
+                                                                   cells[0]))
+        arr = numpy_to_vtk(np.ascontiguousarray(values), deep=1)
+        arr.SetName(name)
+        cd.RemoveArray(name)
+        cd.AddArray(arr)
 
 
 class _Surfaces:

@@ -61,7 +61,9 @@ def apply_materials(surface, material_file, settings):
     return _materials.apply(surface, material_file, surface_array=settings["surface_array"],
                             reflectance_array=settings["reflectance_array"],
                             emission_array=settings["emission_array"],
-                            default_reflectance=settings["default_reflectance"])
+                            default_reflectance=settings["default_reflectance"],
+                            temperature_array=settings["temperature_array"],
+                            emissivity_array=settings["emissivity_array"])
 
 
 def _own_arrays(polydata):

@@ -37,6 +37,8 @@ hemirad_python_test(python.interrupt test_interrupt.py)
 hemirad_python_test(python.reader_errors test_reader_errors.py)
 # One options table (hemirad.options) behind hemirad.solve and the command line.
 hemirad_python_test(python.options test_options.py)
+# View factors and grey-body exchange: analytic factors, reciprocity, closure, ports, .mtx.
+hemirad_python_test(python.thermal test_thermal.py)
 # The package's modules import each other without a cycle.
 hemirad_python_test(python.imports test_imports.py)
 # The PNG is RadiosityColor byte for byte (runs itself under xvfb-run).
