@@ -12,6 +12,7 @@ add_library(hemirad_core STATIC
   src/sobol_points.cpp
   src/ray_plan.cpp
   src/ray_caster.cpp
+  src/geometry_checks.cpp
   src/view_factors.cpp
   src/sampling.cpp
   src/scene.cpp

@@ -411,12 +411,14 @@ void BatchRunner::planField(State& s) {
 // face (the plan's closed fraction) and, with the control variate, the
 // patch's field gathered (Deposits::gather).
 void BatchRunner::gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const {
-  if (!fieldGathers_) return;  // no control variate: nothing reads the tally
+  // The tally also names the patches that lose their light (geometry_checks.h).
+  for (size_t r = 0; r < count; ++r)
+    if (records[r].outcome == RayOutcome::Front) s.deposits.frontWeight[p] += records[r].weight;
+  if (!fieldGathers_) return;
   const IterationPlan& plan = s.plan;
   const bool field = !plan.field.empty();
   for (size_t r = 0; r < count; ++r) {
     const RayRecord& rec = records[r];
-    if (rec.outcome == RayOutcome::Front) s.deposits.frontWeight[p] += rec.weight;
     if (field)
       s.deposits.gather(rec, p, plan.field[p] * rec.weight,
                         rec.outcome == RayOutcome::Front
@@ -610,6 +612,8 @@ void BatchRunner::finish(State& s, BatchOutput& out) const {
     if (!out.converged && !out.budgetSpent) out.iterationsReached = true;
   }
   for (const auto& u : s.unshot) out.energy.unshot += u;
+  out.rayWeight = s.rayWeight;
+  out.frontWeight = s.frontWeight;
   out.spent = s.globalBefore;
   if (opt_.distribution.active()) sumRaysOverProcesses(opt_.distribution, out.rays);
 }

@@ -53,6 +53,9 @@ struct BatchOutput {
   bool aborted = false;
   double unshotFraction = 0.0;  ///< unshot / emitted power when the batch stopped
   uint64_t spent = 0;           ///< rays all processes traced in the batch
+  /// Per patch over the batch: the weights of its rays, and of those that
+  /// met a front face (all processes).
+  std::vector<double> rayWeight, frontWeight;
   struct Step {
     uint32_t iteration;  ///< 1-based
     uint64_t rays;       ///< rays traced in the batch so far (all processes)

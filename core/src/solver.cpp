@@ -17,6 +17,7 @@
 
 #include "batch.h"
 #include "distribution.h"
+#include "geometry_checks.h"
 #include "hemirad/sampler.h"
 #include "hemirad/scene.h"
 
@@ -125,9 +126,10 @@ class Solve {
   const std::unique_ptr<PointSet> points_;
   std::vector<Frame> frames_;
   SolverResult res_;
-  std::vector<glm::dvec3> m2_;  ///< Welford sums over batches
-  uint32_t batches_ = 0;        ///< batches planned
-  uint32_t done_ = 0;           ///< batches merged
+  std::vector<glm::dvec3> m2_;    ///< Welford sums over batches
+  detail::LightTallies tallies_;  ///< over the merged batches
+  uint32_t batches_ = 0;          ///< batches planned
+  uint32_t done_ = 0;             ///< batches merged
   bool budgetSpent_ = false, iterationsReached_ = false;
   uint32_t notConverged_ = 0;  ///< merged batches above the threshold
   double worstUnshot_ = 0.0;   ///< the largest unshot fraction of a merged batch
@@ -355,8 +357,14 @@ void Solve::merge(uint32_t batch, const BatchOutput& o) {
   worstUnshot_ = std::max(worstUnshot_, o.unshotFraction);
   res_.iterations = std::max(res_.iterations, o.iterations);
   const double k = ++done_;
+  tallies_.rayWeight.resize(patches.size(), 0.0);
+  tallies_.frontWeight.resize(patches.size(), 0.0);
   for (size_t i = 0; i < patches.size(); ++i) {
     res_.transportRays[i] += o.rays[i];
+    if (i < o.rayWeight.size()) {  // empty when nothing was shot (no emitter)
+      tallies_.rayWeight[i] += o.rayWeight[i];
+      tallies_.frontWeight[i] += o.frontWeight[i];
+    }
     // Irradiance per unit area of emitting, receiving face(s).
     const glm::dvec3 h =
         patches[i].area > 0.0 ? o.received[i] / (faces * patches[i].area) : glm::dvec3(0.0);
@@ -406,6 +414,9 @@ void Solve::finish() {
   if (!(scene_.totalEmittedPowerSum() > 0.0))
     res_.warnings.push_back("no patch emits light: every radiosity is zero");
   if (scene_.coincidentPatchCount() > 0) warnCoincident();
+  if (done_ > 0 && !res_.aborted)
+    for (auto& w : detail::geometryWarnings(scene_, res_.energy, tallies_))
+      res_.warnings.push_back(std::move(w));
   if (res_.aborted)
     res_.warnings.push_back(
         "the solve was aborted after " + std::to_string(res_.tracedRayCount) + " of " +

@@ -490,3 +490,57 @@ TEST(History, OneRecordPerIterationAndPerBatch) {
   EXPECT_NEAR(r.batchHistory.back().relativeError, expected, 1e-9 * expected);
   EXPECT_GT(r.batchHistory[1].relativeError, r.batchHistory.back().relativeError);
 }
+
+// Geometry that loses its light is named (issue 15, item 3).
+namespace {
+std::vector<std::string> geometryWarningsOf(const SceneDescription& d) {
+  const Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o;
+  o.rays = 200000;
+  const SolverResult r = solve(scene, sampler, o);
+  std::vector<std::string> out;
+  for (const auto& w : r.warnings)
+    if (w.find("normals") != std::string::npos) out.push_back(w);
+  return out;
+}
+bool anyHas(const std::vector<std::string>& ws, const std::string& text) {
+  for (const auto& w : ws)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST(GeometryWarnings, AClosedMeshWithNormalsOutwardIsNamed) {
+  SceneDescription d = test::furnace(3, 0.5, 1.0);
+  for (auto& t : d.triangles) std::swap(t[1], t[2]);  // every normal outward
+  const auto ws = geometryWarningsOf(d);
+  EXPECT_TRUE(
+      anyHas(ws, "54 emitters sent every ray to the sky or to back faces (the first: patch 0)"))
+      << ::testing::PrintToString(ws);
+  EXPECT_TRUE(anyHas(ws, "looks closed")) << ::testing::PrintToString(ws);
+  EXPECT_TRUE(anyHas(ws, "100% of the emitted power left it")) << ::testing::PrintToString(ws);
+}
+
+TEST(GeometryWarnings, SoundScenesGetNone) {
+  EXPECT_TRUE(geometryWarningsOf(test::furnace(3, 0.5, 1.0)).empty());
+  EXPECT_TRUE(geometryWarningsOf(test::openBox()).empty());
+  // Open to the sky (most light escapes) but not closed: no warning.
+  SceneDescription ground;
+  using V = glm::dvec3;
+  test::addQuad(ground, V(0, 0, 0), V(4, 0, 0), V(4, 4, 0), V(0, 4, 0), 4, V(0.5), V(0), 0);
+  test::addQuad(ground, V(1.5, 1.5, 1), V(1.5, 2.5, 1), V(2.5, 2.5, 1), V(2.5, 1.5, 1), 1, V(0),
+                V(10), 1);
+  EXPECT_TRUE(geometryWarningsOf(ground).empty());
+}
+
+TEST(GeometryWarnings, FlippedWallsThatAbsorbTheLightAreNamed) {
+  SceneDescription d = test::furnace(2, 0.5, 0.0);
+  d.emission[0] = glm::dvec3(10.0);  // one emitter on the floor
+  // The ceiling and two walls face outward: the floor's light meets their backs.
+  for (size_t t = 8; t < 24; ++t) std::swap(d.triangles[t][1], d.triangles[t][2]);
+  const auto ws = geometryWarningsOf(d);
+  EXPECT_TRUE(anyHas(ws, "absorbed on back faces of one-sided patches"))
+      << ::testing::PrintToString(ws);
+  EXPECT_TRUE(anyHas(ws, "TwoSided")) << ::testing::PrintToString(ws);
+}
