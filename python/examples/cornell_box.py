@@ -8,12 +8,14 @@ import os
 
 import hemirad
 from hemirad import pipeline
+from hemirad.options import OPTIONS
 
 p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-p.add_argument("--rays", type=int, default=2000000, help="transport rays (default 2000000)")
+p.add_argument("--rays", type=OPTIONS["rays"].word_type(), default=2000000,
+               help="rays, also as 2e6, 2M or 500k (default 2M)")
 p.add_argument("--resolution", type=int, default=8, help="patches per face edge (default 8)")
 p.add_argument("--strategy", default="Uniform", help="sampling strategy (default Uniform)")
-p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+p.add_argument("--seed", type=OPTIONS["seed"].word_type(), default=0, help="random seed (default 0)")
 p.add_argument("--out", default="out", help="output directory (default out)")
 p.add_argument("--render", action="store_true", help="also write cornell_box.png (needs a display)")
 args = p.parse_args()

@@ -17,14 +17,16 @@ import numpy as np
 
 import hemirad
 from hemirad import pipeline
+from hemirad.options import OPTIONS
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkFiltersVerdict import vtkCellSizeFilter
 
 p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 p.add_argument("--scene", help="mesh file (default: the Cornell box, resolution 4)")
 p.add_argument("--materials", help="JSON material file for --scene")
-p.add_argument("--rays", type=int, default=500000, help="rays per solve (default 500000)")
-p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+p.add_argument("--rays", type=OPTIONS["rays"].word_type(), default=500000,
+               help="rays per solve, also as 5e5 or 500k (default 500k)")
+p.add_argument("--seed", type=OPTIONS["seed"].word_type(), default=0, help="random seed (default 0)")
 p.add_argument("--strategies", default=",".join(pipeline.STRATEGIES),
                help="comma-separated strategies (default: all)")
 p.add_argument("--csv", default="out/strategy_sweep.csv", help="output CSV (default out/strategy_sweep.csv)")

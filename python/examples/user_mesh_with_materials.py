@@ -12,9 +12,11 @@ import os
 
 import hemirad
 from hemirad import pipeline
+from hemirad.options import OPTIONS
 
 p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-p.add_argument("--rays", type=int, default=1000000, help="transport rays (default 1000000)")
+p.add_argument("--rays", type=OPTIONS["rays"].word_type(), default=1000000,
+               help="rays, also as 1e6, 1M or 500k (default 1M)")
 p.add_argument("--n", type=int, default=6, help="patches per wall edge (default 6)")
 p.add_argument("--out", default="out", help="output directory (default out)")
 args = p.parse_args()

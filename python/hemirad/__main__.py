@@ -38,24 +38,13 @@ Examples:
   ./run.sh                                          Cornell box -> out/
   ./run.sh room.obj --materials room.json -o out/room.vtu --render out/room.png
   ./run.sh --strategy VisibleSurface --glyphs out/hemispheres.vtu --render-glyphs
-  ./run.sh --rays 1e7 --memory-limit 2048           numbers as 1e7; MiB of memory at most"""
+  ./run.sh --rays 1e7 --memory-limit 2048           counts as 1e7, 2M or 500k; MiB of memory"""
 
 
 # --- The parser -----------------------------------------------------------
 
 def _escape(text):
     return text.replace("%", "%%")
-
-
-def _word(opt):
-    """argparse type= for an option: its parse(), errors as argparse's."""
-    def convert(text):
-        try:
-            return opt.parse(text)
-        except ValueError as e:
-            raise argparse.ArgumentTypeError(str(e)) from None
-    convert.__name__ = opt.kind
-    return convert
 
 
 def _add_option(group, opt, flags=None):
@@ -69,7 +58,7 @@ def _add_option(group, opt, flags=None):
                            help=_escape(opt.help()))
     else:
         metavar = {"choice": "NAME", "ids": "ID,ID,...", "text": "NAME"}.get(opt.kind)
-        group.add_argument(*flags, dest=opt.keyword, type=_word(opt), metavar=metavar,
+        group.add_argument(*flags, dest=opt.keyword, type=opt.word_type(), metavar=metavar,
                            default=None if opt.kind == "ids" else opt.default,
                            help=_escape(opt.help()))
 

@@ -133,9 +133,11 @@ class Option:
 
     def parse(self, text):
         """A command-line word as a value for check(): integers also as 1e6
-        (a whole number), ids as 5,100. Raises ValueError saying why."""
+        (a whole number) and, for counts (integers without a unit), with a
+        suffix k, M or G (500k, 2M, 1.5G); ids as 5,100. Raises ValueError
+        saying why."""
         if self.kind == "integer":
-            return _whole_number(text)
+            return _whole_number(text, suffixes=not self.unit)
         if self.kind == "real":
             try:
                 return float(text)
@@ -147,6 +149,19 @@ class Option:
             except ValueError:
                 raise ValueError("'%s' is not a comma-separated list of cell ids" % text) from None
         return text
+
+    def word_type(self):
+        """argparse's type= for the option's flag: parse(), its errors as
+        argparse's own ('argument --rays: '1.5' is not a whole number')."""
+        import argparse
+
+        def convert(text):
+            try:
+                return self.parse(text)
+            except ValueError as e:
+                raise argparse.ArgumentTypeError(str(e)) from None
+        convert.__name__ = self.kind
+        return convert
 
     # --- The filter property ----------------------------------------------
 
@@ -173,19 +188,34 @@ class Option:
         return bool(value) if self.kind == "boolean" else value
 
 
-def _whole_number(text):
-    """int(text), also for '1e6' and other whole numbers in float notation."""
+#: Count suffixes of the command line: 500k, 2M, 1.5G.
+COUNT_SUFFIXES = {"k": 10 ** 3, "K": 10 ** 3, "M": 10 ** 6, "G": 10 ** 9}
+
+
+def _whole_number(text, suffixes=False):
+    """int(text), also for '1e6' and other whole numbers in float notation,
+    and with `suffixes` for '2M', '500k', '1.5G' (COUNT_SUFFIXES); the
+    value must be whole ('1.5' and '1.0005k' are refused)."""
+    word = text.strip()
+    scale = 1
+    if suffixes and word[-1:] in COUNT_SUFFIXES:
+        word, scale = word[:-1], COUNT_SUFFIXES[word[-1]]
     try:
-        return int(text)
+        return int(word) * scale
     except ValueError:
         pass
     try:
-        value = float(text)
+        value = float(word)
     except ValueError:
         raise ValueError("'%s' is not a number" % text) from None
-    if not value.is_integer():
+    if not math.isfinite(value):
+        raise ValueError("'%s' is not a finite number" % text)
+    # Exact for decimal words: 1.5G is 1500000000, not 1.5 * 1e9 in floats.
+    from fractions import Fraction
+    exact = Fraction(word) * scale
+    if exact.denominator != 1:
         raise ValueError("'%s' is not a whole number" % text)
-    return int(value)
+    return int(exact)
 
 
 def _number(value):

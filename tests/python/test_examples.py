@@ -50,7 +50,8 @@ def sane(data, label):
 
 
 if name == "cornell_box":
-    p = run("--rays", 200000, "--resolution", 4, "--out", work, "--render", display=True)
+    # Ray counts as the command line writes them (the options table's parse).
+    p = run("--rays", "200k", "--resolution", 4, "--out", work, "--render", display=True)
     out = read_vtu(os.path.join(work, "cornell_box.vtu"))
     check(out.GetNumberOfCells() == 19 * 16, "cornell_box.vtu has 19 faces x 4 x 4 patches")
     sane(out, "cornell_box.vtu")
@@ -67,6 +68,10 @@ if name == "cornell_box":
         r.Update()
         px = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(float)
         check(px.std() > 20, "the PNG is not blank (std %.1f)" % px.std())
+    bad = subprocess.run([PVPYTHON, example, "--rays", "1.5", "--out", work], cwd=work,
+                         capture_output=True, text=True, timeout=300)
+    check(bad.returncode == 2 and "argument --rays: '1.5' is not a whole number" in bad.stderr,
+          "--rays 1.5 is refused: exit 2 and why (%s)" % bad.stderr.strip()[-200:])
 elif name == "user_mesh_with_materials":
     run("--rays", 100000, "--n", 3, "--out", work)
     for f in ("room.obj", "room.json"):

@@ -135,6 +135,12 @@ for opt in options.SETTINGS:
           "%s reaches %s (%s)" % (" ".join(as_words(opt, value)), opt.name, show(got)))
 for words, keyword, want in ((["--rays", "1e6"], "rays", 1000000),
                              (["--rays", "2.5e3"], "rays", 2500),
+                             (["--rays", "2M"], "rays", 2000000),
+                             (["--rays", "500k"], "rays", 500000),
+                             (["--rays", "1.5G"], "rays", 1500000000),
+                             (["--rays", "2.5K"], "rays", 2500),
+                             (["--rays", "1e-3M"], "rays", 1000),
+                             (["--glyph-count", "1k"], "glyph_count", 1000),
                              (["--seed", "4611686018427387904"], "seed", 2 ** 62),
                              (["--glyph-patches", "5,100"], "glyph_patch_ids", [5, 100]),
                              (["--glyph-patch-ids", "7"], "glyph_patch_ids", [7])):
@@ -175,6 +181,12 @@ for keyword, bad, part in (("rays", 2.5, "rays is 2.5; it must be an integer in 
         check(part in str(e), "hemirad.solve(%s=%r): %s" % (keyword, bad, e))
 for words, part in ((["--rays", "2.5"], "'2.5' is not a whole number"),
                     (["--rays", "x"], "'x' is not a number"),
+                    (["--rays", "1.5"], "'1.5' is not a whole number"),
+                    (["--rays", "1.0005k"], "'1.0005k' is not a whole number"),
+                    (["--rays", "2m"], "'2m' is not a number"),
+                    (["--rays", "infk"], "'infk' is not a finite number"),
+                    # A size in MiB takes no count suffix (2G MiB would be 2 PiB).
+                    (["--memory-limit", "2G"], "'2G' is not a number"),
                     (["--strategy", "best"], "--strategy is 'best'; it must be one of Uniform"),
                     (["--resolution", "0"], "--resolution is 0; it must be an integer in [1, 1024]"),
                     (["--render-size", "9"], "--render-size is 9; it must be an integer in [16,")):
