@@ -5,6 +5,8 @@ The one tone map is the filter's: RadiosityColor (its Exposure, WhitePoint
 and WhiteBalance) is drawn byte for byte, unlit, as the GUI shows it with
 Map Scalars off.
 """
+import numpy as np
+
 from .atomic import run_vtk_writer, write_atomically
 from .errors import PipelineError
 
@@ -133,6 +135,10 @@ HISTORY = "ConvergenceHistory"
 BATCH_HISTORY = "BatchHistory"
 
 
+#: Up to this many batches the legend names each; above, one entry covers them all.
+LEGEND_BATCHES = 16
+
+
 def plot_convergence(result, path):
     """Plots unshot power and the estimated error against iterations and time.
 
@@ -145,9 +151,65 @@ def plot_convergence(result, path):
     done so far, 0 or NaN while unknown). Raises PipelineError when they are
     absent.
     """
-    import numpy as np
-    fd = result.GetFieldData()
-    hist = fd.GetArray(HISTORY)
+    import matplotlib.pyplot as plt
+    fig = convergence_figure(result)
+    try:
+        write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=80, format="png"))
+    finally:
+        plt.close(fig)
+
+
+def convergence_figure(result):
+    """The matplotlib figure plot_convergence writes (two axes: against
+    iterations, one line per batch, every batch named in the legend (one
+    entry for them all above LEGEND_BATCHES); against time)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = _history(result)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    _plot_batches(ax1, h)
+    for i, b in enumerate(np.unique(h[:, 0])):
+        m = h[:, 0] == b
+        ax2.semilogy(h[m, 3], np.maximum(h[m, 4], 1e-16), color="C0", lw=1,
+                     label="unshot / emitted, per batch" if i == 0 else None)
+    errors = _batch_errors(result)
+    if errors is not None:
+        ax2.semilogy(errors[:, 2], errors[:, 3], "o-", color="C1",
+                     label="estimated relative error")
+    ax2.set_xlabel("time (s)")
+    ax2.set_title("Against time")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _plot_batches(ax, h):
+    """Unshot power against iterations, a line per batch, each in the legend
+    ("batch 1", ...; beyond LEGEND_BATCHES batches one grey entry
+    "batches 1-N, one line each")."""
+    batches = np.unique(h[:, 0])
+    named = len(batches) <= LEGEND_BATCHES
+    for i, b in enumerate(batches):
+        m = h[:, 0] == b
+        if named:
+            style = dict(color="C%d" % (i % 10), ls=("-", "--")[(i // 10) % 2],
+                         label="batch %d" % (i + 1))
+        else:
+            style = dict(color="0.4", label="batches 1-%d, one line each" % len(batches)
+                         if i == 0 else None)
+        ax.semilogy(h[m, 1], np.maximum(h[m, 4], 1e-16), lw=1, **style)
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("unshot / emitted power")
+    ax.set_title("Unshot power per batch")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2 if named and len(batches) > 8 else 1)
+
+
+def _history(result):
+    """ConvergenceHistory as rows; PipelineError when absent or not finite."""
+    hist = result.GetFieldData().GetArray(HISTORY)
     if hist is None or hist.GetNumberOfComponents() < 5 or hist.GetNumberOfTuples() == 0:
         raise PipelineError(
             "no convergence plot: the result has no %s field array (per-iteration unshot "
@@ -155,40 +217,20 @@ def plot_convergence(result, path):
             "older HemiRad, or data passed through a filter that drops field data, has none)"
             % HISTORY)
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     h = vtk_to_numpy(hist).reshape(hist.GetNumberOfTuples(), -1)
     if not np.isfinite(h[:, :4]).all():
         raise PipelineError("%s has non-finite values" % HISTORY)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    for i, b in enumerate(np.unique(h[:, 0])):
-        m = h[:, 0] == b
-        ax1.semilogy(h[m, 1], np.maximum(h[m, 4], 1e-16), lw=1,
-                     label="batch %d" % (i + 1) if i < 3 else None)
-    ax1.set_xlabel("iteration")
-    ax1.set_ylabel("unshot / emitted power")
-    ax1.set_title("Unshot power per batch")
-    ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=8)
-    for i, b in enumerate(np.unique(h[:, 0])):
-        m = h[:, 0] == b
-        ax2.semilogy(h[m, 3], np.maximum(h[m, 4], 1e-16), color="C0", lw=1,
-                     label="unshot / emitted, per batch" if i == 0 else None)
-    bh = fd.GetArray(BATCH_HISTORY)
-    if bh is not None and bh.GetNumberOfComponents() >= 4 and bh.GetNumberOfTuples() > 0:
-        b = vtk_to_numpy(bh).reshape(bh.GetNumberOfTuples(), -1)
-        ok = np.isfinite(b[:, 3]) & (b[:, 3] > 0)
-        ax2.semilogy(b[ok, 2], b[ok, 3], "o-", color="C1", label="estimated relative error")
-    ax2.set_xlabel("time (s)")
-    ax2.set_title("Against time")
-    ax2.grid(True, which="both", alpha=0.3)
-    ax2.legend(fontsize=8)
-    fig.tight_layout()
-    try:
-        write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=80, format="png"))
-    finally:
-        plt.close(fig)
+    return h
+
+
+def _batch_errors(result):
+    """BatchHistory's rows with a known error (> 0), or None."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    bh = result.GetFieldData().GetArray(BATCH_HISTORY)
+    if bh is None or bh.GetNumberOfComponents() < 4 or bh.GetNumberOfTuples() == 0:
+        return None
+    b = vtk_to_numpy(bh).reshape(bh.GetNumberOfTuples(), -1)
+    return b[np.isfinite(b[:, 3]) & (b[:, 3] > 0)]
 
 
 # The Cornell data set's camera (metres), field of view about 39.3 degrees.

@@ -202,6 +202,32 @@ if os.path.isfile(plot):
     check(px.std() > 10, "plot_convergence draws a history of the documented form")
 else:
     check(False, "plot_convergence wrote no file")
+
+
+def history_of(batches):
+    """A scene whose ConvergenceHistory has `batches` batches of 6 iterations."""
+    data = polydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(0, 1, 2)])
+    rows = [(b, k, 1000.0 * (6 * b + k), 0.01 * (6 * b + k), 0.5 ** k)
+            for b in range(batches) for k in range(6)]
+    arr = numpy_to_vtk(np.array(rows, dtype=float), deep=1)
+    arr.SetName("ConvergenceHistory")
+    data.GetFieldData().AddArray(arr)
+    return data
+
+
+# The legend names every batch (it named the first 3 of 8), or one entry covers them all.
+from hemirad import render  # noqa: E402
+for batches, want in ((8, ["batch %d" % i for i in range(1, 9)]),
+                      (16, ["batch %d" % i for i in range(1, 17)]),
+                      (64, ["batches 1-64, one line each"])):
+    fig = render.convergence_figure(history_of(batches))
+    names = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    lines = fig.axes[0].get_lines()
+    check(names == want and len(lines) == batches,
+          "%d batches: %d lines, legend %s" % (batches, len(lines), names[:3] + ["..."]))
+    colours = {(line.get_color(), line.get_linestyle()) for line in lines}
+    check(len(colours) == (batches if batches <= 16 else 1),
+          "%d batches: each named line has its own colour and style" % batches)
 try:
     pipeline.plot_convergence(scene, plot)
     check(False, "plot_convergence without a history raises")
