@@ -5,9 +5,10 @@
 """
 import argparse
 import os
+import sys
 
 import hemirad
-from hemirad import pipeline
+from hemirad import pipeline, render
 from hemirad.options import OPTIONS
 
 p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -19,6 +20,11 @@ p.add_argument("--seed", type=OPTIONS["seed"].word_type(), default=0, help="rand
 p.add_argument("--out", default="out", help="output directory (default out)")
 p.add_argument("--render", action="store_true", help="also write cornell_box.png (needs a display)")
 args = p.parse_args()
+if args.render:  # before the solve: without a display VTK would abort (SIGABRT)
+    try:
+        render.check_display(os.path.join(args.out, "cornell_box.png"))
+    except pipeline.PipelineError as e:
+        sys.exit("error: %s" % e)
 
 box = hemirad.vtkCornellBoxSource()
 box.SetResolution(args.resolution)
@@ -31,7 +37,10 @@ pipeline.write_vtu(out, vtu)
 print("wrote " + vtu)
 if args.render:
     png = os.path.join(args.out, "cornell_box.png")
-    pipeline.render_png(out, png, camera=pipeline.CORNELL_CAMERA)
+    try:
+        pipeline.render_png(out, png, camera=pipeline.CORNELL_CAMERA)
+    except pipeline.PipelineError as e:  # no display, or the PNG cannot be written
+        sys.exit("error: %s" % e)
     print("wrote " + png)
 # Every field-data value is in stats.
 unshot = sum(stats["UnshotPower"]) / sum(stats["TotalEmittedPower"])

@@ -18,7 +18,7 @@ from .errors import PipelineError
 from .options import Option, OptionError
 from .parallel import gather_result, parallel_context, piece_of, write_pvtu
 from .readers import cornell_box, read_surface
-from .render import CORNELL_CAMERA, plot_convergence, render_png
+from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
 #: Older spellings of table flags, kept working.
 ALIASES = {"glyph_patch_ids": ["--glyph-patches"]}
@@ -296,6 +296,8 @@ def run(args, settings, interrupt=None):
     """
     start = time.time()
     controller, rank, size = parallel_context()
+    if args.render and not controller and not args.prepare:
+        check_display(args.render)  # before the solve, not after it: VTK would abort
     surface, camera = _scene(args, settings, rank)
     if args.prepare:
         if rank == 0:

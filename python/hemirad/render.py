@@ -33,6 +33,7 @@ def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_b
     from vtkmodules.vtkRenderingCore import vtkRenderer
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL backend)
 
+    check_display(path)
     ren = vtkRenderer()
     ren.AddActor(_color_actor(polydata, cull_back))
     if glyphs is not None and glyphs.GetNumberOfCells() > 0:
@@ -41,6 +42,42 @@ def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_b
     ren.UseFXAAOff()  # and no render passes: no tone mapping pass either
     _place_camera(ren, camera)
     _write_png(ren, size, path)
+
+
+def check_display(path):
+    """Raises PipelineError when VTK's render window needs an X display and
+    none can be opened: VTK's X window would print "bad X server connection"
+    and abort the process (SIGABRT)."""
+    from vtkmodules.vtkRenderingCore import vtkRenderWindow
+    window = vtkRenderWindow()
+    if not window.IsA("vtkXOpenGLRenderWindow"):
+        return  # EGL, OSMesa, Windows, macOS: no X display needed
+    reason = _x_display_problem()
+    if reason:
+        raise PipelineError("cannot render '%s': %s; run it under xvfb-run -a (./run.sh does "
+                            "when there is no display)" % (path, reason))
+
+
+def _x_display_problem():
+    """Why no X display can be opened ('DISPLAY is not set', ...), or None."""
+    import ctypes
+    import ctypes.util
+    import os
+    name = os.environ.get("DISPLAY", "")
+    if not name:
+        return "there is no display (DISPLAY is not set)"
+    library = ctypes.util.find_library("X11")
+    if library is None:
+        return None  # cannot tell: let VTK try
+    x11 = ctypes.CDLL(library)
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    display = x11.XOpenDisplay(name.encode())
+    if not display:
+        return "the display '%s' (DISPLAY) cannot be opened" % name
+    x11.XCloseDisplay(display)
+    return None
 
 
 def _color_actor(polydata, cull_back):

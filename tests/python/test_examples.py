@@ -68,6 +68,17 @@ if name == "cornell_box":
         r.Update()
         px = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(float)
         check(px.std() > 20, "the PNG is not blank (std %.1f)" % px.std())
+    # Without a display: one line and a non-zero exit (VTK's X window aborted: SIGABRT).
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    nodisplay = subprocess.run([PVPYTHON, example, "--rays", "1000", "--out", work, "--render"],
+                               cwd=work, capture_output=True, text=True, timeout=300, env=env)
+    lines = nodisplay.stderr.strip().splitlines()
+    check(nodisplay.returncode == 1 and lines[-1:] == [
+        "error: cannot render '%s': there is no display (DISPLAY is not set); run it under "
+        "xvfb-run -a (./run.sh does when there is no display)"
+        % os.path.join(work, "cornell_box.png")] and "Traceback" not in nodisplay.stderr,
+        "--render without a display: exit 1 and one line (exit %d, %s)"
+        % (nodisplay.returncode, lines[-1:]))
     bad = subprocess.run([PVPYTHON, example, "--rays", "1.5", "--out", work], cwd=work,
                          capture_output=True, text=True, timeout=300)
     check(bad.returncode == 2 and "argument --rays: '1.5' is not a whole number" in bad.stderr,

@@ -131,6 +131,22 @@ if os.path.isfile(cli_png):
     compare(cli_png, out, patches, "--render")
     check(np.array_equal(pixels(cli_png), pixels(png)), "--render's PNG = render_png's, pixel for pixel")
 
+# Without a display: exit 2 and one line before any solve (VTK's X window aborted: SIGABRT).
+for display, reason in ((None, "there is no display (DISPLAY is not set)"),
+                        (":97", "the display ':97' (DISPLAY) cannot be opened")):
+    nodisplay = {k: v for k, v in env.items() if k != "DISPLAY"}
+    if display:
+        nodisplay["DISPLAY"] = display
+    p = subprocess.run([PVPYTHON, "-m", "hemirad", "--resolution", "2", "--rays", "1e4",
+                        "--render", os.path.join(work, "x.png"), "-o",
+                        os.path.join(work, "x.vtu")],
+                       capture_output=True, text=True, env=nodisplay, timeout=300)
+    want = "error: cannot render '%s': %s;" % (os.path.join(work, "x.png"), reason)
+    check(p.returncode == 2 and (p.stderr.strip().splitlines() or [''])[-1].startswith(want)
+          and "Traceback" not in p.stderr and not os.path.exists(os.path.join(work, "x.vtu")),
+          "--render, DISPLAY %s: exit 2, one line, nothing solved (exit %d, %s)"
+          % (display, p.returncode, p.stderr.strip()[-200:]))
+
 # No RadiosityColor, no picture (there is no second tone map).
 try:
     render.render_png(mesh, os.path.join(work, "none.png"), size=(32, 32))
