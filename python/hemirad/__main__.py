@@ -16,7 +16,7 @@ import time
 from . import materials, options, pipeline
 from .errors import PipelineError
 from .options import Option, OptionError
-from .parallel import gather_result, parallel_context, piece_of, write_pvtu
+from .parallel import gather_result, parallel_context, patch_totals, piece_of, write_pvtu
 from .readers import cornell_box, read_surface
 from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
@@ -310,11 +310,11 @@ def run(args, settings, interrupt=None):
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)
-    result = _write_result(args, controller, surface, result)
+    result, totals = _write_result(args, controller, surface, result)
     if result is None:
         return 0
     status = _pictures(args, settings, controller, result, glyphs, camera)
-    print(pipeline.summary(result, time.time() - start) +
+    print(pipeline.summary(result, time.time() - start, totals) +
           (" (%d processes)" % size if controller else ""))
     return 1 if _non_finite(result) else status
 
@@ -339,19 +339,24 @@ def _scene(args, settings, rank):
 
 def _write_result(args, controller, surface, result):
     """Writes -o (.vtu gathered on process 0, or .pvtu pieces); returns the
-    result to report on, None on the processes that have nothing more to do."""
+    result to report on and, for a .pvtu of several processes, the totals of
+    every process's patches for the summary (parallel.patch_totals), or
+    (None, None) on the processes that have nothing more to do."""
+    totals = None
     if args.output.lower().endswith(".pvtu"):
         write_pvtu(result, args.output, controller)
-        if controller and controller.GetLocalProcessId() != 0:
-            return None
+        if controller:
+            totals = patch_totals(controller, result)
+            if controller.GetLocalProcessId() != 0:
+                return None, None
     else:
         if controller:
             result = gather_result(controller, surface, result)
             if result is None:  # not process 0: its piece is on process 0 now
-                return None
+                return None, None
         pipeline.write_vtu(result, args.output)
     print("wrote " + args.output)
-    return result
+    return result, totals
 
 
 def _pictures(args, settings, controller, result, glyphs, camera):

@@ -9,7 +9,7 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from .atomic import (install, prepare_target, remove_quietly, run_vtk_writer, temporary_beside,
                      write_atomically)
 from .errors import PipelineError
-from .pipeline import to_unstructured_grid
+from .pipeline import patch_relative_errors, to_unstructured_grid
 
 
 # Parallel runs (mpiexec -n K pvbatch --symmetric .../pvbatch_main.py) -----
@@ -124,6 +124,27 @@ def gather_result(controller, surface, result, tag=4711):
         full.GetCellData().AddArray(_rows(polys + strips, a))
     full.GetCellData().SetActiveScalars("Radiosity")
     return full
+
+
+def patch_totals(controller, result, tag=4712):
+    """On process 0: (patches of every process, their relative errors
+    (pipeline.patch_relative_errors), all processes' together), for the
+    summary line of a .pvtu run, where each process keeps its own piece;
+    None elsewhere. Collective."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkDoubleArray
+    mine = numpy.concatenate([[result.GetNumberOfCells()], patch_relative_errors(result)])
+    if controller is None:
+        return int(mine[0]), mine[1:]
+    if controller.GetLocalProcessId() != 0:
+        controller.Send(numpy_to_vtk(mine, deep=1), 0, tag)
+        return None
+    parts = [mine]
+    for r in range(1, controller.GetNumberOfProcesses()):
+        received = vtkDoubleArray()
+        controller.Receive(received, r, tag)
+        parts.append(vtk_to_numpy(received).copy())
+    return int(sum(p[0] for p in parts)), numpy.concatenate([p[1:] for p in parts])
 
 
 def write_pvtu(result, path, controller=None):

@@ -219,32 +219,46 @@ def _array_value(a):
 def patch_errors(data):
     """Median and 90th percentile over the non-emitting patches with light of
     each patch's relative standard error (of the mean over RGB), or None."""
+    return _median_and_p90(patch_relative_errors(data))
+
+
+def patch_relative_errors(data):
+    """Each non-emitting patch with light's relative standard error (of the
+    mean over RGB), as a numpy array (empty without the arrays or cells)."""
     cd = data.GetCellData()
     arrays = [cd.GetArray(n) for n in ("Radiosity", "RadiosityStdError", "Emission")]
     if any(a is None for a in arrays) or data.GetNumberOfCells() == 0:
-        return None
+        return numpy.zeros(0)
     b, se, e = (vtk_to_numpy(a).reshape(data.GetNumberOfCells(), -1).mean(1) for a in arrays)
     keep = (e <= 0) & (b > 0)
-    if not keep.any():
+    return se[keep] / b[keep]
+
+
+def _median_and_p90(relative):
+    if relative is None or len(relative) == 0:
         return None
-    rel = se[keep] / b[keep]
-    return float(numpy.median(rel)), float(numpy.percentile(rel, 90))
+    return float(numpy.median(relative)), float(numpy.percentile(relative, 90))
 
 
-def summary(data, seconds=None):
+def summary(data, seconds=None, totals=None):
     """One line: patches, rays, iterations, seconds, estimated error (and the
     patches' median and 90th percentile), energy balance (0 and '-' for what
-    an empty result has no field data for)."""
+    an empty result has no field data for). totals: (patches, their
+    relative errors) of the whole result when `data` is one process's piece
+    (parallel.patch_totals); the field data is global already."""
     def value(name, default=0):
         v = field_value(data, name)
         return default if v is None else v
     emitted = sum(value("TotalEmittedPower", (0, 0, 0)))
     unshot = sum(value("UnshotPower", (0, 0, 0)))
     error = value("EstimatedError")
-    spread = patch_errors(data) if error else None
+    patches, relative = totals if totals else (data.GetNumberOfCells(), None)
+    spread = None
+    if error:
+        spread = patch_errors(data) if totals is None else _median_and_p90(relative)
     return ("%d patches, %d transport rays, %d iterations, %.2f s solve%s, estimated error %s, "
             "unshot %.2e of emitted, energy balance error %.1e, strategy %s, seed %d%s" % (
-                data.GetNumberOfCells(), value("TransportRays"), value("Iterations"),
+                patches, value("TransportRays"), value("Iterations"),
                 value("SolveSeconds"), "" if seconds is None else " (%.2f s total)" % seconds,
                 ("%.2g%%" % (100 * error) if error else "unknown") +
                 (" (target reached)" if value("TargetReached") else "") +

@@ -44,7 +44,7 @@ def run(cmd, marker=None):
 
 
 serial_path = os.path.join(out, "serial.vtu")
-run(["pvpython", "-m", "hemirad"] + cli + ["-o", serial_path])
+serial_log = run(["pvpython", "-m", "hemirad"] + cli + ["-o", serial_path])
 serial = mpi_compare.read(serial_path)
 check(serial.GetNumberOfCells() == 19 * 16, "serial run: 304 cells")
 
@@ -69,7 +69,20 @@ check(fnames(serial) == fnames(gathered), "gathered .vtu: the serial field array
 mpi_compare.expect_equal(serial, gathered, "gathered .vtu (2 processes)")
 
 pieces_path = os.path.join(out, "pieces.pvtu")
-run(MPIEXEC + ["3", "pvbatch", "--symmetric", main] + cli + ["-o", pieces_path])
+pieces_log = run(MPIEXEC + ["3", "pvbatch", "--symmetric", main] + cli + ["-o", pieces_path])
+
+
+def summary_of(log):
+    """The summary line's patches and the patches' error spread."""
+    line = [x for x in log.splitlines() if " patches, " in x][-1]
+    return line.split(",")[0], line[line.index("(patches: "):].split(")")[0]
+
+
+# The .pvtu's summary line counts every process's patches (it counted process 0's piece).
+check(summary_of(pieces_log) == summary_of(serial_log) and
+      summary_of(pieces_log)[0] == "304 patches" and "(3 processes)" in pieces_log,
+      ".pvtu of 3 processes: the summary's patches and error spread are the serial run's "
+      "(%s, serial %s)" % (summary_of(pieces_log), summary_of(serial_log)))
 check(all(os.path.isfile(os.path.join(out, "pieces_%d.vtu" % r)) for r in range(3)),
       ".pvtu of 3 processes: one piece file each")
 mpi_compare.expect_equal(serial, mpi_compare.read(pieces_path), ".pvtu (3 processes)")
