@@ -46,6 +46,10 @@ foreach(example cornell_box user_mesh_with_materials strategy_sweep)
   hemirad_python_test(python.example.${example} test_examples.py ARGS ${example})
 endforeach()
 
+# README's instructions as written: its VTK snippet and what it says of cancelling.
+hemirad_python_test(python.readme.text test_readme.py ARGS text)
+hemirad_python_test(python.readme.vtk_classes test_readme.py ARGS vtk-classes)
+
 # Parallel runs under MPI against the serial run, and client/server on
 # loopback. Each starts several processes (every child has a timeout): run
 # them alone.
@@ -54,6 +58,9 @@ find_program(HEMIRAD_PVSERVER pvserver)
 if(HEMIRAD_MPIEXEC)
   hemirad_python_test(python.mpi test_mpi.py)
   set_tests_properties(python.mpi PROPERTIES RUN_SERIAL TRUE)
+  # README's MPI lines as written (they failed as root without --allow-run-as-root).
+  hemirad_python_test(python.readme.mpi test_readme.py ARGS mpi-commands)
+  set_tests_properties(python.readme.mpi PROPERTIES RUN_SERIAL TRUE)
   if(HEMIRAD_PVSERVER)
     hemirad_python_test(python.pvserver test_pvserver.py)
     set_tests_properties(python.pvserver PROPERTIES RUN_SERIAL TRUE)
