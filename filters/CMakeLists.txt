@@ -3,6 +3,7 @@ vtk_module_add_module(HemiRad::Filters
   CLASSES
     vtkCornellBoxSource
     vtkHemisphereRadiosity
+    vtkRadiositySmoothShading
   SOURCES
     HemiRadDistributed.cxx
     HemiRadGlyphs.cxx

@@ -28,6 +28,7 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkRadiositySmoothShading.h"
 #include "vtkSmartPointer.h"
 #include "vtksys/SystemInformation.hxx"
 
@@ -76,7 +77,9 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::MemoryLimit, &Self::MemoryLimit},
              {Setting::Exposure, &Self::Exposure},
              {Setting::WhitePoint, &Self::WhitePoint},
-             {Setting::WhiteBalance, &Self::WhiteBalance}}};
+             {Setting::WhiteBalance, &Self::WhiteBalance},
+             {Setting::SmoothShading, &Self::SmoothShading},
+             {Setting::CreaseAngle, &Self::CreaseAngle}}};
   }
   static constexpr bool inTableOrder() {
     const auto rows = all();
@@ -497,4 +500,9 @@ void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output,
   record.memoryMiB = run.memory.total() / (1 << 20);
   record.whitePoint = tone.whitePoint;
   hemirad::adapter::writeFieldData(run.result, record, output->GetFieldData());
+  if (this->SmoothShading) {  // point data for interpolated display; cell data unchanged
+    vtkNew<vtkPolyData> flat;
+    flat->ShallowCopy(output);
+    vtkRadiositySmoothShading::Smooth(flat, this->CreaseAngle, output);
+  }
 }

@@ -322,6 +322,22 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   vtkBooleanMacro(WhiteBalance, bool);
   ///@}
 
+  ///@{
+  /// Smooth shading (default on): port 0 also gets point data Radiosity
+  /// and RadiosityColor, the area-weighted mean of the cell values of the
+  /// patches meeting at each point that belong to one surface (SurfaceId)
+  /// and whose normals differ by at most CreaseAngle degrees (default 30)
+  /// through shared edges. Points are duplicated only where such groups
+  /// differ; the point array OriginalPointIds gives each point's input id;
+  /// the cells, their order and their cell data are unchanged. Off: the
+  /// input's points, no Radiosity point data (flat patches).
+  vtkSetMacro(SmoothShading, bool);
+  vtkGetMacro(SmoothShading, bool);
+  vtkBooleanMacro(SmoothShading, bool);
+  hemiradSettingMacro(CreaseAngle, double);
+  vtkGetMacro(CreaseAngle, double);
+  ///@}
+
   /// The engine's settings and strategy tables as JSON
   /// (hemirad::settingsTableJson): every property's name, keyword, kind,
   /// default, range, choices, group and doc. The Python API and the command
@@ -426,6 +442,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   double Exposure;
   double WhitePoint;
   bool WhiteBalance;
+  bool SmoothShading;
+  double CreaseAngle;
 };
 
 #endif

@@ -238,6 +238,20 @@
           classic Cornell box pictures; luminance is unchanged. Off: the light's colour tints
           everything.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SmoothShading" command="SetSmoothShading" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>On: the output also has point data Radiosity and RadiosityColor, the
+          area-weighted mean of the patches of one surface (SurfaceId) meeting at each point,
+          for interpolated (Gouraud) display; points are duplicated where surfaces or creases
+          meet, OriginalPointIds gives each point's input id, the cell data is unchanged. Off:
+          flat patches (the input's points, no point data). Colour by the CELLS RadiosityColor
+          for flat patches either way.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="30">
+        <DoubleRangeDomain name="range" min="0" max="180"/>
+        <Documentation>Smooth shading: patches of one surface whose normals differ by more than
+          this many degrees do not share their points' values, so a box's edges stay sharp.</Documentation>
+      </DoubleVectorProperty>
 
       <!-- The groups of the settings table (hemirad/settings.h, column group). -->
       <PropertyGroup label="Sampling">
@@ -276,6 +290,8 @@
         <Property name="Exposure"/>
         <Property name="WhitePoint"/>
         <Property name="WhiteBalance"/>
+        <Property name="SmoothShading"/>
+        <Property name="CreaseAngle"/>
       </PropertyGroup>
       <PropertyGroup label="Resources">
         <Property name="NumberOfThreads"/>

@@ -4,8 +4,8 @@
   **options)``: the radiosity and its statistics as a dict (see
   :mod:`hemirad.api`; the options and their defaults: :mod:`hemirad.options`,
   made from the engine's settings table);
-- ``from hemirad import vtkHemisphereRadiosity, vtkCornellBoxSource``: the
-  VTK filters;
+- ``from hemirad import vtkHemisphereRadiosity, vtkCornellBoxSource,
+  vtkRadiositySmoothShading``: the VTK filters;
 - :mod:`hemirad.pipeline`: the command line's steps (read_surface, solve,
   write_vtu, render_png, ...); :mod:`hemirad.readers`: mesh files and their
   surfaces; :mod:`hemirad.materials`: JSON material files;
@@ -19,8 +19,10 @@ options, readers, render; readers <- materials; all of those <- pipeline <-
 parallel; options, pipeline <- api; everything <- __main__ (the command
 line) <- pvbatch_main.
 """
-from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity  # noqa: F401
+from .HemiRadFilters import (vtkCornellBoxSource, vtkHemisphereRadiosity,  # noqa: F401
+                             vtkRadiositySmoothShading)
 from .api import Solution, solve  # noqa: F401
 from .errors import HemiRadWarning  # noqa: F401
 
-__all__ = ["HemiRadWarning", "Solution", "solve", "vtkCornellBoxSource", "vtkHemisphereRadiosity"]
+__all__ = ["HemiRadWarning", "Solution", "solve", "vtkCornellBoxSource", "vtkHemisphereRadiosity",
+           "vtkRadiositySmoothShading"]

@@ -310,7 +310,7 @@ def run(args, settings, interrupt=None):
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)
-    result, totals = _write_result(args, controller, surface, result)
+    result, totals = _write_result(args, settings, controller, surface, result)
     if result is None:
         return 0
     status = _pictures(args, settings, controller, result, glyphs, camera)
@@ -337,7 +337,7 @@ def _scene(args, settings, rank):
     return surface, camera
 
 
-def _write_result(args, controller, surface, result):
+def _write_result(args, settings, controller, surface, result):
     """Writes -o (.vtu gathered on process 0, or .pvtu pieces); returns the
     result to report on and, for a .pvtu of several processes, the totals of
     every process's patches for the summary (parallel.patch_totals), or
@@ -351,7 +351,7 @@ def _write_result(args, controller, surface, result):
                 return None, None
     else:
         if controller:
-            result = gather_result(controller, surface, result)
+            result = gather_result(controller, surface, result, settings)
             if result is None:  # not process 0: its piece is on process 0 now
                 return None, None
         pipeline.write_vtu(result, args.output)
@@ -369,7 +369,7 @@ def _pictures(args, settings, controller, result, glyphs, camera):
         n = args.render_size
         render_png(result, args.render, size=(n, n), camera=camera,
                    glyphs=glyphs if args.render_glyphs else None,
-                   cull_back=not settings["two_sided"])
+                   cull_back=not settings["two_sided"], smooth=settings["smooth_shading"])
         print("wrote " + args.render)
     if args.plot:
         try:

@@ -100,10 +100,13 @@ def piece_of(surface, rank, size):
     return piece
 
 
-def gather_result(controller, surface, result, tag=4711):
+def gather_result(controller, surface, result, settings=None, tag=4711):
     """On process 0: the whole result, cells in the serial order (all polygons,
-    then all strips, as the filter outputs them) on the surface's own points;
-    None elsewhere. `result` is this process's filter output for piece_of()."""
+    then all strips, as the filter outputs them) on the surface's own points,
+    and with settings["smooth_shading"] its point data for smooth shading
+    (vtkRadiositySmoothShading over the whole result, as a serial run has
+    it); None elsewhere. `result` is this process's filter output for
+    piece_of()."""
     rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
     if rank != 0:
         controller.Send(result, 0, tag)
@@ -123,6 +126,11 @@ def gather_result(controller, surface, result, tag=4711):
         strips = [(x, p.GetNumberOfPolys(), p.GetNumberOfStrips()) for x, p in zip(arrays, pieces)]
         full.GetCellData().AddArray(_rows(polys + strips, a))
     full.GetCellData().SetActiveScalars("Radiosity")
+    if settings and settings["smooth_shading"]:
+        from .HemiRadFilters import vtkRadiositySmoothShading
+        smooth = vtkPolyData()
+        vtkRadiositySmoothShading.Smooth(full, settings["crease_angle"], smooth)
+        return smooth
     return full
 
 

@@ -13,12 +13,17 @@ from .errors import PipelineError
 COLORS = "RadiosityColor"
 
 
-def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_back=True):
+def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_back=True,
+               smooth=None):
     """Renders the filter's RadiosityColor to a PNG (needs a display: use xvfb-run).
 
-    Each cell's pixels are its RadiosityColor bytes exactly: unlit (ambient
-    1, diffuse 0, no specular), flat, direct scalars (Map Scalars off), no
-    anti-aliasing, no tone mapping, sRGB bytes written as they are. Raises
+    Flat (smooth False, or None without point data RadiosityColor): each
+    cell's pixels are its RadiosityColor bytes exactly. Smooth (smooth True,
+    or None with the point data of SmoothShading): the point RadiosityColor
+    interpolated over each cell (Gouraud), so a pixel at a point is that
+    point's bytes. Either way unlit (ambient 1, diffuse 0, no specular),
+    direct scalars (Map Scalars off), no anti-aliasing, no tone mapping, sRGB
+    bytes written as they are. Raises
     PipelineError when `polydata` has no RadiosityColor (it is the filter's
     output array; its Exposure, WhitePoint and WhiteBalance set the colours).
 
@@ -34,8 +39,10 @@ def render_png(polydata, path, size=(800, 800), camera=None, glyphs=None, cull_b
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (registers the OpenGL backend)
 
     check_display(path)
+    if smooth is None:
+        smooth = polydata.GetPointData().GetArray(COLORS) is not None
     ren = vtkRenderer()
-    ren.AddActor(_color_actor(polydata, cull_back))
+    ren.AddActor(_color_actor(polydata, cull_back, smooth))
     if glyphs is not None and glyphs.GetNumberOfCells() > 0:
         ren.AddActor(_glyph_actor(glyphs))
     ren.SetBackground(0.0, 0.0, 0.0)
@@ -80,15 +87,22 @@ def _x_display_problem():
     return None
 
 
-def _color_actor(polydata, cull_back):
-    """An actor drawing each cell in its RadiosityColor bytes, unlit."""
+def _color_actor(polydata, cull_back, smooth):
+    """An actor drawing RadiosityColor bytes, unlit: each cell's, or with
+    `smooth` the points' interpolated."""
     from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
     if polydata.GetCellData().GetArray(COLORS) is None:
         raise PipelineError("no %s cell array to render: it is vtkHemisphereRadiosity's "
                             "output (render the filter's result)" % COLORS)
+    if smooth and polydata.GetPointData().GetArray(COLORS) is None:
+        raise PipelineError("no %s point array for smooth shading: solve with SmoothShading "
+                            "on, or render flat" % COLORS)
     mapper = vtkPolyDataMapper()
     mapper.SetInputData(polydata)
-    mapper.SetScalarModeToUseCellFieldData()
+    if smooth:
+        mapper.SetScalarModeToUsePointFieldData()
+    else:
+        mapper.SetScalarModeToUseCellFieldData()
     mapper.SelectColorArray(COLORS)
     mapper.SetColorModeToDirectScalars()
     mapper.ScalarVisibilityOn()
@@ -100,7 +114,10 @@ def _color_actor(polydata, cull_back):
     prop.SetAmbient(1.0)
     prop.SetDiffuse(0.0)
     prop.SetSpecular(0.0)
-    prop.SetInterpolationToFlat()
+    if smooth:
+        prop.SetInterpolationToGouraud()
+    else:
+        prop.SetInterpolationToFlat()
     if cull_back:
         prop.BackfaceCullingOn()
     return actor

@@ -25,6 +25,8 @@ hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATC
 hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
 hemirad_python_test(python.glyphs test_glyphs.py)
+# Point data for smooth shading: within surfaces, never across them or creases.
+hemirad_python_test(python.smooth_shading test_smooth_shading.py)
 hemirad_python_test(python.progress test_progress.py)
 hemirad_python_test(python.limits test_limits.py)
 hemirad_python_test(python.materials test_materials.py)

@@ -100,7 +100,8 @@ def compare(png, mesh, patches, label):
 
 
 mesh = pipeline.cornell_box(4)
-out, stats = hemirad.solve(mesh, strategy="Uniform", rays=200000, seed=1)
+# Flat: each cell's bytes (smooth shading interpolates the points' instead: below).
+out, stats = hemirad.solve(mesh, strategy="Uniform", rays=200000, seed=1, smooth_shading=False)
 camera = render.CORNELL_CAMERA
 patches = visible_patches(out, camera, (SIZE, SIZE))
 colors = cell_array(out, "RadiosityColor")
@@ -112,7 +113,8 @@ render.render_png(out, png, size=(SIZE, SIZE), camera=camera)
 compare(png, out, patches, "render_png")
 
 # The same through another exposure: still the filter's bytes, now darker ones.
-dark = hemirad.solve(mesh, strategy="Uniform", rays=200000, seed=1, exposure=-2).output
+dark = hemirad.solve(mesh, strategy="Uniform", rays=200000, seed=1, exposure=-2,
+                     smooth_shading=False).output
 dark_png = os.path.join(work, "dark.png")
 render.render_png(dark, dark_png, size=(SIZE, SIZE), camera=camera)
 compare(dark_png, dark, patches, "render_png, exposure -2")
@@ -123,13 +125,39 @@ cli_png = os.path.join(work, "cli.png")
 env = dict(os.environ, PYTHONPATH=os.path.join(build_dir(), "python"))
 p = subprocess.run([PVPYTHON, "-m", "hemirad", "--resolution", "4", "--strategy", "Uniform",
                     "--rays", "200000", "--seed", "1", "--render-size", str(SIZE),
-                    "--render", cli_png, "-o", os.path.join(work, "cli.vtu")],
+                    "--no-smooth-shading", "--render", cli_png, "-o", os.path.join(work, "cli.vtu")],
                    capture_output=True, text=True, env=env, timeout=300)
 check(p.returncode == 0 and os.path.isfile(cli_png),
       "the command line renders the Cornell box (%s)" % p.stderr.strip()[-200:])
 if os.path.isfile(cli_png):
     compare(cli_png, out, patches, "--render")
     check(np.array_equal(pixels(cli_png), pixels(png)), "--render's PNG = render_png's, pixel for pixel")
+
+# Smooth shading (the default): the points' RadiosityColor interpolated over each cell.
+smooth = hemirad.solve(mesh, strategy="Uniform", rays=200000, seed=1).output
+smooth_png = os.path.join(work, "smooth.png")
+render.render_png(smooth, smooth_png, size=(SIZE, SIZE), camera=camera)
+img = pixels(smooth_png).astype(int)
+point_colors = vtk_to_numpy(smooth.GetPointData().GetArray("RadiosityColor")).astype(int)
+outside = []
+for cid, x, y in patches:
+    ids = [smooth.GetCell(cid).GetPointId(k) for k in range(smooth.GetCell(cid).GetNumberOfPoints())]
+    lo, hi = point_colors[ids].min(0) - 1, point_colors[ids].max(0) + 1
+    if not ((img[y, x] >= lo) & (img[y, x] <= hi)).all():
+        outside.append((cid, img[y, x].tolist(), lo.tolist(), hi.tolist()))
+check(not outside, "smooth: each patch's centre pixel lies within its points' RadiosityColor "
+      "(outside: %s)" % outside[:3])
+check(not np.array_equal(img, pixels(png).astype(int)), "smooth: the picture is not the flat one")
+check(np.array_equal(cell_array(smooth, "RadiosityColor"), colors),
+      "smooth: the cells' RadiosityColor is the flat solve's")
+smooth_cli = os.path.join(work, "smooth_cli.png")
+p = subprocess.run([PVPYTHON, "-m", "hemirad", "--resolution", "4", "--strategy", "Uniform",
+                    "--rays", "200000", "--seed", "1", "--render-size", str(SIZE),
+                    "--render", smooth_cli, "-o", os.path.join(work, "smooth_cli.vtu")],
+                   capture_output=True, text=True, env=env, timeout=300)
+check(p.returncode == 0 and os.path.isfile(smooth_cli) and
+      np.array_equal(pixels(smooth_cli), pixels(smooth_png)),
+      "--render is smooth by default: render_png's smooth picture, pixel for pixel")
 
 # Without a display: exit 2 and one line before any solve (VTK's X window aborted: SIGABRT).
 for display, reason in ((None, "there is no display (DISPLAY is not set)"),

@@ -77,6 +77,8 @@ enum class Setting : uint8_t {
   Exposure,
   WhitePoint,
   WhiteBalance,
+  SmoothShading,
+  CreaseAngle,
   Count
 };
 
@@ -211,6 +213,14 @@ inline constexpr SettingSpec kSettings[] = {
     detail::number("WhiteBalance", "white_balance", SettingKind::Boolean, 1, 0, 1, "Color", true,
                    "",
                    "RadiosityColor divided by the emitters' mean colour, so the light looks white"),
+    detail::number("SmoothShading", "smooth_shading", SettingKind::Boolean, 1, 0, 1, "Color", false,
+                   "",
+                   "point data Radiosity and RadiosityColor averaged (by area) over the patches "
+                   "of one surface meeting at each point, for interpolated display (off: flat)"),
+    detail::number("CreaseAngle", "crease_angle", SettingKind::Real, 30, 0, 180, "Color", false,
+                   "degrees",
+                   "smooth shading: patches of one surface whose normals differ by more than "
+                   "this do not share their points' values (a crease)"),
 };
 static_assert(std::size(kSettings) == static_cast<size_t>(Setting::Count),
               "one row of kSettings per Setting, in its order");
