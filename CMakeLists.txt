@@ -68,6 +68,22 @@ if(HEMIRAD_BUILD_PARAVIEW)
     configure_file("${py}" "${CMAKE_BINARY_DIR}/python/hemirad/${name}" COPYONLY)
   endforeach()
 
+  # HemiRad::Representation: the plugin's unlit "Radiosity Surface"
+  # representation (ParaView's rendering classes: in the plugin only, not
+  # wrapped for Python).
+  vtk_module_scan(
+    MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/plugin/representation/vtk.module"
+    REQUEST_MODULES HemiRad::Representation
+    PROVIDES_MODULES hemirad_representation_modules
+    ENABLE_TESTS OFF)
+  vtk_module_build(
+    MODULES ${hemirad_representation_modules}
+    PACKAGE HemiRadRepresentation
+    INSTALL_EXPORT HemiRadRepresentation
+    INSTALL_HEADERS OFF
+    LIBRARY_DESTINATION "lib"
+    CMAKE_DESTINATION "lib/cmake/hemirad")
+
   paraview_plugin_scan(
     PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/plugin/paraview.plugin"
     PROVIDES_PLUGINS hemirad_plugins

@@ -276,6 +276,8 @@ void vtkRadiositySmoothShading::Smooth(vtkPolyData* input, double creaseAngle,
   for (const char* name : {"Radiosity", "RadiosityColor"})
     if (vtkDataArray* a = input->GetCellData()->GetArray(name))
       averageArray(a, m, inc, outId, n, output->GetPointData());
+  // What a viewer colours by unless told otherwise (ParaView: after Apply).
+  output->GetPointData()->SetActiveScalars("RadiosityColor");
 }
 
 int vtkRadiositySmoothShading::RequestData(vtkInformation*, vtkInformationVector** inputVector,

@@ -299,8 +299,35 @@
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Radiosity"/>
+        <!-- Shown unlit, RadiosityColor as it is (vtkRadiosityRepresentation). -->
+        <RepresentationType port="0" view="RenderView" type="Radiosity Surface"/>
       </Hints>
     </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="RadiosityRepresentation" class="vtkRadiosityRepresentation"
+      processes="client|renderserver|dataserver" base_proxygroup="representations"
+      base_proxyname="SurfaceRepresentation">
+      <Documentation>ParaView's Surface representation without lighting (ambient 1, diffuse
+        0): a radiosity is the light leaving each surface, and shading it again darkens it.
+        Unsigned char RGB arrays (RadiosityColor) are drawn as they are, other arrays
+        (Radiosity) through the colour map.</Documentation>
+    </RepresentationProxy>
+    <Extension name="GeometryRepresentation">
+      <Documentation>Adds the Radiosity Surface representation type.</Documentation>
+      <RepresentationType subproxy="RadiosityRepresentation" text="Radiosity Surface"
+        subtype="Surface"/>
+      <SubProxy>
+        <Proxy name="RadiosityRepresentation" proxygroup="representations"
+          proxyname="RadiosityRepresentation"/>
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+          <Exception name="Representation"/>
+        </ShareProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 
   <ProxyGroup name="sources">
