@@ -80,6 +80,15 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI menu=ok image=ok left-red=ok right-green=ok ceiling-bright=ok cells=ok glyphs=ok screenshot=ok"
     LABELS python TIMEOUT 300)
+  # README's GUI steps only (source, filter, Apply's display and camera reset),
+  # the screenshot against --render's picture of the same solve.
+  add_test(NAME gui.readme_steps
+    COMMAND ${HEMIRAD_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_readme.py --exit)
+  set_tests_properties(gui.readme_steps PROPERTIES
+    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
+    LABELS python TIMEOUT 600)
 endif()
 
 # The stress corpus (tests/stress/), label stress.
