@@ -30,6 +30,7 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkRadiositySmoothShading.h"
 #include "vtkSmartPointer.h"
 #include "vtkTable.h"
 #include "vtksys/SystemInformation.hxx"
@@ -82,6 +83,8 @@ struct vtkHemisphereRadiosity::Property {
              {Setting::Exposure, &Self::Exposure},
              {Setting::WhitePoint, &Self::WhitePoint},
              {Setting::WhiteBalance, &Self::WhiteBalance},
+             {Setting::SmoothShading, &Self::SmoothShading},
+             {Setting::CreaseAngle, &Self::CreaseAngle},
              {Setting::ViewFactors, &Self::ViewFactors},
              {Setting::ViewFactorRaysPerPatch, &Self::ViewFactorRaysPerPatch},
              {Setting::ViewFactorClosure, &Self::ViewFactorClosure},
@@ -591,4 +594,9 @@ void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output, v
   hemirad::adapter::writeFieldData(run.result, record, output->GetFieldData());
   if (run.local.greyBody) hemirad::adapter::writeGreyBody(cells, output);
   if (computed) hemirad::adapter::writeViewFactors(cells, run.viewFactors, output, factors);
+  if (this->SmoothShading) {  // point data for interpolated display; cell data unchanged
+    vtkNew<vtkPolyData> flat;
+    flat->ShallowCopy(output);
+    vtkRadiositySmoothShading::Smooth(flat, this->CreaseAngle, output);
+  }
 }

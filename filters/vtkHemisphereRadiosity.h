@@ -338,6 +338,22 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   ///@}
 
   ///@{
+  /// Smooth shading (default on): port 0 also gets point data Radiosity
+  /// and RadiosityColor, the area-weighted mean of the cell values of the
+  /// patches meeting at each point that belong to one surface (SurfaceId)
+  /// and whose normals differ by at most CreaseAngle degrees (default 30)
+  /// through shared edges. Points are duplicated only where such groups
+  /// differ; the point array OriginalPointIds gives each point's input id;
+  /// the cells, their order and their cell data are unchanged. Off: the
+  /// input's points, no Radiosity point data (flat patches).
+  vtkSetMacro(SmoothShading, bool);
+  vtkGetMacro(SmoothShading, bool);
+  vtkBooleanMacro(SmoothShading, bool);
+  hemiradSettingMacro(CreaseAngle, double);
+  vtkGetMacro(CreaseAngle, double);
+  ///@}
+
+  ///@{
   /// View factors (hemirad/view_factors.h): 0 Off, 1 WithRadiosity (after
   /// the solve), 2 Only (no radiosity solve: port 0 has the input's cells
   /// and the view-factor arrays alone). When computed, each patch traces
@@ -473,6 +489,8 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   double Exposure;
   double WhitePoint;
   bool WhiteBalance;
+  bool SmoothShading;
+  double CreaseAngle;
   int ViewFactors;
   vtkIdType ViewFactorRaysPerPatch;
   bool ViewFactorClosure;

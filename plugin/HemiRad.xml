@@ -250,6 +250,20 @@
           classic Cornell box pictures; luminance is unchanged. Off: the light's colour tints
           everything.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SmoothShading" command="SetSmoothShading" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>On: the output also has point data Radiosity and RadiosityColor, the
+          area-weighted mean of the patches of one surface (SurfaceId) meeting at each point,
+          for interpolated (Gouraud) display; points are duplicated where surfaces or creases
+          meet, OriginalPointIds gives each point's input id, the cell data is unchanged. Off:
+          flat patches (the input's points, no point data). Colour by the CELLS RadiosityColor
+          for flat patches either way.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="30">
+        <DoubleRangeDomain name="range" min="0" max="180"/>
+        <Documentation>Smooth shading: patches of one surface whose normals differ by more than
+          this many degrees do not share their points' values, so a box's edges stay sharp.</Documentation>
+      </DoubleVectorProperty>
 
       <IntVectorProperty name="ViewFactors" command="SetViewFactors" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -323,6 +337,8 @@
         <Property name="Exposure"/>
         <Property name="WhitePoint"/>
         <Property name="WhiteBalance"/>
+        <Property name="SmoothShading"/>
+        <Property name="CreaseAngle"/>
       </PropertyGroup>
       <PropertyGroup label="Resources">
         <Property name="NumberOfThreads"/>
@@ -336,8 +352,35 @@
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Radiosity"/>
+        <!-- Shown unlit, RadiosityColor as it is (vtkRadiosityRepresentation). -->
+        <RepresentationType port="0" view="RenderView" type="Radiosity Surface"/>
       </Hints>
     </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="RadiosityRepresentation" class="vtkRadiosityRepresentation"
+      processes="client|renderserver|dataserver" base_proxygroup="representations"
+      base_proxyname="SurfaceRepresentation">
+      <Documentation>ParaView's Surface representation without lighting (ambient 1, diffuse
+        0): a radiosity is the light leaving each surface, and shading it again darkens it.
+        Unsigned char RGB arrays (RadiosityColor) are drawn as they are, other arrays
+        (Radiosity) through the colour map.</Documentation>
+    </RepresentationProxy>
+    <Extension name="GeometryRepresentation">
+      <Documentation>Adds the Radiosity Surface representation type.</Documentation>
+      <RepresentationType subproxy="RadiosityRepresentation" text="Radiosity Surface"
+        subtype="Surface"/>
+      <SubProxy>
+        <Proxy name="RadiosityRepresentation" proxygroup="representations"
+          proxyname="RadiosityRepresentation"/>
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+          <Exception name="Representation"/>
+        </ShareProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 
   <ProxyGroup name="sources">

@@ -7,8 +7,8 @@
 - ``hemirad.view_factors(polydata, view_factor_rays=..., **options)``: the
   view factors as a scipy.sparse matrix with row sums and sky factors
   (:mod:`hemirad.view_factors`); ``hemirad.write_matrix_market``;
-- ``from hemirad import vtkHemisphereRadiosity, vtkCornellBoxSource``: the
-  VTK filters;
+- ``from hemirad import vtkHemisphereRadiosity, vtkCornellBoxSource,
+  vtkRadiositySmoothShading``: the VTK filters;
 - :mod:`hemirad.pipeline`: the command line's steps (read_surface, solve,
   write_vtu, render_png, ...); :mod:`hemirad.readers`: mesh files and their
   surfaces; :mod:`hemirad.materials`: JSON material files;
@@ -22,10 +22,12 @@ options, readers, render; readers <- materials; all of those <- pipeline <-
 parallel; options, pipeline <- api, view_factors; everything <- __main__ (the command
 line) <- pvbatch_main.
 """
-from .HemiRadFilters import vtkCornellBoxSource, vtkHemisphereRadiosity  # noqa: F401
+from .HemiRadFilters import (vtkCornellBoxSource, vtkHemisphereRadiosity,  # noqa: F401
+                             vtkRadiositySmoothShading)
 from .api import Solution, solve  # noqa: F401
 from .errors import HemiRadWarning  # noqa: F401
 from .view_factors import ViewFactors, view_factors, write_matrix_market  # noqa: F401
 
 __all__ = ["HemiRadWarning", "Solution", "ViewFactors", "solve", "view_factors",
-           "vtkCornellBoxSource", "vtkHemisphereRadiosity", "write_matrix_market"]
+           "vtkCornellBoxSource", "vtkHemisphereRadiosity", "vtkRadiositySmoothShading",
+           "write_matrix_market"]

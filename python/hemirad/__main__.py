@@ -16,9 +16,9 @@ import time
 from . import materials, options, pipeline
 from .errors import PipelineError
 from .options import Option, OptionError
-from .parallel import gather_result, parallel_context, piece_of, write_pvtu
+from .parallel import gather_result, parallel_context, patch_totals, piece_of, write_pvtu
 from .readers import cornell_box, read_surface
-from .render import CORNELL_CAMERA, plot_convergence, render_png
+from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
 #: Older spellings of table flags, kept working.
 ALIASES = {"glyph_patch_ids": ["--glyph-patches"]}
@@ -38,7 +38,7 @@ Examples:
   ./run.sh                                          Cornell box -> out/
   ./run.sh room.obj --materials room.json -o out/room.vtu --render out/room.png
   ./run.sh --strategy VisibleSurface --glyphs out/hemispheres.vtu --render-glyphs
-  ./run.sh --rays 1e7 --memory-limit 2048           numbers as 1e7; MiB of memory at most
+  ./run.sh --rays 1e7 --memory-limit 2048           counts as 1e7, 2M or 500k; MiB of memory
   ./run.sh box.vtp --view-factors out/F.mtx         view factors alone (Matrix Market)
   ./run.sh box.vtp --materials temps.json -o out/box.vtu   grey body: NetRadiativeFlux"""
 
@@ -47,17 +47,6 @@ Examples:
 
 def _escape(text):
     return text.replace("%", "%%")
-
-
-def _word(opt):
-    """argparse type= for an option: its parse(), errors as argparse's."""
-    def convert(text):
-        try:
-            return opt.parse(text)
-        except ValueError as e:
-            raise argparse.ArgumentTypeError(str(e)) from None
-    convert.__name__ = opt.kind
-    return convert
 
 
 def _add_option(group, opt, flags=None):
@@ -71,7 +60,7 @@ def _add_option(group, opt, flags=None):
                            help=_escape(opt.help()))
     else:
         metavar = {"choice": "NAME", "ids": "ID,ID,...", "text": "NAME"}.get(opt.kind)
-        group.add_argument(*flags, dest=opt.keyword, type=_word(opt), metavar=metavar,
+        group.add_argument(*flags, dest=opt.keyword, type=opt.word_type(), metavar=metavar,
                            default=None if opt.kind == "ids" else opt.default,
                            help=_escape(opt.help()))
 
@@ -326,6 +315,8 @@ def run(args, settings, interrupt=None):
     """
     start = time.time()
     controller, rank, size = parallel_context()
+    if args.render and not controller and not args.prepare:
+        check_display(args.render)  # before the solve, not after it: VTK would abort
     surface, camera = _scene(args, settings, rank)
     if args.prepare:
         if rank == 0:
@@ -344,11 +335,11 @@ def run(args, settings, interrupt=None):
         _write_view_factors(args, settings, result, table, warnings)
         if settings["view_factor_mode"] == "Only":
             return 0
-    result = _write_result(args, controller, surface, result)
+    result, totals = _write_result(args, settings, controller, surface, result)
     if result is None:
         return 0
     status = _pictures(args, settings, controller, result, glyphs, camera)
-    print(pipeline.summary(result, time.time() - start) +
+    print(pipeline.summary(result, time.time() - start, totals) +
           (" (%d processes)" % size if controller else ""))
     return 1 if _non_finite(result) else status
 
@@ -392,21 +383,26 @@ def _scene(args, settings, rank):
     return surface, camera
 
 
-def _write_result(args, controller, surface, result):
+def _write_result(args, settings, controller, surface, result):
     """Writes -o (.vtu gathered on process 0, or .pvtu pieces); returns the
-    result to report on, None on the processes that have nothing more to do."""
+    result to report on and, for a .pvtu of several processes, the totals of
+    every process's patches for the summary (parallel.patch_totals), or
+    (None, None) on the processes that have nothing more to do."""
+    totals = None
     if args.output.lower().endswith(".pvtu"):
         write_pvtu(result, args.output, controller)
-        if controller and controller.GetLocalProcessId() != 0:
-            return None
+        if controller:
+            totals = patch_totals(controller, result)
+            if controller.GetLocalProcessId() != 0:
+                return None, None
     else:
         if controller:
-            result = gather_result(controller, surface, result)
+            result = gather_result(controller, surface, result, settings)
             if result is None:  # not process 0: its piece is on process 0 now
-                return None
+                return None, None
         pipeline.write_vtu(result, args.output)
     print("wrote " + args.output)
-    return result
+    return result, totals
 
 
 def _pictures(args, settings, controller, result, glyphs, camera):
@@ -419,7 +415,7 @@ def _pictures(args, settings, controller, result, glyphs, camera):
         n = args.render_size
         render_png(result, args.render, size=(n, n), camera=camera,
                    glyphs=glyphs if args.render_glyphs else None,
-                   cull_back=not settings["two_sided"])
+                   cull_back=not settings["two_sided"], smooth=settings["smooth_shading"])
         print("wrote " + args.render)
     if args.plot:
         try:

@@ -9,7 +9,7 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from .atomic import (install, prepare_target, remove_quietly, run_vtk_writer, temporary_beside,
                      write_atomically)
 from .errors import PipelineError
-from .pipeline import to_unstructured_grid
+from .pipeline import patch_relative_errors, to_unstructured_grid
 
 
 # Parallel runs (mpiexec -n K pvbatch --symmetric .../pvbatch_main.py) -----
@@ -100,10 +100,13 @@ def piece_of(surface, rank, size):
     return piece
 
 
-def gather_result(controller, surface, result, tag=4711):
+def gather_result(controller, surface, result, settings=None, tag=4711):
     """On process 0: the whole result, cells in the serial order (all polygons,
-    then all strips, as the filter outputs them) on the surface's own points;
-    None elsewhere. `result` is this process's filter output for piece_of()."""
+    then all strips, as the filter outputs them) on the surface's own points,
+    and with settings["smooth_shading"] its point data for smooth shading
+    (vtkRadiositySmoothShading over the whole result, as a serial run has
+    it); None elsewhere. `result` is this process's filter output for
+    piece_of()."""
     rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
     if rank != 0:
         controller.Send(result, 0, tag)
@@ -123,7 +126,33 @@ def gather_result(controller, surface, result, tag=4711):
         strips = [(x, p.GetNumberOfPolys(), p.GetNumberOfStrips()) for x, p in zip(arrays, pieces)]
         full.GetCellData().AddArray(_rows(polys + strips, a))
     full.GetCellData().SetActiveScalars("Radiosity")
+    if settings and settings["smooth_shading"]:
+        from .HemiRadFilters import vtkRadiositySmoothShading
+        smooth = vtkPolyData()
+        vtkRadiositySmoothShading.Smooth(full, settings["crease_angle"], smooth)
+        return smooth
     return full
+
+
+def patch_totals(controller, result, tag=4712):
+    """On process 0: (patches of every process, their relative errors
+    (pipeline.patch_relative_errors), all processes' together), for the
+    summary line of a .pvtu run, where each process keeps its own piece;
+    None elsewhere. Collective."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkDoubleArray
+    mine = numpy.concatenate([[result.GetNumberOfCells()], patch_relative_errors(result)])
+    if controller is None:
+        return int(mine[0]), mine[1:]
+    if controller.GetLocalProcessId() != 0:
+        controller.Send(numpy_to_vtk(mine, deep=1), 0, tag)
+        return None
+    parts = [mine]
+    for r in range(1, controller.GetNumberOfProcesses()):
+        received = vtkDoubleArray()
+        controller.Receive(received, r, tag)
+        parts.append(vtk_to_numpy(received).copy())
+    return int(sum(p[0] for p in parts)), numpy.concatenate([p[1:] for p in parts])
 
 
 def write_pvtu(result, path, controller=None):

@@ -25,6 +25,8 @@ hemirad_python_test(python.plugin.pvbatch test_plugin.py RUNNER ${HEMIRAD_PVBATC
 hemirad_python_test(python.pipeline test_pipeline.py)
 hemirad_python_test(python.data test_data.py)
 hemirad_python_test(python.glyphs test_glyphs.py)
+# Point data for smooth shading: within surfaces, never across them or creases.
+hemirad_python_test(python.smooth_shading test_smooth_shading.py)
 hemirad_python_test(python.progress test_progress.py)
 hemirad_python_test(python.limits test_limits.py)
 hemirad_python_test(python.materials test_materials.py)
@@ -48,6 +50,10 @@ foreach(example cornell_box user_mesh_with_materials strategy_sweep)
   hemirad_python_test(python.example.${example} test_examples.py ARGS ${example})
 endforeach()
 
+# README's instructions as written: its VTK snippet and what it says of cancelling.
+hemirad_python_test(python.readme.text test_readme.py ARGS text)
+hemirad_python_test(python.readme.vtk_classes test_readme.py ARGS vtk-classes)
+
 # Parallel runs under MPI against the serial run, and client/server on
 # loopback. Each starts several processes (every child has a timeout): run
 # them alone.
@@ -56,6 +62,9 @@ find_program(HEMIRAD_PVSERVER pvserver)
 if(HEMIRAD_MPIEXEC)
   hemirad_python_test(python.mpi test_mpi.py)
   set_tests_properties(python.mpi PROPERTIES RUN_SERIAL TRUE)
+  # README's MPI lines as written (they failed as root without --allow-run-as-root).
+  hemirad_python_test(python.readme.mpi test_readme.py ARGS mpi-commands)
+  set_tests_properties(python.readme.mpi PROPERTIES RUN_SERIAL TRUE)
   if(HEMIRAD_PVSERVER)
     hemirad_python_test(python.pvserver test_pvserver.py)
     set_tests_properties(python.pvserver PROPERTIES RUN_SERIAL TRUE)
@@ -73,6 +82,15 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI menu=ok image=ok left-red=ok right-green=ok ceiling-bright=ok cells=ok glyphs=ok screenshot=ok"
     LABELS python TIMEOUT 300)
+  # README's GUI steps only (source, filter, Apply's display and camera reset),
+  # the screenshot against --render's picture of the same solve.
+  add_test(NAME gui.readme_steps
+    COMMAND ${HEMIRAD_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_readme.py --exit)
+  set_tests_properties(gui.readme_steps PROPERTIES
+    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
+    LABELS python TIMEOUT 600)
 endif()
 
 # The stress corpus (tests/stress/), label stress.

@@ -79,6 +79,8 @@ enum class Setting : uint8_t {
   Exposure,
   WhitePoint,
   WhiteBalance,
+  SmoothShading,
+  CreaseAngle,
   ViewFactors,
   ViewFactorRaysPerPatch,
   ViewFactorClosure,
@@ -227,6 +229,14 @@ inline constexpr SettingSpec kSettings[] = {
     detail::number("WhiteBalance", "white_balance", SettingKind::Boolean, 1, 0, 1, "Color", true,
                    "",
                    "RadiosityColor divided by the emitters' mean colour, so the light looks white"),
+    detail::number("SmoothShading", "smooth_shading", SettingKind::Boolean, 1, 0, 1, "Color", false,
+                   "",
+                   "point data Radiosity and RadiosityColor averaged (by area) over the patches "
+                   "of one surface meeting at each point, for interpolated display (off: flat)"),
+    detail::number("CreaseAngle", "crease_angle", SettingKind::Real, 30, 0, 180, "Color", false,
+                   "degrees",
+                   "smooth shading: patches of one surface whose normals differ by more than "
+                   "this do not share their points' values (a crease)"),
     detail::choice("ViewFactors", "view_factor_mode", detail::choices(kViewFactorModeNames), 0.0,
                    "ViewFactors", false,
                    "view factors from the same kind of rays (the ViewFactors table of i, j, F_ij "
