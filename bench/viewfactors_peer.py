@@ -587,10 +587,11 @@ def errors(G, ref, analytic):
                 surface_row_sum=float(np.abs(G.sum(axis=1) - 1).max()), analytic_max=float(an))
 
 
-def time_to_error(ladder, target, key="seconds"):
-    """Interpolates (log-log) HemiRad's time to reach RMS error `target` on
-    its ladder of runs (increasing rays); returns (seconds, note)."""
-    pts = sorted((r["rays"], r[key], r["err"]["rms"]) for r in ladder)
+def time_to_error(ladder, target, key="seconds", error=lambda r: r["err"]["rms"]):
+    """Interpolates (log-log) HemiRad's time to reach error `target` (the
+    surface RMS error, or error(run)) on its ladder of runs (increasing
+    rays); returns (seconds, note)."""
+    pts = sorted((r["rays"], r[key], error(r)) for r in ladder)
     if pts[0][2] <= target:
         return pts[0][1], "<="
     for (r0, t0, e0), (r1, t1, e1) in zip(pts, pts[1:]):
@@ -616,12 +617,12 @@ def main():
     log = lambda *a: print(*a, flush=True)
 
     # (scene, n, viewFactorsGen configurations, HemiRad ladder, rays of the 2-thread run)
-    plan = [("cube", 8, [None, 30], [16, 64, 256, 1024, 4096, 16384], 4096),
-            ("obstacle", 8, [None, 30], [16, 64, 256, 1024, 4096, 16384], 4096)]
+    plan = [("cube", 8, [None, 30], [8, 16, 64, 256, 1024, 4096, 16384], 4096),
+            ("obstacle", 8, [None, 30], [8, 16, 64, 256, 1024, 4096, 16384], 4096)]
     if not args.quick:
-        plan += [("cube", 28, [30], [16, 64, 256, 1024, 4096], 1024),
-                 ("obstacle", 28, [None, 30], [16, 64, 256, 1024, 4096], 1024),
-                 ("obstacle", 56, [30, 400], [16, 64, 256, 1024, 4096], 1024)]
+        plan += [("cube", 28, [30], [8, 16, 64, 256, 1024, 4096], 1024),
+                 ("obstacle", 28, [None, 30], [8, 16, 64, 256, 1024, 4096], 1024),
+                 ("obstacle", 56, [30, 400], [8, 16, 64, 256, 1024, 4096], 1024)]
     ref_rays, ref_seeds = (2 ** 17, 4) if not args.quick else (2 ** 14, 4)
 
     # the obstacle's reference: HemiRad with many rays on the smallest mesh, independent seeds
@@ -678,6 +679,53 @@ def main():
         log("   ", {k: big.get(k) for k in ("seconds", "engine_seconds", "rss_mib", "entries", "error")})
 
     report(args, rows, big, ref_rays, ref_seeds, ref_mesh, ref_obstacle, ref_se, mask, ref_check)
+
+
+NOTES = """## Notes
+
+Written from the run of 2026-12-17 (the numbers cited are those of the tables; a rerun changes them a little).
+
+- viewFactorsGen's error is systematic, HemiRad's is noise. viewFactorsGen sums the point kernel
+  between facet centres, which overestimates the exchange of facets that meet at an edge: in the
+  empty cube its surface factors are off by up to 0.0167 on 384 facets and 0.0048 on 4704 (about
+  1/n), its row sums reach 1.24 on facets along the edges, and the agglomeration changes nothing
+  there (identity and c = 30 agree to 1e-15: without obstruction only the visibility depends on it).
+  With the obstacle, the one visibility ray per coarse pair adds all-or-nothing shadow errors: max
+  0.030 (c = 30) against 0.018 (identity) on 448 facets, 0.012 (c = 30) against 0.0024 (c = 400) on
+  21952.
+- The surface-level speed-ups are large because HemiRad reaches viewFactorsGen's surface accuracy
+  with 8 to 16 rays per patch (errors averaged over a whole surface's facets), where each facet's
+  row is still noisy (row-sum RMS 0.12 at 16 rays). The per-facet table is the fairer one for a
+  user who needs facet rows: 42x (wall) and 200x (engine) at 5488 facets. The ladder's errors are
+  single-seed values, so the interpolated times are rough.
+- The 10x target is met in engine time in every row but one (5488 facets, c = 30: 7.5x), and in
+  wall time only where viewFactorsGen is expensive (5488 facets unagglomerated: 57x; 21952 facets
+  with c = 400: 19x; with c = 30: at least 4.9x, HemiRad's cheapest run already more accurate). On
+  the 384- and 448-facet meshes, and with c = 30 on 4704 and 5488 facets, viewFactorsGen takes 0.1
+  to 1.3 s and HemiRad's process 1.6 to 2.4 s, most of it pvpython's start and the VTK imports (its
+  engine time is 5 to 130 ms): there HemiRad is about 2 to 11x slower in wall time.
+- viewFactorsGen's cost: its candidate rays are all facing coarse pairs, O(N^2): 5488 unagglomerated
+  facets took 105 s and 2.4 GB (249 s in a trial run of the same case under heavier load), so 21952
+  unagglomerated facets were not attempted (about 16x the rays and memory). Its default
+  maxDynListLength (1e5 candidate rays) stops it with a fatal error beyond a few hundred coarse
+  faces; this bench sets 2e9.
+- HemiRad's memory follows the entries it stores: 5.9 GB for 9.2e7 entries (21952 facets, 4096 rays
+  per patch), 4.3 GB for 4.9e7 (the 1e5-patch run), i.e. about 65 to 90 bytes per entry in the
+  pvpython process (the core's arrays, the vtkTable, two scipy CSR matrices), against viewFactorsGen's
+  955 MB for 6e6 entries. 1e5 patches at 256 rays per patch fit easily; 1024 rays would need about
+  4x the entries.
+- Two threads gained nothing here (21952 facets, 1024 rays: 17.5 s engine on two cores against
+  14.2 s on one): the second core was busy with other work (load average about 2.3); this is not a
+  scaling measurement.
+- A closed enclosure with every front inwards should give back-face factors of exactly 0, but a few
+  rays hit a back face: 1 of 1024 rays of one floor facet in the 4704-facet cube (facet 3916, on the
+  edge where the floor meets the wall x = 1), 1/256 at most on 100800 facets. Negligible for the
+  factors, reported for the engine's robustness at shared edges.
+- The reference agrees with the analytic pairs within 1.6 standard errors except one pair (minY ->
+  obstacle_minY, +3.1 SE with an SE from only 4 seeds; 1.6e-4 on the 0.794 factor). Its errors
+  (SE RMS 1.8e-5) are 70x below viewFactorsGen's best RMS error (1.2e-3), but of the order of
+  HemiRad's own at 4096 rays, whose RMS errors there are partly the reference's.
+"""
 
 
 def fmt(x, spec="%.3g"):
@@ -783,10 +831,31 @@ def report(args, rows, big, ref_rays, ref_seeds, ref_mesh, ref, ref_se, mask, re
             te, how_e = time_to_error(ladder, target, "engine_seconds")
             total = r["seconds"] + r["agglomerate_seconds"]
             cfg = "identity" if r["coarsest"] is None else "c = %d" % r["coarsest"]
-            w("| %s | %d | %s | %s | %.2f | %s %.2f | %s%.0f | %s %.2f | %s%.0f |"
+            w("| %s | %d | %s | %s | %.2f | %s %.3g | %s%.2g | %s %.3g | %s%.2g |"
               % (e["scene"], e["facets"], cfg, fmt(target), total, how, t, "<=" if how == ">" else ">=" if how == "<=" else "",
                  total / t, how_e, te, "<=" if how_e == ">" else ">=" if how_e == "<=" else "", total / te))
     w("")
+    w("Per facet instead of per surface: the RMS row-sum error |sum_j F_ij - 1| over the facets, where "
+      "viewFactorsGen's rows are the facets (identity). HemiRad's is noise, falling as its rays grow; "
+      "viewFactorsGen's is the point kernel's bias near edges and corners (row sums up to 1.24).\n")
+    w("| scene | facets | viewFactorsGen row sum RMS | its s | HemiRad wall s | speed-up | HemiRad engine s | "
+      "speed-up (engine) |")
+    w("|---|---|---|---|---|---|---|---|")
+    for e in rows:
+        ladder = [r for r in e["hemirad"] if "error" not in r]
+        for r in e["foam"]:
+            if "error" in r or not ladder or r["coarsest"] is not None:
+                continue
+            target = r["row_sum_rms"]
+            per_row = lambda h: h["row_sum_rms"]
+            t, how = time_to_error(ladder, target, error=per_row)
+            te, how_e = time_to_error(ladder, target, "engine_seconds", error=per_row)
+            total = r["seconds"] + r["agglomerate_seconds"]
+            w("| %s | %d | %s | %.2f | %s %.3g | %s%.2g | %s %.3g | %s%.2g |"
+              % (e["scene"], e["facets"], fmt(target), total, how, t, "<=" if how == ">" else ">=" if how == "<=" else "",
+                 total / t, how_e, te, "<=" if how_e == ">" else ">=" if how_e == "<=" else "", total / te))
+    w("")
+    w(NOTES)
     if big is not None:
         w("## 1e5 patches (HemiRad alone)\n")
         if "error" in big:
