@@ -13,7 +13,7 @@ import tempfile
 import numpy as np
 
 from hemirad import pipeline
-from testing import cell_array, check, finish, source_dir
+from testing import cell_array, check, finish, source_dir, xvfb_run
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -28,7 +28,7 @@ XVFB = shutil.which("xvfb-run")
 def run(*args, display=False):
     cmd = [PVPYTHON, example] + [str(a) for a in args]
     if display:
-        cmd = [XVFB, "-a", "-s", "-screen 0 1280x1024x24"] + cmd
+        cmd = xvfb_run(XVFB) + cmd
     p = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=300)
     check(p.returncode == 0, "%s exits 0 (%s)" % (name, p.stderr.strip()[-300:]))
     return p

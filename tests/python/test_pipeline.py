@@ -8,7 +8,7 @@ import numpy as np
 
 from hemirad import pipeline, vtkCornellBoxSource
 from hemirad.__main__ import ProgressBar, parser
-from testing import cell_array, check, field, finish, png_pixels, polydata
+from testing import cell_array, check, field, finish, png_pixels, polydata, xvfb_run
 from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
@@ -265,7 +265,7 @@ check(quiet.text == "", "no progress bar when stderr is not a terminal")
 
 # --- The Cornell box demo with its PNG (under xvfb-run). ---
 check(XVFB is not None, "xvfb-run is installed")
-p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad",
+p = subprocess.run(xvfb_run(XVFB) + [PVPYTHON, "-m", "hemirad",
                     "--rays", "300000", "--strategy", "Uniform"], cwd=work, capture_output=True,
                    text=True, timeout=300)
 png = os.path.join(work, "out", "cornell_box.png")
@@ -290,7 +290,7 @@ if os.path.isfile(png):
 
 # --render (and the old --png) on a user mesh, with the hemispheres drawn.
 
-p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+p = subprocess.run(xvfb_run(XVFB) + [PVPYTHON, "-m", "hemirad", vtp,
                     "-o", "r.vtu", "--rays", "50000", "--strategy", "VisibleSurface",
                     "--render", "r.png", "--glyphs", "rg.vtu", "--render-glyphs"],
                    cwd=work, capture_output=True, text=True, timeout=300)
@@ -301,12 +301,12 @@ if os.path.isfile(rpng):
     px = png_pixels(rpng).astype(float)
     check(px.std() > 20 and (px.sum(axis=2) > 30).mean() > 0.05,
           "the rendered user mesh is not blank (std %.1f)" % px.std())
-p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+p = subprocess.run(xvfb_run(XVFB) + [PVPYTHON, "-m", "hemirad", vtp,
                     "-o", "old.vtu", "--rays", "20000", "--png", "old.png"],
                    cwd=work, capture_output=True, text=True, timeout=300)
 check(p.returncode == 0 and os.path.isfile(os.path.join(work, "old.png")),
       "the old --png flag still renders")
-p = subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON, "-m", "hemirad", vtp,
+p = subprocess.run(xvfb_run(XVFB) + [PVPYTHON, "-m", "hemirad", vtp,
                     "-o", "dark.vtu", "--rays", "20000", "--render", "dark.png", "--exposure", "-2"],
                    cwd=work, capture_output=True, text=True, timeout=300)
 dark, old = os.path.join(work, "dark.png"), os.path.join(work, "old.png")

@@ -14,6 +14,8 @@ import tempfile
 
 import numpy as np
 
+from testing import xvfb_run
+
 PVPYTHON = shutil.which("pvpython")
 XVFB = shutil.which("xvfb-run")
 if not os.environ.get("HEMIRAD_RENDER_CHILD"):
@@ -21,7 +23,7 @@ if not os.environ.get("HEMIRAD_RENDER_CHILD"):
         print("FAIL: xvfb-run is not installed", file=sys.stderr)
         sys.exit(1)
     env = dict(os.environ, HEMIRAD_RENDER_CHILD="1")
-    sys.exit(subprocess.run([XVFB, "-a", "-s", "-screen 0 1280x1024x24", PVPYTHON,
+    sys.exit(subprocess.run(xvfb_run(XVFB) + [PVPYTHON,
                              os.path.abspath(__file__)], env=env, timeout=600).returncode)
 
 import hemirad  # noqa: E402

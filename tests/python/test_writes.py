@@ -20,7 +20,7 @@ import subprocess
 import tempfile
 import time
 
-from testing import check, finish
+from testing import check, finish, xvfb_run
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
 
@@ -43,7 +43,7 @@ def cli(*args, limit=None, xvfb=False, cwd=work):
     if limit:
         code = ("import resource, signal; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
                 "resource.setrlimit(resource.RLIMIT_FSIZE, (%d, %d)); " % (limit, limit) + code)
-    cmd = ([XVFB, "-a", "-s", "-screen 0 1280x1024x24"] if xvfb else []) + [PVPYTHON, "-c", code]
+    cmd = (xvfb_run(XVFB) if xvfb else []) + [PVPYTHON, "-c", code]
     p = subprocess.run(cmd + [str(a) for a in args], cwd=cwd, capture_output=True, text=True,
                        timeout=300)
     return p.returncode, p.stdout, p.stderr
