@@ -36,6 +36,7 @@ if [ "$measure" = 1 ]; then
   pvpython "$root/bench/calibration.py" $quick --out "$out"
   pvpython "$root/bench/scaling.py" $quick --out "$out"
   pvpython "$root/bench/ranks.py" $quick --out "$out"
+  pvpython "$root/bench/viewfactor_strategies.py" $quick --out "$out"
   if [ -z "$quick" ]; then
     for scene in open_scene room_opening; do
       pvpython "$root/bench/error_profile.py" "$scene" --cache "$out/cache" --out "$out/error_profile_$scene.md"
@@ -114,6 +115,20 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
   echo "## MPI ranks"
   echo
   cat "$out/ranks.md"
+  echo
+  echo "## View factors (issue 16)"
+  echo
+  echo "### Strategies and estimators"
+  echo
+  if [ -f "$out/viewfactor_strategies.md" ]; then tail -n +3 "$out/viewfactor_strategies.md"; else echo "(not measured in this run)"; fi
+  # The peer needs Debian's openfoam (not in the set-up's packages): its
+  # command is in the file, run on its own.
+  if [ -z "$quick" ] && [ -f "$root/bench/results/viewfactors_peer.md" ]; then
+    echo
+    echo "### Against OpenFOAM's viewFactorsGen"
+    echo
+    tail -n +3 "$root/bench/results/viewfactors_peer.md" | sed 's/^## /#### /'
+  fi
   if [ -z "$quick" ]; then
     echo
     echo "## Where the error is"
