@@ -64,6 +64,31 @@ surface.MapScalars = 0
 check(cell_array(vs, "RadiosityColor") is not None
       and cell_array(vs, "RadiosityColor").shape == (19 * 36, 3),
       "RadiosityColor through the proxy: one RGB byte triple per patch")
+# View factors through the proxy: the third port is the ViewFactors table,
+# the Temperature/Emissivity and view-factor properties are exposed.
+check(list(f.GetProperty("ViewFactors").GetAvailable()) == ["Off", "WithRadiosity", "Only"],
+      "ViewFactors drop-down: Off, WithRadiosity, Only")
+f.Strategy = "Uniform"
+f.ViewFactors = "Only"
+f.ViewFactorRaysPerPatch = 256
+f.ViewFactorClosure = 1
+f.UpdatePipeline()
+table = servermanager.Fetch(f, idx=2)
+columns = [table.GetColumnName(c) for c in range(table.GetNumberOfColumns())]
+check(table.IsA("vtkTable") and columns == ["i", "j", "F", "StdError"] and
+      table.GetNumberOfRows() > 19 * 36, "port 2 through the proxy: a ViewFactors table (%s, %d rows)"
+      % (columns, table.GetNumberOfRows()))
+only = servermanager.Fetch(f)
+rows = cell_array(only, "ViewFactorRowSum")
+sky = cell_array(only, "SkyViewFactor")
+back = cell_array(only, "BackFaceViewFactor")
+check(rows is not None and np.allclose(rows, 1 - sky - back, atol=1e-9) and
+      cell_array(only, "Radiosity") is None,
+      "Only with closure: each row sums to 1 - sky - back, and no radiosity solve")
+check(f.GetProperty("TemperatureArrayName").GetElement(0) == "Temperature" and
+      f.GetProperty("EmissivityArrayName").GetElement(0) == "Emissivity",
+      "grey-body array names exposed with their defaults")
+f.ViewFactors = "Off"
 # Any dataset is accepted (the GUI enables the filter for it): an image's
 # surface, 6 faces of 20 x 20 quads.
 from paraview.simple import Wavelet  # noqa: E402
