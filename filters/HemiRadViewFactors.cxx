@@ -42,10 +42,17 @@ double netFlux(const SolverResult& r, uint32_t k) {
 
 std::vector<uint32_t> viewFactorRows(const GatheredScene& gathered,
                                      const std::vector<vtkIdType>& cellIds) {
-  if (cellIds.empty()) return {};
   const auto& labels = gathered.scene.patchCell;
   std::unordered_map<vtkIdType, uint32_t> patchOf;
-  for (uint32_t k = 0; k < labels.size(); ++k) patchOf.emplace(labels[k], k);
+  for (uint32_t k = 0; k < labels.size(); ++k)
+    if (!patchOf.emplace(labels[k], k).second)
+      // A parallel run without global ids names cells by their id in their
+      // own piece: the table's i and j would be ambiguous.
+      throw InputError("cell id " + std::to_string(labels[k]) +
+                       " names two patches (a parallel run's pieces without global cell ids): "
+                       "view factors name cells by id, so give the input GlobalIds (e.g. "
+                       "Generate Global Ids) or run serially");
+  if (cellIds.empty()) return {};
   std::vector<uint32_t> rows;
   for (const vtkIdType id : cellIds) {
     const auto it = patchOf.find(id);

@@ -17,8 +17,9 @@ class vtkTable;
 namespace hemirad {
 namespace adapter {
 
-/// The patches (canonical order) of the input cells `cellIds`; throws
-/// InputError naming a cell id that is no polygon of the input.
+/// The patches (canonical order) of the input cells `cellIds` (empty: all);
+/// throws InputError naming a cell id that is no polygon of the input, or
+/// one that names two patches (pieces of a parallel run without global ids).
 std::vector<uint32_t> viewFactorRows(const GatheredScene& gathered,
                                      const std::vector<vtkIdType>& cellIds);
 

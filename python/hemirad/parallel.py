@@ -97,6 +97,9 @@ def piece_of(surface, rank, size):
                                 % cd.GetAbstractArray(i).GetName())
         piece.GetCellData().AddArray(
             _rows([(a, nv + nl + p0, p1 - p0), (a, nv + nl + npo + s0, s1 - s0)], a))
+    ids = cd.GetGlobalIds()
+    if ids is not None:  # the attribute, not only the array: the filter names cells by it
+        piece.GetCellData().SetGlobalIds(piece.GetCellData().GetArray(ids.GetName()))
     return piece
 
 

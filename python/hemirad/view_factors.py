@@ -41,7 +41,8 @@ class ViewFactors:
     """The view factors of a mesh.
 
     matrix, std_error: scipy.sparse.csr_matrix (cells x cells, by input cell
-      id) of F_ij and of its standard error (the same pattern).
+      id; a parallel run's piece: by global id, its own cells' rows) of F_ij
+      and of its standard error (the same pattern).
     row_sum, row_sum_std_error, sky, back_face: numpy arrays per cell (0 for
       rows not computed); row_sum + sky + back_face is 1 up to the noise.
     area: numpy array of the cells' areas (the shooting area: twice it for
@@ -72,11 +73,14 @@ class ViewFactors:
 
 def from_table(table, cells):
     """The ViewFactors vtkTable (columns i, j, F, StdError) as two CSR matrices
-    cells x cells: (F, standard errors)."""
+    cells x cells (or larger, to the largest id: a parallel run's piece names
+    cells by global id): (F, standard errors)."""
     if table.GetNumberOfRows() == 0:
         empty = scipy.sparse.csr_matrix((cells, cells))
         return empty, empty.copy()
     cols = {name: vtk_to_numpy(table.GetColumnByName(name)) for name in ("i", "j", "F", "StdError")}
+    # A parallel run's piece names cells by global id: the matrix spans them.
+    cells = max(cells, int(max(cols["i"].max(), cols["j"].max())) + 1)
     shape = (cells, cells)
     f = scipy.sparse.csr_matrix((cols["F"], (cols["i"], cols["j"])), shape=shape)
     se = scipy.sparse.csr_matrix((cols["StdError"], (cols["i"], cols["j"])), shape=shape)

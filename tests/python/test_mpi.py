@@ -91,4 +91,7 @@ for ranks in (2, 3):
     run(MPIEXEC + [str(ranks), "pvbatch", os.path.join(here, "mpi_proxies.py"), serial_path, out],
         "HEMIRAD-MPI-PROXIES OK %d" % ranks)
     print("ok - pvbatch on %d processes: proxies, D3 and .pvtp equal the serial run" % ranks)
+run(MPIEXEC + ["2", "pvbatch", "--symmetric", os.path.join(here, "mpi_view_factors.py")],
+    "HEMIRAD-MPI-VF OK 2")
+print("ok - view factors of pieces: refused without global ids, by global id with them")
 print("HEMIRAD-MPI OK")
