@@ -16,7 +16,8 @@ import time
 from . import materials, options, pipeline
 from .errors import PipelineError
 from .options import Option, OptionError
-from .parallel import gather_result, parallel_context, patch_totals, piece_of, write_pvtu
+from .parallel import (gather_result, gather_table, parallel_context, patch_totals, piece_of,
+                       with_global_ids, write_pvtu)
 from .readers import cornell_box, read_surface
 from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
@@ -323,16 +324,17 @@ def run(args, settings, interrupt=None):
             pipeline.write_vtp(surface, args.prepare)
             print("wrote %s (%d cells, not solved)" % (args.prepare, surface.GetNumberOfCells()))
         return 0
-    if controller and settings["view_factor_mode"] != "Off":
-        raise PipelineError("view factors are computed serially for now: run without MPI")
+    view_factors = settings["view_factor_mode"] != "Off"
+    if controller and view_factors:
+        surface = with_global_ids(surface)  # the pieces' rows are named by it
     piece = piece_of(surface, rank, size) if controller else surface
     bar = ProgressBar() if rank == 0 else None
     result, glyphs, table, warnings = (interrupt or Interrupt()).solve(piece, settings, bar)
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)
-    if settings["view_factor_mode"] != "Off":
-        _write_view_factors(args, settings, result, table, warnings)
+    if view_factors:
+        _write_view_factors(args, settings, controller, surface, result, table, warnings)
         if settings["view_factor_mode"] == "Only":
             return 0
     result, totals = _write_result(args, settings, controller, surface, result)
@@ -344,12 +346,19 @@ def run(args, settings, interrupt=None):
     return 1 if _non_finite(result) else status
 
 
-def _write_view_factors(args, settings, result, table, warnings):
-    """--view-factors FILE.mtx (and FILE.patches.csv); a summary line."""
+def _write_view_factors(args, settings, controller, surface, result, table, warnings):
+    """--view-factors FILE.mtx (and FILE.patches.csv); a summary line. In a
+    parallel run the pieces' rows and cell arrays are gathered on process 0,
+    which writes them."""
     import numpy
     from .view_factors import ViewFactors, patches_path, write_matrix_market
     if result.GetCellData().GetArray("ViewFactorRowSum") is None:
         raise PipelineError("the view factors were not computed")
+    if controller:
+        table = gather_table(controller, table)
+        result = gather_result(controller, surface, result)
+        if result is None:  # not process 0
+            return
     factors = ViewFactors(result, table, warnings, settings)
     if args.view_factors:
         write_matrix_market(factors, args.view_factors)

@@ -103,6 +103,47 @@ def piece_of(surface, rank, size):
     return piece
 
 
+def with_global_ids(surface):
+    """`surface` with a GlobalIds cell attribute (each cell's index), added to
+    a shallow copy when it has none: a parallel run's view factors name cells
+    by it."""
+    if surface.GetCellData().GetGlobalIds() is not None:
+        return surface
+    from vtkmodules.vtkCommonCore import vtkIdTypeArray
+    copy = vtkPolyData()
+    copy.ShallowCopy(surface)
+    copy.GetCellData().ShallowCopy(surface.GetCellData())
+    ids = vtkIdTypeArray()
+    ids.SetName("GlobalIds")
+    ids.SetNumberOfValues(surface.GetNumberOfCells())
+    for i in range(surface.GetNumberOfCells()):
+        ids.SetValue(i, i)
+    copy.GetCellData().SetGlobalIds(ids)
+    return copy
+
+
+def gather_table(controller, table, tag=4713):
+    """On process 0: every process's ViewFactors table, rows concatenated in
+    process order; None elsewhere."""
+    from vtkmodules.vtkCommonDataModel import vtkTable
+    rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
+    if rank != 0:
+        controller.Send(table, 0, tag)
+        return None
+    tables = [table] + [controller.ReceiveDataObject(r, tag) for r in range(1, size)]
+    full = vtkTable()
+    for c in range(table.GetNumberOfColumns()):
+        name = table.GetColumnName(c)
+        column = table.GetColumn(c).NewInstance()
+        column.SetName(name)
+        for t in tables:
+            part = t.GetColumnByName(name)
+            for k in range(part.GetNumberOfTuples()):
+                column.InsertNextTuple(part.GetTuple(k))
+        full.AddColumn(column)
+    return full
+
+
 def gather_result(controller, surface, result, settings=None, tag=4711):
     """On process 0: the whole result, cells in the serial order (all polygons,
     then all strips, as the filter outputs them) on the surface's own points,

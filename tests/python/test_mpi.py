@@ -94,4 +94,26 @@ for ranks in (2, 3):
 run(MPIEXEC + ["2", "pvbatch", "--symmetric", os.path.join(here, "mpi_view_factors.py")],
     "HEMIRAD-MPI-VF OK 2")
 print("ok - view factors of pieces: refused without global ids, by global id with them")
+
+# --view-factors on 2 processes: the serial files, to the bit (the rows are
+# named by the cells' indices, so the patch order and the streams are the
+# serial run's).
+box_path = os.path.join(out, "box.vtp")
+run(["pvpython", "-m", "hemirad", "--resolution", "2", "--prepare", box_path])
+vf = ["--view-factor-rays", "512", "--seed", "3"]
+run(["pvpython", "-m", "hemirad", box_path, "--view-factors", os.path.join(out, "s.mtx")] + vf)
+run(MPIEXEC + ["2", "pvbatch", "--symmetric", main, box_path, "--view-factors",
+               os.path.join(out, "p.mtx")] + vf, "view factors: 76 cells")
+
+
+def data_lines(path):
+    with open(path) as f:
+        return [x for x in f if not x.startswith("%")]
+
+
+check(data_lines(os.path.join(out, "s.mtx")) == data_lines(os.path.join(out, "p.mtx")) and
+      len(data_lines(os.path.join(out, "s.mtx"))) > 1000,
+      "--view-factors on 2 processes writes the serial .mtx, to the bit")
+check(data_lines(os.path.join(out, "s.patches.csv")) == data_lines(os.path.join(out, "p.patches.csv")),
+      "... and the serial .patches.csv")
 print("HEMIRAD-MPI OK")
