@@ -20,8 +20,9 @@ std::string percent(double share) {
   return s.str();
 }
 
-// Patches (with rays) whose rays' weight met no front face at all (`none`)
-// or mostly not (below half): their count and the first.
+// Patches with rays (kMinRayWeight at least) whose rays' weight met no
+// front face at all (below 0) or mostly not (below half): their count and
+// the first.
 struct Lost {
   size_t count = 0;
   uint32_t first = kNoPatch;
@@ -33,7 +34,7 @@ struct Lost {
 Lost lostShooters(const Scene& scene, const LightTallies& t, bool emittersOnly, double below) {
   Lost lost;
   for (uint32_t i = 0; i < scene.patchCount(); ++i) {
-    if (i >= t.rayWeight.size() || !(t.rayWeight[i] > 0.0)) continue;
+    if (i >= t.rayWeight.size() || !(t.rayWeight[i] >= kMinRayWeight)) continue;
     if (emittersOnly && !(sum3(scene.patch(i).emission) > 0.0)) continue;
     if (t.frontWeight[i] <= below * t.rayWeight[i]) lost.add(i);
   }
@@ -76,10 +77,12 @@ std::vector<std::string> geometryWarnings(const Scene& scene, const EnergyTotals
   if (!(emitted > 0.0)) return out;
   const Lost blind = lostShooters(scene, tallies, true, 0.0);
   if (blind.count > 0)
-    out.push_back(std::to_string(blind.count) + (blind.count == 1 ? " emitter" : " emitters") +
-                  " sent every ray to the sky or to back faces (the first: " +
-                  scene.describePatch(blind.first) +
-                  "): their light reaches no surface; normals facing away from the scene?");
+    out.push_back(
+        std::to_string(blind.count) + (blind.count == 1 ? " emitter" : " emitters") +
+        " sent every ray to the sky or to back faces (the first: " +
+        scene.describePatch(blind.first) +
+        "): their light reaches no surface; normals facing away from the scene? (expected "
+        "only for surfaces that radiate to open space)");
   if (scene.options().twoSided) return out;
   const double back = sum3(energy.backFace) / emitted;
   const Lost mostly = lostShooters(scene, tallies, false, 0.5);
@@ -98,7 +101,9 @@ std::vector<std::string> geometryWarnings(const Scene& scene, const EnergyTotals
     out.push_back(
         "the mesh looks closed (rays from the back sides of its patches stay inside) "
         "but " +
-        percent(escaped) + " of the emitted power left it" + which + ": normals facing outward?");
+        percent(escaped) + " of the emitted power left it" + which +
+        ": normals facing outward (a volume mesh's surface faces out of the volume)? Expected "
+        "only for the outside of a solid radiating to open space");
   return out;
 }
 

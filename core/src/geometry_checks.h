@@ -29,6 +29,11 @@ constexpr double kEscapedShare = 0.5;
 constexpr unsigned kProbePatches = 256;
 constexpr unsigned kProbeRays = 16;
 constexpr double kEnclosedShare = 0.9;
+/// A patch is named as losing its light only when its rays' weights add up
+/// to at least this (about as many rays): with fewer, all of them may leave
+/// by chance (a light cell of the Cornell box with 2 rays, both out of its
+/// open front).
+constexpr double kMinRayWeight = 16.0;
 
 /// The warnings for a finished solve (mean energy totals over its batches).
 /// Deterministic; costs at most kProbePatches x kProbeRays rays.

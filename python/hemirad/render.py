@@ -65,6 +65,9 @@ def check_display(path):
                             "when there is no display)" % (path, reason))
 
 
+_PROBES = []  # X connections of _x_display_problem, never closed
+
+
 def _x_display_problem():
     """Why no X display can be opened ('DISPLAY is not set', ...), or None."""
     import ctypes
@@ -83,7 +86,11 @@ def _x_display_problem():
     display = x11.XOpenDisplay(name.encode())
     if not display:
         return "the display '%s' (DISPLAY) cannot be opened" % name
-    x11.XCloseDisplay(display)
+    # Kept open for the life of the process: closing the only client of a
+    # new X server (xvfb-run's) makes it reset, and a render window opened
+    # during the reset fails ("bad X server connection", SIGABRT): 2 runs
+    # in 4 of python.render on a loaded machine.
+    _PROBES.append(display)
     return None
 
 

@@ -75,7 +75,7 @@ endif()
 find_program(HEMIRAD_PARAVIEW paraview)
 if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
   # Each GUI test searches for a free X display from its own start
-  # (testing.xvfb_run's reason).
+  # (testing.xvfb_run).
   add_test(NAME gui.plugin_path
     COMMAND ${HEMIRAD_XVFB_RUN} -a -n 910 -s "-screen 0 1280x1024x24"
       ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_smoke.py --exit)
@@ -94,17 +94,6 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
     LABELS python TIMEOUT 600)
 endif()
-
-# The tests that start X servers (xvfb-run) run one at a time: run side by
-# side (ctest -j), a test's renderer lost its display ("bad X server
-# connection", seen on python.render next to python.writes and
-# python.pipeline), whatever server number each searched from.
-set(x_tests python.render python.pipeline python.writes)
-list(APPEND x_tests python.example.cornell_box)
-if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
-  list(APPEND x_tests gui.plugin_path gui.readme_steps)
-endif()
-set_tests_properties(${x_tests} PROPERTIES RESOURCE_LOCK x_display)
 
 # The stress corpus (tests/stress/), label stress.
 add_subdirectory(${CMAKE_SOURCE_DIR}/tests/stress ${CMAKE_BINARY_DIR}/tests/stress)

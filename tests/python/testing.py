@@ -15,9 +15,8 @@ FAILURES = []
 
 def xvfb_run(xvfb):
     """The xvfb-run command for a display of its own: -a searches for a free
-    server number from a start that differs between test processes. From the
-    default start (99) two tests started at once (ctest -j) both took :99 and
-    one's program met the other's dying server ("bad X server connection")."""
+    server number from a start that differs between test processes, so that
+    tests started at once (ctest -j) do not all race for :99."""
     start = 100 + (os.getpid() * 7) % 800
     return [xvfb, "-a", "-n", str(start), "-s", "-screen 0 1280x1024x24"]
 

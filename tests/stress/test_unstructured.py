@@ -108,7 +108,12 @@ with tempfile.TemporaryDirectory() as tmp:
     w.Write()
     read = pipeline.read_surface(path)
     out, warnings = pipeline.solve(read, rays=64000, batches=32, seed=1)
-    check(read.GetNumberOfCells() == 60 and not warnings,
-          "pipeline.read_surface(.vtu): 60 surface quads, solved without warnings %s" % warnings)
+    # The block's 54 outer faces emit into open space (by design here), so
+    # the geometry warnings name them: the only warnings there are.
+    named = (len(warnings) == 2 and warnings[0].startswith("54 emitters sent every ray to the sky")
+             and "the mesh looks closed" in warnings[1] and "open space" in warnings[1])
+    check(read.GetNumberOfCells() == 60 and named,
+          "pipeline.read_surface(.vtu): 60 surface quads, solved with only the warnings naming "
+          "the outer faces that radiate into open space %s" % warnings)
     check_solution(out, "pipeline .vtu")
 finish()
