@@ -99,6 +99,29 @@ std::vector<HemisphereRegion> subdivide(ProbeCache<Value>& probe, int maxLevel, 
   return leaves;
 }
 
+// Leaves of the complete subdivision to maxLevel: 4^(maxLevel + 1).
+uint64_t completeLeaves(int maxLevel) { return uint64_t{1} << (2 * (maxLevel + 1)); }
+
+// Vertex probes of the complete subdivision: the half sphere triangulated
+// into F = 4^(L+1) faces with B = 4 * 2^L edges on the equator has
+// E = (3F + B) / 2 edges and (Euler, a disc) V = 1 + E - F vertices.
+uint64_t completeVertexProbes(int maxLevel) {
+  const uint64_t f = completeLeaves(maxLevel), b = uint64_t{4} << maxLevel;
+  return 1 + (3 * f + b) / 2 - f;
+}
+
+// The most leaves subdivide() gives under `limit` probes: every split taken,
+// so that only MaxLevel and the limit stop it (probes all alike).
+uint64_t vertexSubdivisionLeaves(int maxLevel, uint64_t limit) {
+  if (limit < kInitialProbes) return 0;
+  if (limit >= completeVertexProbes(maxLevel)) return completeLeaves(maxLevel);
+  ProbeCache<int> probe(Frame(glm::dvec3(0, 0, 1)), [](const glm::dvec3&) { return 0; });
+  return subdivide(
+             probe, maxLevel, limit, [](const std::array<int, 3>&) { return true; },
+             [](const std::array<int, 3>&, HemisphereRegion&) {})
+      .size();
+}
+
 void equalAllocation(std::vector<HemisphereRegion>& leaves) {
   for (auto& r : leaves) r.allocation = 1.0 / static_cast<double>(leaves.size());
 }
@@ -189,6 +212,9 @@ class LocalDensity final : public Criterion {
     h.probeRays = probe.rays();
     return h;
   }
+  uint64_t maxLeaves(uint64_t limit) const override {
+    return vertexSubdivisionLeaves(o_.maxLevel, limit);
+  }
 
  private:
   CriterionOptions o_;
@@ -228,6 +254,8 @@ class GlobalDensity final : public Criterion {
     densityAllocation(h.leaves, regular);
     return h;
   }
+  /// No probe rays (centroid counts): the limit does not bound it.
+  uint64_t maxLeaves(uint64_t) const override { return completeLeaves(o_.maxLevel); }
 
  private:
   CriterionOptions o_;
@@ -260,6 +288,9 @@ class VisibleSurface final : public Criterion {
     surfaceAllocation(h.leaves);
     h.probeRays = probe.rays();
     return h;
+  }
+  uint64_t maxLeaves(uint64_t limit) const override {
+    return vertexSubdivisionLeaves(o_.maxLevel, limit);
   }
 
  private:
@@ -325,6 +356,12 @@ class VisibleSurfaceNeighbours final : public Criterion {
     h.probeRays = probe.rays();
     return h;
   }
+  /// The four initial zones' centres, then three more leaves a split for at
+  /// least three new centres (the middle child's is its parent's).
+  uint64_t maxLeaves(uint64_t limit) const override {
+    if (limit < 4) return 0;
+    return std::min(completeLeaves(o_.maxLevel), 4 + 3 * ((limit - 4) / 3));
+  }
 
  private:
   CriterionOptions o_;
@@ -379,6 +416,13 @@ class Auto final : public Criterion {
       r.allocation = sum > 0.0 ? r.density * r.solidAngle / sum : r.projected / kPi;
     h.probeRays = probe.rays();
     return h;
+  }
+  /// VisibleSurface's under its share of the limit, less the pilot's four
+  /// centres (its pole is a vertex probe of the subdivision too).
+  uint64_t maxLeaves(uint64_t probeLimit) const override {
+    const uint64_t limit = probeLimit / kProbeShare;
+    if (limit < kInitialProbes + kPilot) return 0;
+    return vertexSubdivisionLeaves(o_.maxLevel, limit - (kPilot - 1));
   }
 
  private:

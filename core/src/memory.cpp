@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hemirad/settings.h"
+
 namespace hemirad {
 namespace {
 
@@ -19,21 +21,23 @@ std::string oneOf(const std::vector<std::string>& items) {
 }
 
 // What to change so that the estimate falls: the part that dominates it,
-// and only the settings that shrink that part.
-std::string advice(const MemoryEstimate& e, const MemoryPlan& plan) {
+// and only the settings that shrink that part for these settings.
+std::vector<std::string> advice(const MemoryEstimate& e, const MemoryPlan& plan) {
   if (e.hemispheres <= e.scene + e.solver)
-    return "use a coarser mesh (fewer triangles and patches) or raise MemoryLimit";
+    return {"use a coarser mesh (fewer triangles and patches)"};
   std::vector<std::string> items;
   if (e.rayLog > e.hemispheres - e.rayLog) {
-    items = {"lower Rays or raise Batches (a Dynamic strategy logs each iteration's rays)",
-             "use a strategy that is not Dynamic"};
-  } else {
-    if (plan.maxLevel > 0) items.push_back("lower MaxLevel");
-    if (plan.adaptiveWouldHelp) items.push_back("use Adaptive subdivision");
-    items.push_back("use the Uniform strategy");
+    const bool moreBatches = plan.batches < settingSpec(Setting::Batches).maximum;
+    items.push_back(moreBatches ? "lower Rays or raise Batches (a Dynamic strategy logs each "
+                                  "iteration's rays)"
+                                : "lower Rays (a Dynamic strategy logs each iteration's rays)");
+    items.push_back("use a strategy that is not Dynamic");
+    return items;
   }
-  items.push_back("raise MemoryLimit");
-  return oneOf(items);
+  if (e.lowerLevelHelps) items.push_back("lower MaxLevel");
+  if (e.fewerRaysHelp) items.push_back("lower Rays (the subdivision's probes are half of them)");
+  items.push_back("use the Uniform strategy");
+  return items;
 }
 
 }  // namespace
@@ -45,34 +49,61 @@ MemoryPlan memoryPlan(Strategy strategy, const CriterionOptions& criterion,
     throw std::invalid_argument("Strategy " + std::to_string(index) + " does not exist");
   const StrategySpec& spec = kStrategies[index];
   MemoryPlan plan;
-  plan.hemispheres = spec.criterion != nullptr;
+  if (spec.criterion) {
+    plan.criterion = spec.criterion(criterion);
+    if (criterion.maxLevel > 0) {
+      CriterionOptions coarser = criterion;
+      coarser.maxLevel -= 1;
+      plan.coarser = spec.criterion(coarser);
+    }
+  }
   plan.dynamic = spec.observes;
-  plan.adaptiveWouldHelp = criterion.subdivision == Subdivision::Regular && spec.readsSubdivision;
   plan.maxLevel = criterion.maxLevel;
   plan.maxLeaves = hemisphere.maxLeaves;
+  plan.probeBudget = solver.rays / 2;  // what solve() gives Sampler::setProbeBudget
+  plan.batches = solver.batches;
   plan.raysPerBatch = solver.rays / std::max<uint64_t>(1, solver.batches) + 1;
   return plan;
 }
 
-MemoryEstimate estimateMemory(const SceneDescription& d, const MemoryPlan& plan) {
-  const double triangles = static_cast<double>(d.triangles.size());
-  const double patches = static_cast<double>(d.reflectance.size());
-  MemoryEstimate e;
-  e.scene = (116.0 + 160.0 + 16.0) * triangles + 24.0 * static_cast<double>(d.points.size()) +
-            400.0 * patches;
-  e.solver = 310.0 * patches;
-  if (!plan.hemispheres) return e;
+MemoryCounts memoryCounts(const SceneDescription& d) {
+  MemoryCounts c;
+  c.triangles = d.triangles.size();
+  c.points = d.points.size();
+  c.patches = d.reflectance.size();
   std::vector<char> hasTriangle(d.reflectance.size(), 0);
   for (const uint32_t p : d.trianglePatch)
     if (p < hasTriangle.size()) hasTriangle[p] = 1;
-  uint64_t shooting = 0;
   for (size_t p = 0; p < hasTriangle.size(); ++p)
-    shooting += canShoot(hasTriangle[p] != 0,
-                         p < d.emission.size() ? d.emission[p] : glm::dvec3(0.0), d.reflectance[p]);
-  const uint64_t perPatch = uint64_t{1} << (2 * (std::max(0, plan.maxLevel) + 1));  // 4^(L+1)
-  const uint64_t cap = plan.maxLeaves;
-  e.leafBound = shooting > cap / perPatch ? cap : shooting * perPatch;
-  e.hemispheres = kBytesPerLeaf * static_cast<double>(e.leafBound);
+    c.shooting +=
+        canShoot(hasTriangle[p] != 0, p < d.emission.size() ? d.emission[p] : glm::dvec3(0.0),
+                 d.reflectance[p]);
+  return c;
+}
+
+MemoryEstimate estimateMemory(const SceneDescription& d, const MemoryPlan& plan) {
+  return estimateMemory(memoryCounts(d), plan);
+}
+
+MemoryEstimate estimateMemory(const MemoryCounts& c, const MemoryPlan& plan) {
+  const double patches = static_cast<double>(c.patches);
+  MemoryEstimate e;
+  e.scene = kFixedBytes + kBytesPerTriangle * static_cast<double>(c.triangles) +
+            kBytesPerPoint * static_cast<double>(c.points) + kSceneBytesPerPatch * patches;
+  e.solver = kSolverBytesPerPatch * patches;
+  if (!plan.hemispheres()) return e;
+  // HemisphereSampler::prepare: the probe budget shared by the patches that shoot.
+  e.probeLimit = c.shooting > 0 ? plan.probeBudget / c.shooting : plan.probeBudget;
+  const uint64_t perPatch = plan.criterion->maxLeaves(e.probeLimit);
+  auto bound = [&](uint64_t leaves) {
+    return c.shooting > 0 && leaves > plan.maxLeaves / c.shooting ? plan.maxLeaves
+                                                                  : c.shooting * leaves;
+  };
+  e.leafBound = bound(perPatch);
+  e.fewerRaysHelp = bound(plan.criterion->maxLeaves(e.probeLimit / 2)) < e.leafBound;
+  e.lowerLevelHelps = plan.coarser && bound(plan.coarser->maxLeaves(e.probeLimit)) < e.leafBound;
+  e.hemispheres =
+      kHemisphereBytesPerPatch * patches + kBytesPerLeaf * static_cast<double>(e.leafBound);
   if (plan.dynamic) {
     e.rayLog = 8.0 * static_cast<double>(plan.raysPerBatch);
     e.hemispheres += e.rayLog;
@@ -94,12 +125,28 @@ std::string memoryRefusal(const MemoryEstimate& e, const MemoryPlan& plan,
   std::ostringstream m;
   m << "the solve would need about " << formatMiB(e.total()) << " (estimate: scene and "
     << "ray-tracing index " << formatMiB(e.scene) << ", solver " << formatMiB(e.solver);
-  if (e.hemispheres > 0)
+  if (plan.hemispheres())
     m << ", hemispheres " << formatMiB(e.hemispheres) << " for up to " << e.leafBound
-      << " leaves at MaxLevel " << plan.maxLevel;
+      << " leaves at MaxLevel " << plan.maxLevel << " and " << e.probeLimit
+      << " probe rays a patch";
   m << "), more than MemoryLimit " << limit.mib << " MiB"
-    << (limit.automatic ? " (automatic: 3/4 of the physical memory)" : "") << "; "
-    << advice(e, plan);
+    << (limit.automatic ? " (automatic: 3/4 of the physical memory)" : "") << "; ";
+  std::vector<std::string> items = advice(e, plan);
+  items.push_back("raise MemoryLimit");
+  m << oneOf(items);
+  return m.str();
+}
+
+std::string outOfMemory(const std::string& step, const MemoryEstimate& e, const MemoryPlan& plan,
+                        const MemoryLimit& limit) {
+  std::ostringstream m;
+  m << "out of memory while " << step << ": the estimate was " << formatMiB(e.total());
+  if (limit.mib > 0)
+    m << " (MemoryLimit " << limit.mib << " MiB"
+      << (limit.automatic ? ", automatic: 3/4 of the physical memory" : "") << ")";
+  std::vector<std::string> items = advice(e, plan);
+  items.push_back("free memory for it");
+  m << "; " << oneOf(items);
   return m.str();
 }
 

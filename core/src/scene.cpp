@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <map>
+#include <new>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -36,6 +37,15 @@ void embreeError(void* user, RTCError code, const char* message) {
   auto* last = static_cast<std::string*>(user);
   *last =
       "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+}
+
+// Embree's errors as exceptions: running out of memory is std::bad_alloc,
+// as it is everywhere else in the engine (the callers report it as such).
+[[noreturn]] void throwEmbree(const std::string& last) {
+  if (last.rfind("Embree error " + std::to_string(static_cast<int>(RTC_ERROR_OUT_OF_MEMORY)) + ":",
+                 0) == 0)
+    throw std::bad_alloc();
+  throw std::runtime_error(last);
 }
 
 // The ray context carries the source patch and triangle; the filter rejects
@@ -344,7 +354,8 @@ void Scene::buildBvh() {
         geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * n));
     auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
-    if (!v || !idx) throw std::runtime_error("Embree: cannot allocate buffers: " + bvh_->lastError);
+    if (!v || !idx)
+      throwEmbree(bvh_->lastError.empty() ? "Embree: cannot allocate buffers" : bvh_->lastError);
     for (size_t t = 0; t < n; ++t)
       for (int k = 0; k < 3; ++k) {
         for (int c = 0; c < 3; ++c) v[9 * t + 3 * k + c] = static_cast<float>(triVerts_[t][k][c]);
@@ -355,7 +366,7 @@ void Scene::buildBvh() {
     rtcReleaseGeometry(geom);
   }
   rtcCommitScene(bvh_->scene);
-  if (!bvh_->lastError.empty()) throw std::runtime_error(bvh_->lastError);
+  if (!bvh_->lastError.empty()) throwEmbree(bvh_->lastError);
 }
 
 double Scene::totalEmittedPowerSum() const {

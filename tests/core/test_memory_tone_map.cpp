@@ -7,7 +7,9 @@
 #include <string>
 
 #include "hemirad/memory.h"
+#include "hemirad/scene.h"
 #include "hemirad/tone_map.h"
+#include "scenes.h"
 
 using namespace hemirad;
 
@@ -45,75 +47,172 @@ bool has(const std::string& text, const std::string& part) {
 
 TEST(Memory, EstimateOfAHandCountedScene) {
   const SceneDescription d = fourPatches();
-  // scene: 292 B x 4 triangles + 24 B x 7 points + 400 B x 4 patches; solver 310 B x 4.
+  const MemoryCounts c = memoryCounts(d);
+  EXPECT_EQ(c.triangles, 4u);
+  EXPECT_EQ(c.points, 7u);
+  EXPECT_EQ(c.patches, 4u);
+  EXPECT_EQ(c.shooting, 2u);
+  // scene: the fixed cost, 292 B x 4 triangles + 24 B x 7 points + the per-patch bytes x 4.
   const MemoryEstimate u = estimateMemory(d, plan(Strategy::Uniform, 8));
-  EXPECT_EQ(u.scene, 292.0 * 4 + 24.0 * 7 + 400.0 * 4);
-  EXPECT_EQ(u.solver, 310.0 * 4);
+  EXPECT_EQ(kBytesPerTriangle, 292.0);
+  EXPECT_EQ(u.scene, kFixedBytes + 292.0 * 4 + 24.0 * 7 + kSceneBytesPerPatch * 4);
+  EXPECT_EQ(u.solver, kSolverBytesPerPatch * 4);
   EXPECT_EQ(u.hemispheres, 0.0);
   EXPECT_EQ(u.leafBound, 0u);
-  EXPECT_EQ(u.total(), 2936.0 + 1240.0);
-  // VisibleSurface at MaxLevel 1: 4^2 leaves for each of the 2 patches that can shoot.
+  EXPECT_EQ(u.total(), u.scene + u.solver);
+  // VisibleSurface at MaxLevel 1 with 1000 rays: 250 probe rays for each of
+  // the 2 patches that can shoot, more than the 13 vertices of the complete
+  // subdivision: its 4^2 leaves each.
   const MemoryEstimate vs = estimateMemory(d, plan(Strategy::VisibleSurface, 1));
+  EXPECT_EQ(vs.probeLimit, 250u);
   EXPECT_EQ(vs.leafBound, 32u);
-  EXPECT_EQ(vs.hemispheres, kBytesPerLeaf * 32);
+  EXPECT_EQ(vs.hemispheres, kHemisphereBytesPerPatch * 4 + kBytesPerLeaf * 32);
   EXPECT_GE(kBytesPerLeaf, sizeof(HemisphereRegion) + sizeof(TriangleSampler) + 32);
   EXPECT_EQ(vs.rayLog, 0.0);
-  EXPECT_EQ(vs.total(), 2936.0 + 1240.0 + kBytesPerLeaf * 32);
+  EXPECT_EQ(vs.total(), u.total() + vs.hemispheres);
   // The Dynamic variant also logs 8 B per ray of an iteration: 1000 / 4 + 1.
   const MemoryEstimate dyn = estimateMemory(d, plan(Strategy::VisibleSurfaceDynamic, 1));
   EXPECT_EQ(dyn.rayLog, 8.0 * 251);
-  EXPECT_EQ(dyn.hemispheres, kBytesPerLeaf * 32 + 8.0 * 251);
+  EXPECT_EQ(dyn.hemispheres, vs.hemispheres + 8.0 * 251);
   // The sampler's leaf cap bounds the leaves.
-  MemoryPlan capped = plan(Strategy::Auto, 1);
+  MemoryPlan capped = plan(Strategy::VisibleSurface, 1);
   capped.maxLeaves = 20;
   EXPECT_EQ(estimateMemory(d, capped).leafBound, 20u);
   EXPECT_EQ(plan(Strategy::Auto, 8).maxLeaves, HemisphereOptions{}.maxLeaves);
+}
+
+TEST(Memory, TheProbeLimitBoundsTheLeaves) {
+  // 32 rays: 16 probe rays, 8 for each patch that shoots. The vertex-probe
+  // criteria: the 5 initial probes and one split (3 midpoints), 7 leaves;
+  // VisibleSurfaceNeighbours: 4 centres and one split (3 new), 7 leaves;
+  // GlobalDensity counts centroids (no probes): 4^4 leaves at MaxLevel 3;
+  // Auto takes 1/8 of the limit, 1: below its 10 first probes, none.
+  const SceneDescription d = fourPatches();
+  const std::pair<Strategy, uint64_t> cases[] = {{Strategy::LocalDensity, 14},
+                                                 {Strategy::VisibleSurface, 14},
+                                                 {Strategy::VisibleSurfaceNeighbours, 14},
+                                                 {Strategy::GlobalDensity, 512},
+                                                 {Strategy::Auto, 0}};
+  for (const auto& [strategy, leaves] : cases) {
+    SCOPED_TRACE(kStrategies[static_cast<size_t>(strategy)].name);
+    const MemoryEstimate e = estimateMemory(d, plan(strategy, 3, Subdivision::Adaptive, 32));
+    EXPECT_EQ(e.probeLimit, 8u);
+    EXPECT_EQ(e.leafBound, leaves);
+  }
+  // 1e6 rays on 500,000 shooting patches (the 8 GB for 311k patches
+  // with Auto): one probe ray each, no leaves at all.
+  MemoryCounts many;
+  many.triangles = 1000000;
+  many.points = 500000;
+  many.patches = many.shooting = 500000;
+  const MemoryEstimate a =
+      estimateMemory(many, plan(Strategy::Auto, 3, Subdivision::Adaptive, 1000000));
+  EXPECT_EQ(a.probeLimit, 1u);
+  EXPECT_EQ(a.leafBound, 0u);
+}
+
+TEST(Memory, CriteriaBoundTheirOwnLeaves) {
+  // Each criterion's maxLeaves against its build on a scene, at growing
+  // probe limits: never below what it builds; Regular LocalDensity splits
+  // everywhere, so it reaches the bound.
+  const SceneDescription d = test::openBox();
+  const Scene scene(d);
+  for (const StrategySpec& s : kStrategies) {
+    if (!s.criterion) continue;
+    for (const Subdivision sub : {Subdivision::Regular, Subdivision::Adaptive}) {
+      CriterionOptions o;
+      o.maxLevel = 3;
+      o.subdivision = sub;
+      std::unique_ptr<Criterion> c = s.criterion(o);
+      c->prepare(scene);
+      for (const uint64_t limit : {uint64_t{4}, uint64_t{8}, uint64_t{20}, uint64_t{100},
+                                   uint64_t{1000}, uint64_t{100000}}) {
+        SCOPED_TRACE(std::string(s.name) + " limit " + std::to_string(limit));
+        c->setProbeLimit(limit);
+        for (uint32_t p = 0; p < scene.patchCount(); ++p) {
+          const size_t built = c->build(scene, p).leaves.size();
+          EXPECT_LE(built, c->maxLeaves(limit));
+          if (s.id == Strategy::LocalDensity && sub == Subdivision::Regular)
+            EXPECT_EQ(built, c->maxLeaves(limit));
+        }
+      }
+    }
+  }
+  // The complete subdivision to MaxLevel 3: 256 leaves from its 145 vertices.
+  CriterionOptions o;
+  o.maxLevel = 3;
+  const auto vs = makeVisibleSurfaceCriterion(o);
+  EXPECT_EQ(vs->maxLeaves(4), 0u);
+  EXPECT_EQ(vs->maxLeaves(5), 4u);
+  EXPECT_EQ(vs->maxLeaves(8), 7u);
+  EXPECT_EQ(vs->maxLeaves(145), 256u);
+  EXPECT_LT(vs->maxLeaves(144), 256u);
 }
 
 TEST(Memory, PlanFollowsTheStrategyTable) {
   for (const StrategySpec& s : kStrategies) {
     SCOPED_TRACE(s.name);
     const MemoryPlan p = plan(s.id, 3, Subdivision::Regular);
-    EXPECT_EQ(p.hemispheres, s.criterion != nullptr);
+    EXPECT_EQ(p.hemispheres(), s.criterion != nullptr);
+    EXPECT_EQ(p.coarser != nullptr, s.criterion != nullptr);
     EXPECT_EQ(p.dynamic, s.sampler == &makeDynamicHemisphereSampler);
     EXPECT_EQ(p.maxLevel, 3);
-    EXPECT_FALSE(plan(s.id, 3, Subdivision::Adaptive).adaptiveWouldHelp);
+    EXPECT_EQ(p.probeBudget, 500u);
   }
-  EXPECT_TRUE(plan(Strategy::LocalDensity, 3, Subdivision::Regular).adaptiveWouldHelp);
-  EXPECT_TRUE(plan(Strategy::GlobalDensityDynamic, 3, Subdivision::Regular).adaptiveWouldHelp);
-  EXPECT_FALSE(plan(Strategy::VisibleSurface, 3, Subdivision::Regular).adaptiveWouldHelp);
-  EXPECT_FALSE(plan(Strategy::Auto, 3, Subdivision::Regular).adaptiveWouldHelp);
+  EXPECT_EQ(plan(Strategy::VisibleSurface, 0).coarser, nullptr);
   EXPECT_THROW(plan(static_cast<Strategy>(99), 3), std::invalid_argument);
 }
 
 TEST(Memory, RefusalNamesTheEstimateTheLimitAndOnlyUsefulAdvice) {
   const SceneDescription d = fourPatches();
-  // MaxLevel 8: 2 x 4^9 leaves = 524288 x kBytesPerLeaf (512 B: 256 MiB).
-  const MemoryPlan vs = plan(Strategy::VisibleSurface, 8);
+  // MaxLevel 8 with 2^24 rays: 2^22 probe rays a patch, more than the
+  // complete subdivision's 131585 vertices: 2 x 4^9 leaves.
+  const MemoryPlan vs = plan(Strategy::VisibleSurface, 8, Subdivision::Adaptive, 1u << 24);
   const MemoryEstimate e = estimateMemory(d, vs);
-  const double mib = kBytesPerLeaf * 524288 / (1 << 20);
+  ASSERT_EQ(e.leafBound, 524288u);
+  const double mib = e.total() / (1 << 20);
   EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{}), "");                                // no limit
   EXPECT_EQ(memoryRefusal(e, vs, MemoryLimit{static_cast<uint64_t>(mib) + 1}), "");  // fits
   const std::string m = memoryRefusal(e, vs, MemoryLimit{100});
-  const std::string need = formatMiB(kBytesPerLeaf * 524288);
-  EXPECT_EQ(m, "the solve would need about " + need +
-                   " (estimate: scene and ray-tracing index 0.0 MiB, solver 0.0 MiB, hemispheres " +
-                   need +
-                   " for up to 524288 leaves at MaxLevel 8), more than MemoryLimit 100 MiB; lower "
-                   "MaxLevel, use the Uniform strategy or raise MemoryLimit");
-  // VisibleSurface is always adaptive, so Regular does not make Adaptive advice right.
-  const MemoryPlan vsRegular = plan(Strategy::VisibleSurface, 8, Subdivision::Regular);
-  EXPECT_FALSE(has(memoryRefusal(e, vsRegular, MemoryLimit{100}), "Adaptive"));
-  // LocalDensity honours Subdivision: Adaptive is advised when Regular is set, only then.
-  const MemoryPlan ldRegular = plan(Strategy::LocalDensity, 8, Subdivision::Regular);
-  EXPECT_TRUE(has(memoryRefusal(e, ldRegular, MemoryLimit{100}),
-                  "lower MaxLevel, use Adaptive subdivision, use the Uniform strategy or raise "
-                  "MemoryLimit"));
-  const MemoryPlan ldAdaptive = plan(Strategy::LocalDensity, 8, Subdivision::Adaptive);
-  EXPECT_FALSE(has(memoryRefusal(e, ldAdaptive, MemoryLimit{100}), "Adaptive"));
+  EXPECT_EQ(m, "the solve would need about " + formatMiB(e.total()) +
+                   " (estimate: scene and ray-tracing index " + formatMiB(e.scene) + ", solver " +
+                   formatMiB(e.solver) + ", hemispheres " + formatMiB(e.hemispheres) +
+                   " for up to 524288 leaves at MaxLevel 8 and 4194304 probe rays a patch), more "
+                   "than MemoryLimit 100 MiB; lower MaxLevel, use the Uniform strategy or raise "
+                   "MemoryLimit");
+  // Regular or Adaptive, the bound is the same: Adaptive is never advised.
+  for (const Strategy s : {Strategy::VisibleSurface, Strategy::LocalDensity})
+    for (const Subdivision sub : {Subdivision::Regular, Subdivision::Adaptive})
+      EXPECT_FALSE(has(memoryRefusal(e, plan(s, 8, sub, 1u << 24), MemoryLimit{100}), "Adaptive"));
   // The automatic limit says so.
   EXPECT_TRUE(has(memoryRefusal(e, vs, MemoryLimit{100, true}),
                   "more than MemoryLimit 100 MiB (automatic: 3/4 of the physical memory); "));
+}
+
+TEST(Memory, AdviceNamesOnlyWhatLowersTheEstimate) {
+  // Many patches, each with few probe rays: the probes bound the leaves, so
+  // fewer Rays help and a lower MaxLevel does not (until it is below what
+  // the probes allow).
+  MemoryCounts many;
+  many.triangles = 200000;
+  many.points = 100000;
+  many.patches = many.shooting = 100000;
+  const MemoryPlan probeBound = plan(Strategy::VisibleSurface, 3, Subdivision::Adaptive, 4000000);
+  const MemoryEstimate ep = estimateMemory(many, probeBound);
+  EXPECT_EQ(ep.probeLimit, 20u);
+  EXPECT_TRUE(ep.fewerRaysHelp);
+  EXPECT_FALSE(ep.lowerLevelHelps);
+  const std::string mp = memoryRefusal(ep, probeBound, MemoryLimit{10});
+  EXPECT_TRUE(has(mp,
+                  "; lower Rays (the subdivision's probes are half of them), use the Uniform "
+                  "strategy or raise MemoryLimit"))
+      << mp;
+  EXPECT_FALSE(has(mp, "MaxLevel,")) << mp;
+  // GlobalDensity shoots no probes: fewer Rays never lower its leaves.
+  const MemoryPlan global = plan(Strategy::GlobalDensity, 3, Subdivision::Adaptive, 4000000);
+  const std::string mg = memoryRefusal(estimateMemory(many, global), global, MemoryLimit{10});
+  EXPECT_TRUE(has(mg, "; lower MaxLevel, use the Uniform strategy or raise MemoryLimit")) << mg;
+  EXPECT_FALSE(has(mg, "Rays")) << mg;
 }
 
 TEST(Memory, AdviceFollowsWhatDominates) {
@@ -128,11 +227,15 @@ TEST(Memory, AdviceFollowsWhatDominates) {
   big.emission.assign(n, glm::dvec3(0.0));
   const MemoryPlan uniform = plan(Strategy::Uniform, 3);
   const MemoryEstimate eu = estimateMemory(big, uniform);
-  EXPECT_TRUE(has(memoryRefusal(eu, uniform, MemoryLimit{100}),
-                  "; use a coarser mesh (fewer triangles and patches) or raise MemoryLimit"));
-  // MaxLevel 0: 4 leaves a patch (1600 B) outweigh its triangle and state
-  // (292 + 710 B), but MaxLevel cannot go lower.
-  const MemoryPlan level0 = plan(Strategy::VisibleSurface, 0);
+  const std::string mu = memoryRefusal(eu, uniform, MemoryLimit{100});
+  EXPECT_TRUE(has(mu, "; use a coarser mesh (fewer triangles and patches) or raise MemoryLimit"));
+  EXPECT_FALSE(has(mu, "MaxLevel")) << mu;
+  // MaxLevel 0 with probes enough: 4 leaves a patch outweigh its triangle
+  // and state, but MaxLevel cannot go lower and fewer Rays would not change
+  // the 4 leaves until the patches have under 5 probes each... which half
+  // the Rays does not reach here.
+  const MemoryPlan level0 =
+      plan(Strategy::VisibleSurface, 0, Subdivision::Adaptive, uint64_t{1} << 26);
   const MemoryEstimate e0 = estimateMemory(big, level0);
   ASSERT_GT(e0.hemispheres, e0.scene + e0.solver);
   EXPECT_TRUE(has(memoryRefusal(e0, level0, MemoryLimit{100}),
@@ -145,6 +248,25 @@ TEST(Memory, AdviceFollowsWhatDominates) {
   EXPECT_TRUE(has(m, "; lower Rays or raise Batches")) << m;
   EXPECT_FALSE(has(m, "MaxLevel,")) << m;
   EXPECT_TRUE(has(m, "raise MemoryLimit")) << m;
+  // At 64 batches (the most), raising them cannot help.
+  const MemoryPlan log64 =
+      plan(Strategy::VisibleSurfaceDynamic, 0, Subdivision::Adaptive, uint64_t{1} << 37, 64);
+  const std::string m64 =
+      memoryRefusal(estimateMemory(fourPatches(), log64), log64, MemoryLimit{100});
+  EXPECT_TRUE(has(m64, "; lower Rays (a Dynamic")) << m64;
+  EXPECT_FALSE(has(m64, "Batches")) << m64;
+}
+
+TEST(Memory, OutOfMemoryNamesTheStepTheEstimateAndTheAdvice) {
+  const MemoryPlan vs = plan(Strategy::VisibleSurface, 8, Subdivision::Adaptive, 1u << 24);
+  const MemoryEstimate e = estimateMemory(fourPatches(), vs);
+  EXPECT_EQ(outOfMemory("solving", e, vs, MemoryLimit{4096}),
+            "out of memory while solving: the estimate was " + formatMiB(e.total()) +
+                " (MemoryLimit 4096 MiB); lower MaxLevel, use the Uniform strategy or free memory "
+                "for it");
+  EXPECT_EQ(outOfMemory("reading the mesh", e, vs, MemoryLimit{}),
+            "out of memory while reading the mesh: the estimate was " + formatMiB(e.total()) +
+                "; lower MaxLevel, use the Uniform strategy or free memory for it");
 }
 
 TEST(Memory, FormatMiB) {

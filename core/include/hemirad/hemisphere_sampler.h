@@ -48,6 +48,10 @@ class Criterion {
   virtual void setProbeLimit(uint64_t perPatch) { probeLimit_ = perPatch; }
   uint64_t probeLimit() const { return probeLimit_; }
   virtual PatchHemisphere build(const Scene& scene, uint32_t patch) const = 0;
+  /// The most leaves build() can give one patch under this probe limit
+  /// (whatever the scene: as if every split were taken); 0: the patch keeps
+  /// plain cosine sampling. The memory estimate's bound (memory.h).
+  virtual uint64_t maxLeaves(uint64_t probeLimit) const = 0;
 
  private:
   uint64_t probeLimit_ = UINT64_MAX;
