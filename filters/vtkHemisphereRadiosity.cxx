@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -22,6 +23,7 @@
 #include "hemirad/solver.h"
 #include "hemirad/tone_map.h"
 #include "hemirad/view_factors.h"
+#include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkInformation.h"
@@ -212,6 +214,18 @@ std::string vtkHemisphereRadiosity::ClampReport() const {
 }
 
 namespace {
+bool IsOutOfMemory(const std::string& error) { return error.rfind("out of memory", 0) == 0; }
+
+// A step's error: an allocation failure as it is (OutOfMemory), anything
+// else as invalid input.
+void ReportError(vtkObject* self, const std::string& error) {
+  if (error.empty()) return;
+  if (IsOutOfMemory(error))
+    vtkErrorWithObjectMacro(self, << error << ".");
+  else
+    vtkErrorWithObjectMacro(self, "Invalid input: " << error);
+}
+
 // The id-list properties' element setters (ParaView sets them one by one).
 bool resizeIds(std::vector<vtkIdType>& ids, int n) {
   if (static_cast<int>(ids.size()) == n) return false;
@@ -247,6 +261,10 @@ void vtkHemisphereRadiosity::SetGlyphPatchId(int i, vtkIdType id) {
 }
 
 double vtkHemisphereRadiosity::GetBytesPerLeaf() { return hemirad::kBytesPerLeaf; }
+
+double vtkHemisphereRadiosity::GetHemisphereBytesPerPatch() {
+  return hemirad::kHemisphereBytesPerPatch;
+}
 
 const char* vtkHemisphereRadiosity::GetSettingsTable() {
   static const std::string table = hemirad::settingsTableJson();
@@ -293,10 +311,12 @@ struct vtkHemisphereRadiosity::Run {
   hemirad::ToneMapOptions toneMap;
   hemirad::adapter::MaterialArrays materials;
   hemirad::MemoryLimit memoryLimit;
+  hemirad::MemoryPlan memoryPlan;
   std::unique_ptr<hemirad::Sampler> sampler;
   // GatherScene.
   hemirad::adapter::BuiltScene local;
   hemirad::adapter::GatheredScene gathered;
+  /// From the input's counts (MakeSettings), then from the gathered scene's (CheckMemory).
   hemirad::MemoryEstimate memory;
   std::unique_ptr<hemirad::Scene> engineScene;
   // Solve.
@@ -334,7 +354,17 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   if (!this->MakeSettings(run) || !this->GatherScene(run) || (solves && !this->Solve(run)) ||
       !this->ComputeViewFactors(run))
     return 0;
-  this->WriteOutputs(run, output, glyphs, factors);
+  try {
+    this->WriteOutputs(run, output, glyphs, factors);
+  } catch (const std::bad_alloc&) {
+    vtkErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
+    output->Initialize();
+    return 0;
+  } catch (const std::length_error&) {
+    vtkErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
+    output->Initialize();
+    return 0;
+  }
   return 1;
 }
 
@@ -389,10 +419,20 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
   run.memoryLimit.automatic = this->MemoryLimit <= 0;
   try {
     run.sampler = hemirad::makeSampler(run.strategy, run.criterion, run.hemisphere);
+    run.memoryPlan = hemirad::memoryPlan(run.strategy, run.criterion, run.hemisphere, run.solver);
   } catch (const std::exception& e) {
     vtkErrorMacro(<< e.what());
     return false;
   }
+  // What an allocation failure before CheckMemory reports: the input's counts,
+  // every patch taken to shoot.
+  hemirad::MemoryCounts counts;
+  counts.points = static_cast<uint64_t>(run.input->GetNumberOfPoints());
+  counts.patches = counts.shooting = static_cast<uint64_t>(run.input->GetNumberOfCells());
+  if (vtkCellArray* polys = run.input->GetPolys())
+    counts.triangles = static_cast<uint64_t>(std::max<vtkIdType>(
+        0, polys->GetNumberOfConnectivityIds() - 2 * polys->GetNumberOfCells()));
+  run.memory = hemirad::estimateMemory(counts, run.memoryPlan);
   return true;
 }
 
@@ -408,6 +448,10 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
   std::string error;
   try {
     run.local = hemirad::adapter::buildScene(run.input, run.materials);
+  } catch (const std::bad_alloc&) {
+    error = OutOfMemory(run, "reading the mesh");
+  } catch (const std::length_error&) {
+    error = OutOfMemory(run, "reading the mesh");
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -425,11 +469,15 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
     try {
       // A function of the gathered data alone: it fails on every process alike.
       run.gathered = hemirad::adapter::gatherScene(run.controller, run.input, run.local, arrays);
+    } catch (const std::bad_alloc&) {
+      error = OutOfMemory(run, "gathering the mesh");
+    } catch (const std::length_error&) {
+      error = OutOfMemory(run, "gathering the mesh");
     } catch (const std::exception& e) {
       error = PieceError(run, e.what());
     }
   }
-  if (!error.empty()) vtkErrorMacro("Invalid input: " << error);
+  ReportError(this, error);
   return error.empty();
 }
 
@@ -437,8 +485,7 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
 // gathered scene and the settings, so every process decides alike (the
 // automatic limit aside: firstError).
 bool vtkHemisphereRadiosity::CheckMemory(Run& run) {
-  const hemirad::MemoryPlan plan =
-      hemirad::memoryPlan(run.strategy, run.criterion, run.hemisphere, run.solver);
+  const hemirad::MemoryPlan& plan = run.memoryPlan;
   run.memory = hemirad::estimateMemory(run.gathered.scene.description, plan);
   const std::string error = hemirad::adapter::firstError(
       run.controller, hemirad::memoryRefusal(run.memory, plan, run.memoryLimit));
@@ -451,11 +498,19 @@ bool vtkHemisphereRadiosity::BuildScene(Run& run) {
   try {
     // A function of the gathered data alone: it fails on every process alike.
     run.engineScene = std::make_unique<hemirad::Scene>(run.gathered.scene.description, run.scene);
+  } catch (const std::bad_alloc&) {
+    error = OutOfMemory(run, "building the scene and its ray-tracing index");
+  } catch (const std::length_error&) {
+    error = OutOfMemory(run, "building the scene and its ray-tracing index");
   } catch (const std::exception& e) {
     error = PieceError(run, e.what());
   }
-  if (!error.empty()) vtkErrorMacro("Invalid input: " << error);
+  ReportError(this, error);
   return error.empty();
+}
+
+std::string vtkHemisphereRadiosity::OutOfMemory(const Run& run, const char* step) {
+  return hemirad::outOfMemory(step, run.memory, run.memoryPlan, run.memoryLimit);
 }
 
 std::string vtkHemisphereRadiosity::PieceError(const Run& run, const std::string& error) {
@@ -508,6 +563,12 @@ bool vtkHemisphereRadiosity::Solve(Run& run) {
   }
   try {
     run.result = hemirad::solve(*run.engineScene, *run.sampler, opt);
+  } catch (const std::bad_alloc&) {
+    vtkErrorMacro(<< OutOfMemory(run, "solving") << ".");
+    return false;
+  } catch (const std::length_error&) {
+    vtkErrorMacro(<< OutOfMemory(run, "solving") << ".");
+    return false;
   } catch (const std::exception& e) {
     vtkErrorMacro("Radiosity solve failed: " << e.what());
     return false;
@@ -545,12 +606,16 @@ bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
     opt.rows = hemirad::adapter::viewFactorRows(run.gathered, this->ViewFactorPatchIds);
     auto sampler = hemirad::makeSampler(run.strategy, run.criterion, run.hemisphere);
     run.viewFactors = hemirad::computeViewFactors(*run.engineScene, *sampler, opt);
+  } catch (const std::bad_alloc&) {
+    error = OutOfMemory(run, "computing the view factors");
+  } catch (const std::length_error&) {
+    error = OutOfMemory(run, "computing the view factors");
   } catch (const std::exception& e) {
-    error = e.what();
+    error = "View factors failed: " + std::string(e.what());
   }
   this->SetProgressText(nullptr);
   if (!error.empty()) {
-    vtkErrorMacro("View factors failed: " << error);
+    vtkErrorMacro(<< error << (IsOutOfMemory(error) ? "." : ""));
     return false;
   }
   if (run.viewFactors.aborted) {

@@ -315,7 +315,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// estimate, the limit and what to change, when it would exceed this.
   /// 0 (default): automatic, 3/4 of this machine's physical memory (no check
   /// when that is unknown). The estimate is in the output's field data
-  /// (MemoryEstimate, MiB).
+  /// (MemoryEstimate, MiB). An allocation that fails anyway, in any step, is
+  /// one error "out of memory while <step>: the estimate was ..." with the
+  /// same advice (hemirad::outOfMemory).
   hemiradSettingMacro(MemoryLimit, vtkIdType);
   vtkGetMacro(MemoryLimit, vtkIdType);
   ///@}
@@ -388,6 +390,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// Bytes the memory estimate counts per hemisphere leaf
   /// (hemirad::kBytesPerLeaf, from the engine's types).
   static double GetBytesPerLeaf();
+  /// Bytes the memory estimate counts per patch of a subdividing strategy
+  /// (hemirad::kHemisphereBytesPerPatch, from the engine's types).
+  static double GetHemisphereBytesPerPatch();
 
   /// The memory limit in MiB that applies (MemoryLimit, or the automatic
   /// one); 0 when none does.
@@ -424,6 +429,9 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// Collective, after the gathered scene failed with `error` on every
   /// process: the first process whose own piece fails, and why (else `error`).
   static std::string PieceError(const Run& run, const std::string& error);
+  /// "out of memory while <step>: ..." (hemirad::outOfMemory) for run's
+  /// estimate and limit.
+  static std::string OutOfMemory(const Run& run, const char* step);
   void WarnAboutCells(const Run& run);
   bool Solve(Run& run);
   /// The view factors, when asked for (after the solve).

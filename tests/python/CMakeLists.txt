@@ -29,6 +29,7 @@ hemirad_python_test(python.glyphs test_glyphs.py)
 hemirad_python_test(python.smooth_shading test_smooth_shading.py)
 hemirad_python_test(python.progress test_progress.py)
 hemirad_python_test(python.limits test_limits.py)
+hemirad_python_test(python.out_of_memory test_out_of_memory.py)
 hemirad_python_test(python.materials test_materials.py)
 hemirad_python_test(python.api test_api.py)
 # Writes whole or not at all: failed, killed and concurrent writes (hemirad.atomic).

@@ -1,14 +1,16 @@
 """MemoryLimit (the memory estimate before a solve) and clamped settings of
 vtkHemisphereRadiosity (issue #5 parts 5 and 6).
 
-Memory estimate (documented in HemiRadSceneBuilder.h and the plugin XML), in
-bytes: 292 per triangle + 24 per point + 710 per patch, plus for hemisphere
-strategies GetBytesPerLeaf() (hemirad::kBytesPerLeaf, from the engine's types:
-512 with g++ 12 on x86_64) per leaf for at most 4^(MaxLevel+1) leaves per shooting patch
-(capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows that
-formula; a limit just above it runs, just below it refuses with one error
-naming the estimate, the limit and what to change; the automatic limit is
-3/4 of the physical memory.
+Memory estimate (hemirad/memory.h, measured in bench/results/memory.md), in
+bytes: 3 MiB + 292 per triangle + 24 per point + 1010 per patch, plus for
+hemisphere strategies GetHemisphereBytesPerPatch() per patch and
+GetBytesPerLeaf() (560 with g++ 12 on x86_64) per leaf for at most
+4^(MaxLevel+1) leaves per shooting patch when the probe rays (Rays / 2
+shared by the patches) allow the complete subdivision, fewer when they do
+not (capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows
+that formula; a limit just above it runs, just below it refuses with one
+error naming the estimate, the limit and what to change; the automatic
+limit is 3/4 of the physical memory.
 """
 import math
 import re
@@ -41,25 +43,36 @@ def run(data=cb, **props):
 
 
 # --- The estimate. -------------------------------------------------------------
-base = (292.0 * triangles + 24.0 * cb.GetNumberOfPoints() + 710.0 * patches) / MIB
+base = 3.0 + (292.0 * triangles + 24.0 * cb.GetNumberOfPoints() + 1010.0 * patches) / MIB
 out, msgs, _ = run()
 check(not msgs.errors and abs(field(out, "MemoryEstimate") - base) < 1e-9,
-      "Uniform: MemoryEstimate %.4f MiB = 292 B/triangle + 24 B/point + 710 B/patch (%.4f)"
+      "Uniform: MemoryEstimate %.4f MiB = 3 MiB + 292 B/triangle + 24 B/point + 1010 B/patch (%.4f)"
       % (field(out, "MemoryEstimate"), base))
 per_leaf = vtkHemisphereRadiosity.GetBytesPerLeaf()
-check(per_leaf >= 400.0 and per_leaf % 16 == 0, "%g B per leaf" % per_leaf)
-leaves = per_leaf * patches * 4 ** 4 / MIB  # every Cornell box patch reflects: all shoot
-out, msgs, _ = run(Strategy=4, MaxLevel=3)
+per_patch = vtkHemisphereRadiosity.GetHemisphereBytesPerPatch()
+check(per_leaf >= 400.0 and per_leaf % 16 == 0 and per_patch > 0,
+      "%g B per leaf, %g B per patch" % (per_leaf, per_patch))
+# 300 rays a patch: 150 probe rays each, more than the 145 vertices of the
+# complete subdivision to MaxLevel 3 (every Cornell box patch reflects: all shoot).
+leaves = (per_patch + per_leaf * 4 ** 4) * patches / MIB
+out, msgs, _ = run(Strategy=4, MaxLevel=3, Rays=300 * patches)
 vs3 = field(out, "MemoryEstimate")
 check(not msgs.errors and abs(vs3 - base - leaves) < 1e-9,
-      "VisibleSurface, MaxLevel 3: + %g B x 4^4 leaves per patch (%.3f MiB)" % (per_leaf, vs3))
+      "VisibleSurface, MaxLevel 3, 300 rays a patch: + %g B x 4^4 leaves per patch (%.3f MiB)"
+      % (per_leaf, vs3))
+# 20 rays a patch: 10 probe rays, the 5 initial ones and one split: 7 leaves.
+out, msgs, _ = run(Strategy=4, MaxLevel=3, Rays=20 * patches)
+check(not msgs.errors and abs(field(out, "MemoryEstimate") - base - (per_patch + per_leaf * 7)
+                              * patches / MIB) < 1e-9,
+      "VisibleSurface, 20 rays a patch: the probes bound the leaves, 7 a patch (%.3f MiB)"
+      % field(out, "MemoryEstimate"))
 
 # --- The limit: just above runs, just below refuses. -----------------------------
-out, msgs, _ = run(Strategy=4, MaxLevel=3, MemoryLimit=math.ceil(vs3))
+out, msgs, _ = run(Strategy=4, MaxLevel=3, Rays=300 * patches, MemoryLimit=math.ceil(vs3))
 check(not msgs.errors and out.GetNumberOfCells() == patches,
       "MemoryLimit %d MiB (above the estimate): runs" % math.ceil(vs3))
 limit = math.floor(vs3)
-out, msgs, _ = run(Strategy=4, MaxLevel=3, MemoryLimit=limit)
+out, msgs, _ = run(Strategy=4, MaxLevel=3, Rays=300 * patches, MemoryLimit=limit)
 text = " ".join(msgs.errors)
 check(len(msgs.errors) == 1 and out.GetNumberOfCells() == 0,
       "MemoryLimit %d MiB (below the estimate): one error, no output" % limit)
@@ -67,16 +80,17 @@ check("about %.1f MiB" % vs3 in text and "MemoryLimit %d MiB" % limit in text
       and "MaxLevel" in text and "raise MemoryLimit" in text,
       "the refusal names the estimate, the limit and what to change: %s"
       % text.strip().splitlines()[-1:])
-# MaxLevel 8 on every patch would pass the sampler's 20M-leaf cap: the
-# estimate stops there (8 GB of leaves), and is refused before any work.
-out, msgs, _ = run(Strategy=4, MaxLevel=8, MemoryLimit=1000)
+# MaxLevel 8 on every patch, with probe rays enough, would pass the sampler's
+# 20M-leaf cap: the estimate stops there (10 GB of leaves), and is refused
+# before any work.
+out, msgs, _ = run(Strategy=4, MaxLevel=8, Rays=1 << 40, MemoryLimit=1000)
 text = " ".join(msgs.errors)
 m = re.search(r"for up to (\d+) leaves at MaxLevel 8", text)
 check(m and int(m.group(1)) == 20000000 and out.GetNumberOfCells() == 0,
       "MaxLevel 8: the leaf bound is the sampler's cap, 20000000 leaves; refused")
-out, msgs, _ = run(Strategy=0, MaxLevel=8, MemoryLimit=2)
+out, msgs, _ = run(Strategy=0, MaxLevel=8, MemoryLimit=5)
 check(not msgs.errors and out.GetNumberOfCells() == patches,
-      "Uniform needs no hemispheres: MaxLevel does not count (runs within 2 MiB)")
+      "Uniform needs no hemispheres: MaxLevel does not count (runs within 5 MiB)")
 
 # --- The automatic limit: 3/4 of the physical memory. ----------------------------
 with open("/proc/meminfo") as mi:
