@@ -129,6 +129,11 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
     echo
     tail -n +3 "$root/bench/results/viewfactors_peer.md" | sed 's/^## /#### /'
   fi
+  echo
+  echo "## Memory: the estimate against the measured peak (issue 15)"
+  echo
+  # Measured on its own (one process per row, a few minutes): its command is in the file.
+  if [ -f "$root/bench/results/memory.md" ]; then cat "$root/bench/results/memory.md"; else echo "(not measured)"; fi
   if [ -z "$quick" ]; then
     echo
     echo "## Where the error is"

@@ -1,0 +1,202 @@
+"""The filter's memory estimate (field MemoryEstimate) against the measured
+peak resident memory, every strategy, meshes from 1e3 to 1e6 triangles.
+
+    PYTHONPATH=build/python nice taskset -c 1 pvpython bench/memory.py [--quick]
+        [--rays-per-patch N] [--out DIR]
+
+One pvpython process per row (a fresh heap each time): the Cornell box at
+resolution r (vtkCornellBoxSource; 2 triangles a patch), the filter with
+default settings but Rays = N x patches (memory, not accuracy: the
+subdivision's probes take at most half of Rays, so N sets how far the
+hemispheres can be split), Seed 1, MemoryLimit far above the estimate.
+
+Two measures, both from the child's /proc/self/status:
+- solve: the peak resident memory while the filter runs (VmHWM, reset just
+  before Update through /proc/self/clear_refs) minus the resident memory
+  just before (VmRSS: pvpython, VTK and the input mesh). It holds the
+  engine (scene, Embree's index, the solver, the hemispheres), the filter's
+  copies of the input and its output arrays: what MemoryEstimate is meant
+  to bound.
+- absolute: the process's peak resident memory over its whole life.
+ratio = estimate / solve (above 1: the estimate is the larger).
+
+Rows whose estimate is above --skip-above MiB (default 12288: half of this
+24 GiB machine, which is shared), or whose leaf bound is the sampler's cap
+(the solve would fail once past it), are not run and are listed as skipped.
+Writes DIR/memory.csv and DIR/memory.md (default bench/results).
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PVPYTHON = shutil.which("pvpython") or "pvpython"
+STRATEGIES = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic",
+              "VisibleSurface", "VisibleSurfaceNeighbours", "VisibleSurfaceDynamic", "Auto"]
+MAX_LEAVES = 20000000  # HemisphereOptions::maxLeaves
+# Cornell box resolutions: 950, 9728, 98838 and 997272 triangles.
+RESOLUTIONS = [5, 16, 51, 162]
+FIELDS = ["resolution", "triangles", "patches", "strategy", "rays", "leaves", "estimate_mib",
+          "solve_mib", "absolute_mib", "ratio", "seconds"]
+
+
+def status_kib(key):
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(key):
+                return int(line.split()[1])
+    raise RuntimeError("no %s in /proc/self/status" % key)
+
+
+def child(resolution, strategy, rays_per_patch):
+    """One row, printed as JSON on stdout."""
+    import time
+
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    from hemirad import vtkCornellBoxSource, vtkHemisphereRadiosity
+    box = vtkCornellBoxSource()
+    box.SetResolution(resolution)
+    box.Update()
+    mesh = box.GetOutput()
+    sizes = np.diff(vtk_to_numpy(mesh.GetPolys().GetOffsetsArray()))
+    patches = mesh.GetNumberOfCells()
+    f = vtkHemisphereRadiosity()
+    f.SetInputData(mesh)
+    f.SetStrategy(STRATEGIES.index(strategy))
+    f.SetRays(max(1, rays_per_patch * patches))
+    f.SetSeed(1)
+    f.SetMemoryLimit(1 << 40)
+    before = status_kib("VmRSS:")
+    peak_before = status_kib("VmHWM:")
+    with open("/proc/self/clear_refs", "w") as c:
+        c.write("5")  # VmHWM := VmRSS
+    start = time.time()
+    f.Update()
+    seconds = time.time() - start
+    peak = status_kib("VmHWM:")
+    out = f.GetOutput()
+    fd = out.GetFieldData()
+    est = fd.GetArray("MemoryEstimate")
+    vc = out.GetCellData().GetArray("VisualComplexity")
+    row = dict(resolution=resolution, triangles=int(np.sum(sizes - 2)), patches=patches,
+               strategy=strategy, rays=f.GetRays(),
+               leaves=int(vtk_to_numpy(vc).sum()) if vc is not None else 0,
+               estimate_mib=est.GetValue(0) if est is not None else None,
+               solve_mib=(peak - before) / 1024.0, absolute_mib=max(peak, peak_before) / 1024.0,
+               seconds=seconds)
+    print(json.dumps(row))
+
+
+def run_child(resolution, strategy, rays_per_patch):
+    cmd = [PVPYTHON, os.path.abspath(__file__), "--child", str(resolution), strategy,
+           "--rays-per-patch", str(rays_per_patch)]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    lines = [l for l in p.stdout.splitlines() if l.startswith("{")]
+    if p.returncode != 0 or not lines:
+        raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd), p.returncode, p.stderr[-2000:]))
+    return json.loads(lines[-1])
+
+
+def estimate_of(resolution, strategy, rays_per_patch):
+    """The estimate alone, MiB: a run refused at once (MemoryLimit 1 MiB)
+    says it in its message."""
+    import re
+
+    from vtkmodules.vtkCommonCore import vtkCommand
+
+    from hemirad import vtkCornellBoxSource, vtkHemisphereRadiosity
+    from hemirad.errors import collect
+    box = vtkCornellBoxSource()
+    box.SetResolution(resolution)
+    box.Update()
+    f = vtkHemisphereRadiosity()
+    f.SetInputData(box.GetOutput())
+    f.SetStrategy(STRATEGIES.index(strategy))
+    f.SetRays(max(1, rays_per_patch * box.GetOutput().GetNumberOfCells()))
+    f.SetMemoryLimit(1)
+    texts = collect(f, vtkCommand.ErrorEvent)
+    collect(f.GetExecutive(), vtkCommand.ErrorEvent)  # its report of the refusal, unprinted
+    f.Update()
+    text = " ".join(texts)
+    m = re.search(r"would need about ([0-9.]+) MiB", text)
+    leaves = re.search(r"for up to (\d+) leaves", text)
+    return (float(m.group(1)) if m else 0.0), (int(leaves.group(1)) if leaves else 0)
+
+
+def table(rows, skipped, rays_per_patch, command):
+    out = ["Rerun: `%s`" % command, "",
+           "Cornell box (vtkCornellBoxSource) at growing resolutions, the filter with default "
+           "settings, Rays = %d x patches, Seed 1, one pvpython process per row, pinned to one "
+           "core (one thread). *solve*: peak resident memory while the filter runs minus the "
+           "resident memory just before it (pvpython, VTK, the input mesh); *absolute*: the "
+           "process's peak resident memory. ratio = estimate / solve." % rays_per_patch, "",
+           "| triangles | patches | strategy | leaves | estimate MiB | solve MiB | absolute MiB "
+           "| ratio | seconds |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append("| %d | %d | %s | %d | %.1f | %.1f | %.1f | %.2f | %.1f |"
+                   % (r["triangles"], r["patches"], r["strategy"], r["leaves"], r["estimate_mib"],
+                      r["solve_mib"], r["absolute_mib"], r["ratio"], r["seconds"]))
+    if rows:
+        lo = min(rows, key=lambda r: r["ratio"])
+        hi = max(rows, key=lambda r: r["ratio"])
+        out += ["", "estimate / solve peak from %.2f (%s, %d triangles) to %.2f (%s, %d triangles) "
+                "over %d runs." % (lo["ratio"], lo["strategy"], lo["triangles"], hi["ratio"],
+                                   hi["strategy"], hi["triangles"], len(rows))]
+    for s in skipped:
+        out.append("- skipped: %s" % s)
+    return "\n".join(out) + "\n"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--child", nargs=2, metavar=("RESOLUTION", "STRATEGY"), help=argparse.SUPPRESS)
+    p.add_argument("--quick", action="store_true", help="the two smallest meshes only")
+    p.add_argument("--rays-per-patch", type=int, default=16)
+    p.add_argument("--resolutions", type=lambda s: [int(x) for x in s.split(",")],
+                   default=RESOLUTIONS)
+    p.add_argument("--strategies", type=lambda s: s.split(","), default=STRATEGIES)
+    p.add_argument("--skip-above", type=float, default=12288.0, help="MiB")
+    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    a = p.parse_args()
+    if a.child:
+        child(int(a.child[0]), a.child[1], a.rays_per_patch)
+        return 0
+    resolutions = a.resolutions[:2] if a.quick else a.resolutions
+    rows, skipped = [], []
+    for r in resolutions:
+        for s in a.strategies:
+            est, leaves = estimate_of(r, s, a.rays_per_patch)
+            why = None
+            if est > a.skip_above:
+                why = "estimate %.0f MiB, above %.0f MiB" % (est, a.skip_above)
+            elif leaves >= MAX_LEAVES:
+                why = ("its leaf bound is the sampler's cap of %d leaves: the solve would stop "
+                       "with 'needs more than %d leaves' after building them" % (MAX_LEAVES, MAX_LEAVES))
+            if why:
+                skipped.append("Cornell box resolution %d, %s: %s" % (r, s, why))
+                print("skip", skipped[-1], flush=True)
+                continue
+            row = run_child(r, s, a.rays_per_patch)
+            row["ratio"] = row["estimate_mib"] / row["solve_mib"]
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "memory.csv"), "w") as f:
+        f.write(",".join(FIELDS) + "\n")
+        for row in rows:
+            f.write(",".join(str(row[k]) for k in FIELDS) + "\n")
+    argv = " ".join(sys.argv[1:])
+    command = ("PYTHONPATH=build/python nice taskset -c 1 pvpython bench/memory.py %s" % argv).strip()
+    with open(os.path.join(a.out, "memory.md"), "w") as f:
+        f.write(table(rows, skipped, a.rays_per_patch, command))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
