@@ -411,19 +411,19 @@ void BatchRunner::planField(State& s) {
 // face (the plan's closed fraction) and, with the control variate, the
 // patch's field gathered (Deposits::gather).
 void BatchRunner::gatherField(State& s, uint32_t p, const RayRecord* records, size_t count) const {
-  // The tally also names the patches that lose their light (geometry_checks.h).
-  for (size_t r = 0; r < count; ++r)
-    if (records[r].outcome == RayOutcome::Front) s.deposits.frontWeight[p] += records[r].weight;
-  if (!fieldGathers_) return;
+  // The tally also names the patches that lose their light (geometry_checks.h);
+  // the field is gathered only in iterations that have one (planField).
   const IterationPlan& plan = s.plan;
   const bool field = !plan.field.empty();
+  double& front = s.deposits.frontWeight[p];
   for (size_t r = 0; r < count; ++r) {
     const RayRecord& rec = records[r];
+    const bool met = rec.outcome == RayOutcome::Front;
+    if (met) front += rec.weight;
     if (field)
-      s.deposits.gather(rec, p, plan.field[p] * rec.weight,
-                        rec.outcome == RayOutcome::Front
-                            ? plan.fieldRadiosity[rec.hit] * (plan.gatherArea[p] * rec.weight)
-                            : glm::dvec3(0.0));
+      s.deposits.gather(
+          rec, p, plan.field[p] * rec.weight,
+          met ? plan.fieldRadiosity[rec.hit] * (plan.gatherArea[p] * rec.weight) : glm::dvec3(0.0));
   }
 }
 

@@ -115,9 +115,15 @@ class ViewFactorRun {
   bool prepare();
   bool runBatch(uint32_t b);
   bool tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& out, double& doneRays);
-  void traceRow(const detail::RayCaster& caster, uint32_t i, uint64_t count, uint32_t stream,
-                std::vector<Entry>& row, double& sky, double& back, uint32_t* regions,
-                uint32_t* hits) const;
+  /// One task's buffers for traceRow, reused from row to row.
+  struct RowScratch {
+    std::vector<DirectionSample> dirs;
+    std::vector<double> numbers;
+    std::vector<detail::CastRay> rays;
+  };
+  void traceRow(const detail::RayCaster& caster, RowScratch& scratch, uint32_t i, uint64_t count,
+                uint32_t stream, std::vector<Entry>& row, double& sky, double& back,
+                uint32_t* regions, uint32_t* hits) const;
   void combine(BatchRows& batch) const;
   void accumulate(const BatchRows& batch);
   void checkMemory(size_t batchEntries) const;
@@ -277,11 +283,12 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
     tbb::parallel_for(tbb::blocked_range<size_t>(g, gEnd, 1),
                       [&](const tbb::blocked_range<size_t>& r) {
                         std::vector<Entry> row;
+                        RowScratch scratch;
                         for (size_t k = r.begin(); k < r.end(); ++k) {
                           const uint32_t i = rowList_[k];
                           row.clear();
-                          traceRow(caster, i, raysPerRow, stream, row, out.sky[i], out.back[i],
-                                   observes ? regions.data() + offsets[i] : nullptr,
+                          traceRow(caster, scratch, i, raysPerRow, stream, row, out.sky[i],
+                                   out.back[i], observes ? regions.data() + offsets[i] : nullptr,
                                    observes ? hits.data() + offsets[i] : nullptr);
                           addRow(out.rows[i], row);
                         }
@@ -306,15 +313,14 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
 // Patch i's `count` rays of the stream: the weights of those that met each
 // patch's front (row, sorted by column), left the scene (sky) or met a
 // back face (back); what each ray met, for a sampler that observes.
-void ViewFactorRun::traceRow(const detail::RayCaster& caster, uint32_t i, uint64_t count,
-                             uint32_t stream, std::vector<Entry>& row, double& sky, double& back,
-                             uint32_t* regions, uint32_t* hits) const {
-  std::vector<DirectionSample> dirs;
-  std::vector<double> scratch;
-  std::vector<detail::CastRay> rays(std::min(count, kCastChunk));
+void ViewFactorRun::traceRow(const detail::RayCaster& caster, RowScratch& scratch, uint32_t i,
+                             uint64_t count, uint32_t stream, std::vector<Entry>& row, double& sky,
+                             double& back, uint32_t* regions, uint32_t* hits) const {
+  std::vector<detail::CastRay>& rays = scratch.rays;
+  rays.resize(std::min(count, kCastChunk));
   for (uint64_t a = 0; a < count; a += kCastChunk) {
     const uint64_t m = std::min(kCastChunk, count - a);
-    caster.castRun(i, count, a, m, stream, rays.data(), dirs, scratch);
+    caster.castRun(i, count, a, m, stream, rays.data(), scratch.dirs, scratch.numbers);
     for (uint64_t q = 0; q < m; ++q) {
       const detail::CastRay& ray = rays[q];
       const double w = ray.sample.weight;

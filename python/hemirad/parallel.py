@@ -122,15 +122,23 @@ def with_global_ids(surface):
     return copy
 
 
+def _on_process_0(controller, data, tag):
+    """On process 0: every process's `data` (a VTK data object), in process
+    order; None on the others, which send theirs."""
+    if controller.GetLocalProcessId() != 0:
+        controller.Send(data, 0, tag)
+        return None
+    others = range(1, controller.GetNumberOfProcesses())
+    return [data] + [controller.ReceiveDataObject(r, tag) for r in others]
+
+
 def gather_table(controller, table, tag=4713):
     """On process 0: every process's ViewFactors table, rows concatenated in
     process order; None elsewhere."""
     from vtkmodules.vtkCommonDataModel import vtkTable
-    rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
-    if rank != 0:
-        controller.Send(table, 0, tag)
+    tables = _on_process_0(controller, table, tag)
+    if tables is None:
         return None
-    tables = [table] + [controller.ReceiveDataObject(r, tag) for r in range(1, size)]
     full = vtkTable()
     for c in range(table.GetNumberOfColumns()):
         name = table.GetColumnName(c)
@@ -151,11 +159,9 @@ def gather_result(controller, surface, result, settings=None, tag=4711):
     (vtkRadiositySmoothShading over the whole result, as a serial run has
     it); None elsewhere. `result` is this process's filter output for
     piece_of()."""
-    rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
-    if rank != 0:
-        controller.Send(result, 0, tag)
+    pieces = _on_process_0(controller, result, tag)
+    if pieces is None:
         return None
-    pieces = [result] + [controller.ReceiveDataObject(r, tag) for r in range(1, size)]
     full = vtkPolyData()
     full.SetPoints(surface.GetPoints())
     full.GetPointData().PassData(surface.GetPointData())
