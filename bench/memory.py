@@ -21,8 +21,9 @@ Two measures, both from the child's /proc/self/status:
 ratio = estimate / solve (above 1: the estimate is the larger).
 
 Rows whose estimate is above --skip-above MiB (default 12288: half of this
-24 GiB machine, which is shared), or whose leaf bound is the sampler's cap
-(the solve would fail once past it), are not run and are listed as skipped.
+24 GiB machine, which is shared), or whose leaves reach the sampler's cap
+(the solve would fail once past it), are run at the highest lower MaxLevel
+that fits (or not at all) and listed as skipped at the default.
 Writes DIR/memory.csv and DIR/memory.md (default bench/results).
 """
 import argparse
@@ -39,7 +40,7 @@ STRATEGIES = ["Uniform", "LocalDensity", "GlobalDensity", "GlobalDensityDynamic"
 MAX_LEAVES = 20000000  # HemisphereOptions::maxLeaves
 # Cornell box resolutions: 950, 9728, 98838 and 997272 triangles.
 RESOLUTIONS = [5, 16, 51, 162]
-FIELDS = ["resolution", "triangles", "patches", "strategy", "rays", "leaves", "estimate_mib",
+FIELDS = ["resolution", "triangles", "patches", "strategy", "max_level", "rays", "leaves", "estimate_mib",
           "solve_mib", "absolute_mib", "ratio", "seconds"]
 
 
@@ -51,8 +52,8 @@ def status_kib(key):
     raise RuntimeError("no %s in /proc/self/status" % key)
 
 
-def child(resolution, strategy, rays_per_patch):
-    """One row, printed as JSON on stdout."""
+def child(resolution, strategy, rays_per_patch, max_level):
+    """One row, printed as JSON on stdout (max_level None: the default)."""
     import time
 
     import numpy as np
@@ -71,6 +72,8 @@ def child(resolution, strategy, rays_per_patch):
     f.SetRays(max(1, rays_per_patch * patches))
     f.SetSeed(1)
     f.SetMemoryLimit(1 << 40)
+    if max_level is not None:
+        f.SetMaxLevel(max_level)
     before = status_kib("VmRSS:")
     peak_before = status_kib("VmHWM:")
     with open("/proc/self/clear_refs", "w") as c:
@@ -84,7 +87,7 @@ def child(resolution, strategy, rays_per_patch):
     est = fd.GetArray("MemoryEstimate")
     vc = out.GetCellData().GetArray("VisualComplexity")
     row = dict(resolution=resolution, triangles=int(np.sum(sizes - 2)), patches=patches,
-               strategy=strategy, rays=f.GetRays(),
+               strategy=strategy, max_level=f.GetMaxLevel(), rays=f.GetRays(),
                leaves=int(vtk_to_numpy(vc).sum()) if vc is not None else 0,
                estimate_mib=est.GetValue(0) if est is not None else None,
                solve_mib=(peak - before) / 1024.0, absolute_mib=max(peak, peak_before) / 1024.0,
@@ -92,9 +95,11 @@ def child(resolution, strategy, rays_per_patch):
     print(json.dumps(row))
 
 
-def run_child(resolution, strategy, rays_per_patch):
+def run_child(resolution, strategy, rays_per_patch, max_level):
     cmd = [PVPYTHON, os.path.abspath(__file__), "--child", str(resolution), strategy,
            "--rays-per-patch", str(rays_per_patch)]
+    if max_level is not None:
+        cmd += ["--max-level", str(max_level)]
     p = subprocess.run(cmd, capture_output=True, text=True)
     lines = [l for l in p.stdout.splitlines() if l.startswith("{")]
     if p.returncode != 0 or not lines:
@@ -102,9 +107,9 @@ def run_child(resolution, strategy, rays_per_patch):
     return json.loads(lines[-1])
 
 
-def estimate_of(resolution, strategy, rays_per_patch):
-    """The estimate alone, MiB: a run refused at once (MemoryLimit 1 MiB)
-    says it in its message."""
+def estimate_of(resolution, strategy, rays_per_patch, max_level=None):
+    """The estimate alone, MiB, and its leaves: a run refused at once
+    (MemoryLimit 1 MiB) says them in its message."""
     import re
 
     from vtkmodules.vtkCommonCore import vtkCommand
@@ -119,12 +124,16 @@ def estimate_of(resolution, strategy, rays_per_patch):
     f.SetStrategy(STRATEGIES.index(strategy))
     f.SetRays(max(1, rays_per_patch * box.GetOutput().GetNumberOfCells()))
     f.SetMemoryLimit(1)
+    if max_level is not None:
+        f.SetMaxLevel(max_level)
     texts = collect(f, vtkCommand.ErrorEvent)
     collect(f.GetExecutive(), vtkCommand.ErrorEvent)  # its report of the refusal, unprinted
     f.Update()
     text = " ".join(texts)
     m = re.search(r"would need about ([0-9.]+) MiB", text)
-    leaves = re.search(r"for up to (\d+) leaves", text)
+    # The memory refusal's leaves, or the sampler's cap refusal's.
+    leaves = (re.search(r"for (?:up to|about) (\d+) leaves", text)
+              or re.search(r"subdivision would need about (\d+) leaves", text))
     return (float(m.group(1)) if m else 0.0), (int(leaves.group(1)) if leaves else 0)
 
 
@@ -135,12 +144,13 @@ def table(rows, skipped, rays_per_patch, command):
            "core (one thread). *solve*: peak resident memory while the filter runs minus the "
            "resident memory just before it (pvpython, VTK, the input mesh); *absolute*: the "
            "process's peak resident memory. ratio = estimate / solve." % rays_per_patch, "",
-           "| triangles | patches | strategy | leaves | estimate MiB | solve MiB | absolute MiB "
-           "| ratio | seconds |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| triangles | patches | strategy | MaxLevel | leaves | estimate MiB | solve MiB "
+           "| absolute MiB | ratio | seconds |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        out.append("| %d | %d | %s | %d | %.1f | %.1f | %.1f | %.2f | %.1f |"
-                   % (r["triangles"], r["patches"], r["strategy"], r["leaves"], r["estimate_mib"],
+        out.append("| %d | %d | %s | %d | %d | %.1f | %.1f | %.1f | %.2f | %.1f |"
+                   % (r["triangles"], r["patches"], r["strategy"], r["max_level"], r["leaves"],
+                      r["estimate_mib"],
                       r["solve_mib"], r["absolute_mib"], r["ratio"], r["seconds"]))
     if rows:
         lo = min(rows, key=lambda r: r["ratio"])
@@ -153,11 +163,36 @@ def table(rows, skipped, rays_per_patch, command):
     return "\n".join(out) + "\n"
 
 
+def runnable_level(resolution, strategy, a):
+    """(MaxLevel to run at, None for the default; why the default is not
+    run, None when it is). A row whose estimate is above --skip-above, or
+    whose leaves reach the sampler's cap (the solve would stop with 'needs
+    more than N leaves' after building them), runs at the highest lower
+    MaxLevel that fits, or not at all (MaxLevel None, with a reason)."""
+    from hemirad import vtkHemisphereRadiosity
+    why = None
+    default = vtkHemisphereRadiosity().GetMaxLevel()
+    for candidate in range(default, -1, -1):
+        est, leaves = estimate_of(resolution, strategy, a.rays_per_patch, candidate)
+        reason = None
+        if est > a.skip_above:
+            reason = "estimate %.0f MiB, above %.0f MiB" % (est, a.skip_above)
+        elif leaves >= MAX_LEAVES:
+            reason = ("its leaves reach the sampler's cap of %d: the solve would stop with "
+                      "'needs more than %d leaves' after building them" % (MAX_LEAVES, MAX_LEAVES))
+        if reason is None:
+            return (None if candidate == default else candidate), why
+        if why is None:
+            why = "at the default MaxLevel %d, %s" % (default, reason)
+    return None, why + "; at every lower MaxLevel too"
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--child", nargs=2, metavar=("RESOLUTION", "STRATEGY"), help=argparse.SUPPRESS)
     p.add_argument("--quick", action="store_true", help="the two smallest meshes only")
     p.add_argument("--rays-per-patch", type=int, default=16)
+    p.add_argument("--max-level", type=int, default=None, help=argparse.SUPPRESS)
     p.add_argument("--resolutions", type=lambda s: [int(x) for x in s.split(",")],
                    default=RESOLUTIONS)
     p.add_argument("--strategies", type=lambda s: s.split(","), default=STRATEGIES)
@@ -165,24 +200,23 @@ def main():
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args()
     if a.child:
-        child(int(a.child[0]), a.child[1], a.rays_per_patch)
+        child(int(a.child[0]), a.child[1], a.rays_per_patch, a.max_level)
         return 0
     resolutions = a.resolutions[:2] if a.quick else a.resolutions
     rows, skipped = [], []
     for r in resolutions:
         for s in a.strategies:
-            est, leaves = estimate_of(r, s, a.rays_per_patch)
-            why = None
-            if est > a.skip_above:
-                why = "estimate %.0f MiB, above %.0f MiB" % (est, a.skip_above)
-            elif leaves >= MAX_LEAVES:
-                why = ("its leaf bound is the sampler's cap of %d leaves: the solve would stop "
-                       "with 'needs more than %d leaves' after building them" % (MAX_LEAVES, MAX_LEAVES))
+            level, why = runnable_level(r, s, a)
             if why:
-                skipped.append("Cornell box resolution %d, %s: %s" % (r, s, why))
+                skipped.append("Cornell box resolution %d, %s: %s%s" % (
+                    r, s, why, "" if level is None else "; run at MaxLevel %d instead" % level))
                 print("skip", skipped[-1], flush=True)
-                continue
-            row = run_child(r, s, a.rays_per_patch)
+                if level is None:
+                    continue
+            row = run_child(r, s, a.rays_per_patch, level)
+            if row["estimate_mib"] is None:
+                raise RuntimeError("no MemoryEstimate in the output of %s at resolution %d"
+                                   % (s, r))
             row["ratio"] = row["estimate_mib"] / row["solve_mib"]
             print(json.dumps(row), flush=True)
             rows.append(row)

@@ -487,8 +487,9 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
 bool vtkHemisphereRadiosity::CheckMemory(Run& run) {
   const hemirad::MemoryPlan& plan = run.memoryPlan;
   run.memory = hemirad::estimateMemory(run.gathered.scene.description, plan);
-  const std::string error = hemirad::adapter::firstError(
-      run.controller, hemirad::memoryRefusal(run.memory, plan, run.memoryLimit));
+  std::string refusal = hemirad::leafRefusal(run.memory, plan);
+  if (refusal.empty()) refusal = hemirad::memoryRefusal(run.memory, plan, run.memoryLimit);
+  const std::string error = hemirad::adapter::firstError(run.controller, refusal);
   if (!error.empty()) vtkErrorMacro(<< "Refused: " << error << ".");
   return error.empty();
 }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <glm/geometric.hpp>
 #include <stdexcept>
+#include <tbb/parallel_for.h>
 #include <unordered_map>
 
 #include "hemirad/centroid_tree.h"
@@ -220,6 +221,84 @@ class LocalDensity final : public Criterion {
   CriterionOptions o_;
 };
 
+// GlobalDensity's subdivision of the hemisphere of a patch at `origin` with
+// this normal: splits a spherical triangle while its pyramid holds more
+// than DensityThreshold centroids (every one when regular), down to
+// MaxLevel; onLeaf(triangle, level, count) for each leaf, in order.
+template <class OnLeaf>
+void globalDensityLeaves(const CentroidTree& tree, const CriterionOptions& o,
+                         const glm::dvec3& origin, const glm::dvec3& normal, uint32_t patch,
+                         OnLeaf&& onLeaf) {
+  const Frame frame(normal);
+  const bool regular = o.subdivision == Subdivision::Regular;
+  std::function<void(const SphericalTriangle&, int)> visit = [&](const SphericalTriangle& t,
+                                                                 int level) {
+    const double count = tree.countInPyramid(origin, frame.toWorld(t.a), frame.toWorld(t.b),
+                                             frame.toWorld(t.c), patch);
+    if (level < o.maxLevel && (regular || count > o.densityThreshold)) {
+      for (const auto& c : t.children()) visit(c, level + 1);
+      return;
+    }
+    onLeaf(t, level, count);
+  };
+  for (const auto& t : initialHemisphere()) visit(t, 0);
+}
+
+// What sampledLeaves reads of a description: each patch's area-weighted
+// centroid and normal and whether it can shoot, as the Scene computes them
+// (in its recentred coordinates, so that the counts are the build's), bar
+// its fallback normal for folded polygons and its area threshold.
+struct DescribedPatches {
+  std::vector<glm::dvec3> centroid, normal;
+  std::vector<double> area;
+  std::vector<uint32_t> shooting;
+};
+
+DescribedPatches describePatches(const SceneDescription& d) {
+  const size_t n = d.reflectance.size();
+  DescribedPatches out;
+  out.centroid.assign(n, glm::dvec3(0.0));
+  out.normal.assign(n, glm::dvec3(0.0));
+  out.area.assign(n, 0.0);
+  const glm::dvec3 centre = boundingBoxCentre(d);
+  for (size_t t = 0; t < d.triangles.size() && t < d.trianglePatch.size(); ++t) {
+    const uint32_t p = d.trianglePatch[t];
+    if (p >= n) continue;
+    const auto& tri = d.triangles[t];
+    const glm::dvec3 a = d.points[tri[0]] - centre, b = d.points[tri[1]] - centre,
+                     c = d.points[tri[2]] - centre;
+    const glm::dvec3 cr = glm::cross(b - a, c - a);
+    const double area = 0.5 * glm::length(cr);
+    if (!(area > 0.0)) continue;
+    out.normal[p] += 0.5 * cr;
+    out.area[p] += area;
+    out.centroid[p] += area * (a + b + c) / 3.0;
+  }
+  for (uint32_t p = 0; p < n; ++p) {
+    if (!(out.area[p] > 0.0)) continue;
+    out.centroid[p] /= out.area[p];
+    const double len = glm::length(out.normal[p]);
+    out.normal[p] = len > 0.0 ? out.normal[p] / len : glm::dvec3(0.0, 0.0, 1.0);
+    if (canShoot(true, p < d.emission.size() ? d.emission[p] : glm::dvec3(0.0),
+                 d.reflectance[p]))
+      out.shooting.push_back(p);
+  }
+  return out;
+}
+
+// The sample's mean and standard error (with the finite-population
+// correction: a sample of every patch is exact), times the population.
+LeafSample sampleTotal(const std::vector<double>& sample, size_t population) {
+  const double k = static_cast<double>(sample.size()), n = static_cast<double>(population);
+  double sum = 0.0, m2 = 0.0;
+  for (double x : sample) sum += x;
+  const double mean = sum / k;
+  for (double x : sample) m2 += (x - mean) * (x - mean);
+  const double variance = k > 1.0 ? m2 / (k - 1.0) : 0.0;
+  return {sum * (n / k), n * std::sqrt(variance / k * std::max(0.0, 1.0 - k / n)),
+          static_cast<uint32_t>(sample.size())};
+}
+
 class GlobalDensity final : public Criterion {
  public:
   explicit GlobalDensity(const CriterionOptions& o) : o_(o) { checkOptions(o); }
@@ -234,28 +313,45 @@ class GlobalDensity final : public Criterion {
     tree_ = std::make_unique<CentroidTree>(std::move(points), std::move(ids));
   }
   PatchHemisphere build(const Scene& scene, uint32_t p) const override {
-    const glm::dvec3 origin = scene.probeOrigin(p);
-    const Frame frame(scene.patch(p).normal);
-    const bool regular = o_.subdivision == Subdivision::Regular;
     PatchHemisphere h;
-    std::function<void(const SphericalTriangle&, int)> visit = [&](const SphericalTriangle& t,
-                                                                   int level) {
-      const double count = tree_->countInPyramid(origin, frame.toWorld(t.a), frame.toWorld(t.b),
-                                                 frame.toWorld(t.c), p);
-      if (level < o_.maxLevel && (regular || count > o_.densityThreshold)) {
-        for (const auto& c : t.children()) visit(c, level + 1);
-        return;
-      }
-      HemisphereRegion r = region(t, level);
-      r.density = count;
-      h.leaves.push_back(r);
-    };
-    for (const auto& t : initialHemisphere()) visit(t, 0);
-    densityAllocation(h.leaves, regular);
+    globalDensityLeaves(*tree_, o_, scene.probeOrigin(p), scene.patch(p).normal, p,
+                        [&](const SphericalTriangle& t, int level, double count) {
+                          HemisphereRegion r = region(t, level);
+                          r.density = count;
+                          h.leaves.push_back(r);
+                        });
+    densityAllocation(h.leaves, o_.subdivision == Subdivision::Regular);
     return h;
   }
   /// No probe rays (centroid counts): the limit does not bound it.
   uint64_t maxLeaves(uint64_t) const override { return completeLeaves(o_.maxLevel); }
+  /// Centroids are all it needs: the sample is subdivided as build() would.
+  LeafSample sampledLeaves(const SceneDescription& d, uint32_t samples) const override {
+    if (o_.subdivision == Subdivision::Regular || o_.maxLevel == 0 || samples == 0) return {};
+    const DescribedPatches patches = describePatches(d);
+    const size_t n = patches.shooting.size();
+    if (n == 0) return {0.0, 0.0, 0};
+    std::vector<glm::dvec3> points;
+    std::vector<uint32_t> ids;
+    for (uint32_t p = 0; p < patches.area.size(); ++p)
+      if (patches.area[p] > 0.0) {
+        points.push_back(patches.centroid[p]);
+        ids.push_back(p);
+      }
+    const CentroidTree tree(std::move(points), std::move(ids));
+    // Evenly spread over the shooting patches (in mesh order: every surface
+    // in proportion), each subdivided on its own thread.
+    const size_t k = std::min<size_t>(n, samples);
+    std::vector<double> leaves(k, 0.0);
+    tbb::parallel_for(size_t{0}, k, [&](size_t i) {
+      const uint32_t p = patches.shooting[(2 * i + 1) * n / (2 * k)];
+      const glm::dvec3 c = patches.centroid[p], nrm = patches.normal[p];
+      const glm::dvec3 origin = c + probeOffset(c, nrm, patches.area[p]) * nrm;
+      globalDensityLeaves(tree, o_, origin, nrm, p,
+                          [&](const SphericalTriangle&, int, double) { leaves[i] += 1.0; });
+    });
+    return sampleTotal(leaves, n);
+  }
 
  private:
   CriterionOptions o_;

@@ -1,6 +1,7 @@
 #include "hemirad/memory.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -82,7 +83,21 @@ MemoryCounts memoryCounts(const SceneDescription& d) {
 }
 
 MemoryEstimate estimateMemory(const SceneDescription& d, const MemoryPlan& plan) {
-  return estimateMemory(memoryCounts(d), plan);
+  MemoryEstimate e = estimateMemory(memoryCounts(d), plan);
+  if (!plan.hemispheres()) return e;
+  const LeafSample sample = plan.criterion->sampledLeaves(d, kLeafSamples);
+  if (sample.total < 0.0) return e;
+  e.sampledPatches = sample.patches;
+  e.sampledTotal = sample.total;
+  // Clearly past the sampler's cap: the subdivision would fail once built.
+  e.leafCapPassed = sample.total - 3.0 * sample.standardError > static_cast<double>(plan.maxLeaves);
+  const double sampled = sample.total + 2.0 * sample.standardError;
+  if (!(sampled < static_cast<double>(e.leafBound))) return e;
+  const auto leaves = static_cast<uint64_t>(std::ceil(sampled));
+  e.hemispheres -= kBytesPerLeaf * static_cast<double>(e.leafBound - leaves);
+  e.leafBound = leaves;
+  e.sampled = true;
+  return e;
 }
 
 MemoryEstimate estimateMemory(const MemoryCounts& c, const MemoryPlan& plan) {
@@ -126,13 +141,30 @@ std::string memoryRefusal(const MemoryEstimate& e, const MemoryPlan& plan,
   m << "the solve would need about " << formatMiB(e.total()) << " (estimate: scene and "
     << "ray-tracing index " << formatMiB(e.scene) << ", solver " << formatMiB(e.solver);
   if (plan.hemispheres())
-    m << ", hemispheres " << formatMiB(e.hemispheres) << " for up to " << e.leafBound
-      << " leaves at MaxLevel " << plan.maxLevel << " and " << e.probeLimit
-      << " probe rays a patch";
+    m << ", hemispheres " << formatMiB(e.hemispheres) << " for "
+      << (e.sampled ? "about " : "up to ") << e.leafBound << " leaves at MaxLevel "
+      << plan.maxLevel
+      << (e.sampled ? std::string(" (from a sample of the patches)")
+                    : " and " + std::to_string(e.probeLimit) + " probe rays a patch");
   m << "), more than MemoryLimit " << limit.mib << " MiB"
     << (limit.automatic ? " (automatic: 3/4 of the physical memory)" : "") << "; ";
   std::vector<std::string> items = advice(e, plan);
   items.push_back("raise MemoryLimit");
+  m << oneOf(items);
+  return m.str();
+}
+
+std::string leafRefusal(const MemoryEstimate& e, const MemoryPlan& plan) {
+  if (!e.leafCapPassed) return {};
+  std::ostringstream m;
+  m << "the hemisphere subdivision would need about "
+    << static_cast<uint64_t>(std::llround(e.sampledTotal)) << " leaves (estimated "
+    << "from " << e.sampledPatches << " patches' subdivisions), more than the limit of "
+    << plan.maxLeaves << "; ";
+  std::vector<std::string> items;
+  if (plan.maxLevel > 0) items.push_back("lower MaxLevel");  // always fewer leaves
+  items.push_back("raise DensityThreshold");
+  items.push_back("use the Uniform strategy");
   m << oneOf(items);
   return m.str();
 }

@@ -275,7 +275,7 @@ void Scene::buildPatches(const SceneDescription& d) {
 
 // Recentre on the bounding box of the points the triangles use; returns half
 // its largest extent.
-double Scene::recentre(const SceneDescription& d) {
+glm::dvec3 boundingBoxCentre(const SceneDescription& d, glm::dvec3* halfExtent) {
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
   for (const auto& tri : d.triangles)
     for (uint32_t v : tri) {
@@ -283,8 +283,13 @@ double Scene::recentre(const SceneDescription& d) {
       hi = glm::max(hi, d.points[v]);
     }
   if (d.triangles.empty()) lo = hi = glm::dvec3(0.0);
-  center_ = 0.5 * (lo + hi);
-  const glm::dvec3 half = 0.5 * (hi - lo);
+  if (halfExtent) *halfExtent = 0.5 * (hi - lo);
+  return 0.5 * (lo + hi);
+}
+
+double Scene::recentre(const SceneDescription& d) {
+  glm::dvec3 half;
+  center_ = boundingBoxCentre(d, &half);
   double scale = std::max({half.x, half.y, half.z});
   if (!(scale > 0.0)) scale = 1.0;
   // Embree works in float; beyond this the coordinates (and areas) overflow.
@@ -474,9 +479,7 @@ void Scene::findCoincidentPatches() {
 
 glm::dvec3 Scene::probeOrigin(uint32_t p) const {
   const Patch& P = patches_[p];
-  const double offset = 8.0 * FLT_EPSILON * glm::dot(glm::abs(P.centroid), glm::abs(P.normal)) +
-                        1e-6 * std::sqrt(P.area);
-  return P.centroid + offset * P.normal;
+  return P.centroid + probeOffset(P.centroid, P.normal, P.area) * P.normal;
 }
 
 uint32_t Scene::countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& dir,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "hemirad/criteria.h"
 #include "hemirad/memory.h"
 #include "hemirad/scene.h"
 #include "hemirad/tone_map.h"
@@ -95,7 +96,8 @@ TEST(Memory, TheProbeLimitBoundsTheLeaves) {
                                                  {Strategy::Auto, 0}};
   for (const auto& [strategy, leaves] : cases) {
     SCOPED_TRACE(kStrategies[static_cast<size_t>(strategy)].name);
-    const MemoryEstimate e = estimateMemory(d, plan(strategy, 3, Subdivision::Adaptive, 32));
+    const MemoryEstimate e =
+        estimateMemory(memoryCounts(d), plan(strategy, 3, Subdivision::Adaptive, 32));
     EXPECT_EQ(e.probeLimit, 8u);
     EXPECT_EQ(e.leafBound, leaves);
   }
@@ -147,6 +149,76 @@ TEST(Memory, CriteriaBoundTheirOwnLeaves) {
   EXPECT_EQ(vs->maxLeaves(8), 7u);
   EXPECT_EQ(vs->maxLeaves(145), 256u);
   EXPECT_LT(vs->maxLeaves(144), 256u);
+}
+
+// GlobalDensity's leaves are estimated from a sample of its patches, made
+// without the ray tracer: every patch sampled (at most kLeafSamples shoot)
+// gives exactly what the sampler builds; a sample of some gives at least the
+// built total and a few percent more, far below the bound of every split.
+TEST(Memory, GlobalDensityLeavesAreEstimatedFromASample) {
+  CriterionOptions o;
+  o.maxLevel = 3;
+  o.densityThreshold = 4;
+  auto built = [&](const SceneDescription& d) {
+    const Scene scene(d);
+    auto c = makeGlobalDensityCriterion(o);
+    c->prepare(scene);
+    uint64_t leaves = 0;
+    for (uint32_t p = 0; p < scene.patchCount(); ++p)
+      if (scene.patch(p).canShoot()) leaves += c->build(scene, p).leaves.size();
+    return leaves;
+  };
+  const auto criterion = makeGlobalDensityCriterion(o);
+  // The open box: 5 walls of 3 x 3 quads and a plate, 46 patches, all sampled.
+  const SceneDescription box = test::openBox();
+  const uint64_t boxLeaves = built(box);
+  ASSERT_LT(boxLeaves, 46u * 256u);  // adaptive: not every split
+  const LeafSample all = criterion->sampledLeaves(box, kLeafSamples);
+  EXPECT_EQ(all.patches, 46u);
+  EXPECT_EQ(all.total, static_cast<double>(boxLeaves));
+  EXPECT_EQ(all.standardError, 0.0);
+  // The furnace, 6 faces of 12 x 12 quads, 864 patches: 128 of them sampled.
+  const SceneDescription furnace = test::furnace(12, 0.5, 1.0);
+  const double total = static_cast<double>(built(furnace));
+  const LeafSample some = criterion->sampledLeaves(furnace, kLeafSamples);
+  EXPECT_EQ(some.patches, kLeafSamples);
+  EXPECT_GT(some.standardError, 0.0);
+  EXPECT_LE(std::abs(some.total - total), 3.0 * some.standardError);
+  EXPECT_LE(some.total + 2.0 * some.standardError, 1.1 * total);
+  EXPECT_LT(total, 0.75 * 864 * 256);
+  // estimateMemory takes the sample's total plus two standard errors where
+  // that is below the bound, and says so.
+  const MemoryPlan global =
+      memoryPlan(Strategy::GlobalDensity, o, HemisphereOptions{}, SolverOptions{});
+  const MemoryEstimate e = estimateMemory(furnace, global);
+  EXPECT_TRUE(e.sampled);
+  EXPECT_FALSE(e.leafCapPassed);
+  EXPECT_EQ(leafRefusal(e, global), "");
+  EXPECT_EQ(e.leafBound, static_cast<uint64_t>(std::ceil(some.total + 2.0 * some.standardError)));
+  const MemoryEstimate bound = estimateMemory(memoryCounts(furnace), global);
+  EXPECT_FALSE(bound.sampled);
+  EXPECT_EQ(bound.leafBound, 864u * 256u);
+  EXPECT_DOUBLE_EQ(bound.hemispheres - e.hemispheres,
+                   kBytesPerLeaf * static_cast<double>(bound.leafBound - e.leafBound));
+  EXPECT_TRUE(has(memoryRefusal(e, global, MemoryLimit{1}),
+                  "for about " + std::to_string(e.leafBound) +
+                      " leaves at MaxLevel 3 (from a sample of the patches)), more than"));
+  // Clearly past the sampler's cap: refused before the subdivision is built.
+  MemoryPlan capped = global;
+  capped.maxLeaves = static_cast<uint64_t>(0.5 * total);
+  const MemoryEstimate ec = estimateMemory(furnace, capped);
+  EXPECT_TRUE(ec.leafCapPassed);
+  EXPECT_EQ(leafRefusal(ec, capped),
+            "the hemisphere subdivision would need about " +
+                std::to_string(static_cast<uint64_t>(std::llround(some.total))) +
+                " leaves (estimated from 128 patches' subdivisions), more than the limit of " +
+                std::to_string(capped.maxLeaves) +
+                "; lower MaxLevel, raise DensityThreshold or use the Uniform strategy");
+  capped.maxLeaves = static_cast<uint64_t>(total);  // within the sample's error: built
+  EXPECT_FALSE(estimateMemory(furnace, capped).leafCapPassed);
+  // Regular subdivision takes every split: the bound is exact, no sample.
+  o.subdivision = Subdivision::Regular;
+  EXPECT_LT(makeGlobalDensityCriterion(o)->sampledLeaves(furnace, kLeafSamples).total, 0.0);
 }
 
 TEST(Memory, PlanFollowsTheStrategyTable) {

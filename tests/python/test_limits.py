@@ -10,7 +10,9 @@ shared by the patches) allow the complete subdivision, fewer when they do
 not (capped at 20,000,000 leaves). Checked: the field MemoryEstimate follows
 that formula; a limit just above it runs, just below it refuses with one
 error naming the estimate, the limit and what to change; the automatic
-limit is 3/4 of the physical memory.
+limit is 3/4 of the physical memory. GlobalDensity's leaves are estimated
+from a sample of its patches, and a subdivision clearly past the cap is
+refused before it is built.
 """
 import math
 import re
@@ -88,6 +90,32 @@ text = " ".join(msgs.errors)
 m = re.search(r"for up to (\d+) leaves at MaxLevel 8", text)
 check(m and int(m.group(1)) == 20000000 and out.GetNumberOfCells() == 0,
       "MaxLevel 8: the leaf bound is the sampler's cap, 20000000 leaves; refused")
+# GlobalDensity (adaptive) traces no probe rays: its leaves are estimated by
+# subdividing 128 evenly spread patches from the centroids alone (the
+# sample's mean plus two standard errors), not bounded by every split.
+out, msgs, _ = run(Strategy=2, MaxLevel=3, Rays=20 * patches)
+built = int(np.sum(cell_array(out, "VisualComplexity")))
+out, msgs, _ = run(Strategy=2, MaxLevel=3, Rays=20 * patches, MemoryLimit=1)
+text = " ".join(msgs.errors)
+m = re.search(r"for about (\d+) leaves at MaxLevel 3 \(from a sample of the patches\)", text)
+check(m and built <= int(m.group(1)) <= 1.1 * built and built < 0.75 * 256 * patches,
+      "GlobalDensity: the refusal names about %s leaves, sampled; %d built, of %d for every split"
+      % (m.group(1) if m else "?", built, 256 * patches))
+# Where that sample is clearly past the sampler's 20M-leaf cap (the Cornell
+# box of 122,400 triangles, about 220 leaves a patch): refused before the
+# subdivision is built, whatever the memory limit.
+big = vtkCornellBoxSource()
+big.SetResolution(80)
+big.Update()
+out, msgs, _ = run(big.GetOutput(), Strategy=2, Rays=20 * big.GetOutput().GetNumberOfCells(),
+                   MemoryLimit=1 << 30)
+text = " ".join(msgs.errors)
+m = re.search(r"the hemisphere subdivision would need about (\d+) leaves \(estimated from 128 "
+              r"patches' subdivisions\), more than the limit of 20000000; lower MaxLevel, raise "
+              r"DensityThreshold or use the Uniform strategy", text)
+check(len(msgs.errors) == 1 and m and int(m.group(1)) > 20000000 and out.GetNumberOfCells() == 0,
+      "GlobalDensity past the leaf cap: refused at once, naming the sampled leaves: %s"
+      % text.strip().splitlines()[-1:])
 out, msgs, _ = run(Strategy=0, MaxLevel=8, MemoryLimit=5)
 check(not msgs.errors and out.GetNumberOfCells() == patches,
       "Uniform needs no hemispheres: MaxLevel does not count (runs within 5 MiB)")

@@ -37,6 +37,15 @@ struct PatchHemisphere {
 
 /// Subdivides one patch's hemisphere and scores its leaves. Must be a pure
 /// function of its arguments (patches are built in parallel).
+struct SceneDescription;
+
+/// Criterion::sampledLeaves: the sample's mean times the patches that shoot,
+/// and its standard error (0 when every one of them was sampled).
+struct LeafSample {
+  double total = -1.0, standardError = 0.0;
+  uint32_t patches = 0;  ///< sampled
+};
+
 class Criterion {
  public:
   virtual ~Criterion() = default;
@@ -52,6 +61,16 @@ class Criterion {
   /// (whatever the scene: as if every split were taken); 0: the patch keeps
   /// plain cosine sampling. The memory estimate's bound (memory.h).
   virtual uint64_t maxLeaves(uint64_t probeLimit) const = 0;
+  /// The leaves build() would give all the patches that can shoot,
+  /// estimated from the description alone (no ray tracer) by subdividing an
+  /// evenly spread sample of at most `samples` of them (LeafSample). None
+  /// (total < 0) when this criterion cannot: its splits need probe rays, or
+  /// every split is taken (maxLeaves bounds it then). For the memory
+  /// estimate (memory.h).
+  virtual LeafSample sampledLeaves(const SceneDescription& scene, uint32_t samples) const {
+    (void)scene, (void)samples;
+    return {};
+  }
 
  private:
   uint64_t probeLimit_ = UINT64_MAX;

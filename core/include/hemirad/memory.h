@@ -107,13 +107,31 @@ struct MemoryEstimate {
   double hemispheres = 0.0;  ///< leaves and, for *Dynamic, the ray log
   double rayLog = 0.0;       ///< of `hemispheres`: the *Dynamic ray log
   uint64_t leafBound = 0;    ///< leaves counted in `hemispheres`
+  /// leafBound is Criterion::sampledLeaves' estimate (its total plus two
+  /// standard errors), not a bound.
+  bool sampled = false;
+  uint32_t sampledPatches = 0;  ///< patches subdivided for the sample (0: none)
+  double sampledTotal = 0.0;    ///< the sample's estimate of all the leaves
+  /// The sample's total less three standard errors is above the sampler's
+  /// leaf cap: the subdivision would fail after building (leafRefusal).
+  bool leafCapPassed = false;
   uint64_t probeLimit = 0;   ///< probe rays a shooting patch may trace
   /// What would lower `hemispheres`' leaves: half the Rays (a lower probe
   /// limit), MaxLevel - 1.
   bool fewerRaysHelp = false, lowerLevelHelps = false;
   double total() const { return scene + solver + hemispheres; }
 };
+/// Patches Criterion::sampledLeaves subdivides for the estimate.
+inline constexpr uint32_t kLeafSamples = 128;
+
+/// From the counts alone: every leaf bound as above.
 MemoryEstimate estimateMemory(const MemoryCounts& counts, const MemoryPlan& plan);
+/// From the description: as above, but a criterion that can subdivide
+/// without the ray tracer (GlobalDensity, adaptive) has its leaves estimated
+/// from kLeafSamples evenly spread patches (Criterion::sampledLeaves; mean
+/// plus two standard errors) where that is below the bound, which counts
+/// every split (adaptive splitting takes 47-79% of them on the Cornell box,
+/// bench/results/memory.md).
 MemoryEstimate estimateMemory(const SceneDescription& scene, const MemoryPlan& plan);
 
 /// The limit a solve is checked against, in MiB (2^20 bytes); 0: none.
@@ -129,6 +147,13 @@ struct MemoryLimit {
 /// raise MemoryLimit" naming only the changes that lower this estimate.
 std::string memoryRefusal(const MemoryEstimate& estimate, const MemoryPlan& plan,
                           const MemoryLimit& limit);
+
+/// Empty unless the sampled leaves are clearly above the sampler's cap
+/// (MemoryEstimate::leafCapPassed), whatever the memory limit: "the
+/// hemisphere subdivision would need about N leaves (estimated from M
+/// patches' subdivisions), more than the limit of 20000000; lower MaxLevel,
+/// raise DensityThreshold or use the Uniform strategy", before it is built.
+std::string leafRefusal(const MemoryEstimate& estimate, const MemoryPlan& plan);
 
 /// An allocation that failed anyway (the estimate passed, or was wrong):
 /// "out of memory while STEP: the estimate was 37.5 MiB (MemoryLimit 30

@@ -8,7 +8,11 @@
 #pragma once
 
 #include <array>
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <limits>
 #include <memory>
@@ -58,6 +62,19 @@ struct SceneOptions {
 /// emits or reflects. One that cannot is never subdivided and never shoots.
 inline bool canShoot(bool hasArea, const glm::dvec3& emission, const glm::dvec3& reflectance) {
   return hasArea && (emission != glm::dvec3(0.0) || reflectance != glm::dvec3(0.0));
+}
+
+/// The centre of the bounding box of the points the triangles use (the
+/// origin when there are none): the Scene's recentred coordinates are taken
+/// from it.
+glm::dvec3 boundingBoxCentre(const SceneDescription& d, glm::dvec3* halfExtent = nullptr);
+
+/// How far the probe rays of a patch start off its plane (Scene::probeOrigin):
+/// 8 float ulps of the centroid's distance along the normal, and a millionth
+/// of the patch's size.
+inline double probeOffset(const glm::dvec3& centroid, const glm::dvec3& normal, double area) {
+  return 8.0 * FLT_EPSILON * glm::dot(glm::abs(centroid), glm::abs(normal)) +
+         1e-6 * std::sqrt(area);
 }
 
 struct Patch {
