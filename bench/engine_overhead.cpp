@@ -32,9 +32,10 @@ double seconds(std::chrono::steady_clock::time_point a) {
 }
 
 // Diffuse rays from uniform points of random triangles, traced with
-// rtcIntersect1 and nothing else; returns rays per second.
-double rawEmbree(const SceneDescription& d, uint64_t rays, int threads) {
-  RTCDevice dev = rtcNewDevice(nullptr);
+// rtcIntersect1 and nothing else, on a device made with `config`; returns
+// rays per second.
+double rawEmbree(const SceneDescription& d, uint64_t rays, int threads, const char* config) {
+  RTCDevice dev = rtcNewDevice(config);
   RTCScene scene = rtcNewScene(dev);
   RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
@@ -105,21 +106,30 @@ double engine(const SceneDescription& d, uint64_t rays, int threads) {
 int main(int argc, char** argv) {
   const uint64_t rays = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 4000000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
-  std::printf("scene,triangles,threads,rays,raw_embree_mrays_s,engine_mrays_s,overhead_ratio\n");
+  // Raw Embree twice: with its own choice of kernels (AVX-512 where the CPU
+  // has it) and held to AVX2 as the engine's Scene is (scene.cpp): what the
+  // cap costs.
+  std::printf(
+      "scene,triangles,threads,rays,raw_embree_mrays_s,raw_embree_avx2_mrays_s,engine_mrays_s,"
+      "overhead_ratio,avx2_cap_ratio\n");
   for (int m : {2, 16, 64}) {
     const SceneDescription d = hemirad::test::furnace(m, 0.5, 1.0);
     for (int threads : {1, 2}) {
       // Median of interleaved repeats: both see the same machine load.
-      std::vector<double> raw, eng;
+      std::vector<double> raw, raw2, eng;
       for (int k = 0; k < repeats; ++k) {
-        raw.push_back(rawEmbree(d, rays, threads));
+        raw.push_back(rawEmbree(d, rays, threads, nullptr));
+        raw2.push_back(rawEmbree(d, rays, threads, "max_isa=avx2"));
         eng.push_back(engine(d, rays, threads));
       }
-      std::sort(raw.begin(), raw.end());
-      std::sort(eng.begin(), eng.end());
-      const double r = raw[raw.size() / 2], e = eng[eng.size() / 2];
-      std::printf("furnace_%d,%zu,%d,%llu,%.2f,%.2f,%.2f\n", m, d.triangles.size(), threads,
-                  static_cast<unsigned long long>(rays), r / 1e6, e / 1e6, r / e);
+      auto median = [](std::vector<double>& v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      const double r = median(raw), r2 = median(raw2), e = median(eng);
+      std::printf("furnace_%d,%zu,%d,%llu,%.2f,%.2f,%.2f,%.2f,%.2f\n", m, d.triangles.size(),
+                  threads, static_cast<unsigned long long>(rays), r / 1e6, r2 / 1e6, e / 1e6,
+                  r / e, r / r2);
       std::fflush(stdout);
     }
   }

@@ -73,10 +73,12 @@ if [ "$measure" = 1 ]; then date -u +%Y-%m-%d > "$out/.measured"; fi
   echo "## Engine overhead against raw Embree"
   echo
   echo "Transport rays per second of the whole solver (Uniform, default settings) against a"
-  echo "bare rtcIntersect1 loop over the same triangles (\`hemirad_bench_engine_overhead\`)."
+  echo "bare rtcIntersect1 loop over the same triangles (\`hemirad_bench_engine_overhead\`),"
+  echo "with Embree's own choice of kernels and held to AVX2 as the engine is (cap: the first"
+  echo "over the second; the same bits on every CPU with AVX2, see core/src/scene.cpp)."
   echo
-  echo "| scene | triangles | threads | rays | raw Mrays/s | engine Mrays/s | raw / engine |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| scene | triangles | threads | rays | raw Mrays/s | raw AVX2 Mrays/s | engine Mrays/s | raw / engine | cap: raw / raw AVX2 |"
+  echo "|---|---|---|---|---|---|---|---|---|"
   tail -n +2 "$out/engine_overhead.csv" | sed 's/,/ | /g; s/^/| /; s/$/ |/'
   echo
   echo "## Run time against error, every strategy"

@@ -346,7 +346,15 @@ void Scene::addTriangles(const SceneDescription& d, uint32_t p, const std::vecto
 
 void Scene::buildBvh() {
   bvh_ = std::make_unique<Bvh>();
-  bvh_->device = rtcNewDevice(nullptr);
+  // Embree's kernels for AVX-512 and for AVX2 round the ray-triangle tests
+  // differently: a ray along an edge shared by two triangles can meet
+  // either, so the same seed gave different bits on the two kinds of CPU
+  // (VisibleSurfaceNeighbours' centre probes in test_checksums.cpp). AVX2 at
+  // most: the same bits on any x86-64 CPU that has it (every one since
+  // 2015), and for single rays no slower (hemirad_bench_engine_overhead,
+  // column avx2_cap_ratio: raw Embree's rays/s with AVX-512 over AVX2 were
+  // 0.94-0.99 on one core of an AMD EPYC, furnaces of 48 to 49152 triangles).
+  bvh_->device = rtcNewDevice("max_isa=avx2");
   if (!bvh_->device) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(bvh_->device, embreeError, &bvh_->lastError);
   bvh_->scene = rtcNewScene(bvh_->device);
