@@ -380,6 +380,14 @@ std::function<void(double*, size_t)> sumOverProcesses(vtkMultiProcessController*
   };
 }
 
+std::function<std::vector<double>(const std::vector<double>&)> concatenateOverProcesses(
+    vtkMultiProcessController* controller) {
+  return [controller](const std::vector<double>& values) {
+    std::vector<vtkIdType> lengths;
+    return allGatherV(controller, values, lengths);
+  };
+}
+
 std::string firstError(vtkMultiProcessController* controller, const std::string& localError) {
   if (processCount(controller) == 1) return localError;
   std::vector<char> mine(localError.begin(), localError.end());

@@ -58,6 +58,11 @@ GatheredScene gatherScene(vtkMultiProcessController* controller, vtkPolyData* in
 /// rank order, broadcast, so that every process gets the same bits.
 std::function<void(double*, size_t)> sumOverProcesses(vtkMultiProcessController* controller);
 
+/// The view factors' exchange (ViewFactorDistribution::concatenate): every
+/// process's values in rank order, to every process.
+std::function<std::vector<double>(const std::vector<double>&)> concatenateOverProcesses(
+    vtkMultiProcessController* controller);
+
 /// Collective: empty on every process when `localError` is empty everywhere,
 /// else "process R: <its error>" of the lowest process R with an error.
 std::string firstError(vtkMultiProcessController* controller, const std::string& localError);

@@ -584,8 +584,10 @@ bool vtkHemisphereRadiosity::Solve(Run& run) {
 
 // The view factors, with the solve's strategy, point set, estimator,
 // batches and seed (a sampler of their own: it is prepared for them), the
-// rows of ViewFactorPatchIds, and the memory limit. Every process computes
-// every row (each outputs its own cells' rows).
+// rows of ViewFactorPatchIds, and the memory limit. Under MPI each process
+// traces the rows of the patches it owns and the rows are exchanged after
+// every batch (ViewFactorDistribution): every process holds the serial
+// matrix and outputs its own cells' rows.
 bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
   if (this->ViewFactors == static_cast<int>(hemirad::ViewFactorMode::Off)) return true;
   hemirad::ViewFactorOptions opt;
@@ -597,6 +599,10 @@ bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
   opt.points = run.solver.points;
   opt.closure = this->ViewFactorClosure;
   opt.memoryLimitMiB = static_cast<double>(run.memoryLimit.mib);
+  if (run.controller) {
+    opt.distribution.owned = run.gathered.owned;
+    opt.distribution.concatenate = hemirad::adapter::concatenateOverProcesses(run.controller);
+  }
   opt.progress = [this](double fraction, const std::string& phase) {
     this->SetProgressText(phase.c_str());
     this->UpdateProgress(fraction);

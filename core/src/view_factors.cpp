@@ -115,6 +115,7 @@ class ViewFactorRun {
   bool prepare();
   bool runBatch(uint32_t b);
   bool tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& out, double& doneRays);
+  bool exchange(BatchRows& batch, bool stopped) const;
   /// One task's buffers for traceRow, reused from row to row.
   struct RowScratch {
     std::vector<DirectionSample> dirs;
@@ -144,6 +145,7 @@ class ViewFactorRun {
   std::vector<double> area_;        ///< shooting area (both faces when two-sided)
   std::vector<uint8_t> twoWay_;     ///< lines usable both ways at the patch
   std::vector<uint32_t> rowList_;   ///< the rows computed, increasing
+  std::vector<uint32_t> traced_;    ///< of those, the rows this process traces
   std::vector<uint64_t> perBatch_;  ///< rays of each row in each batch (0: not computed)
   uint32_t batches_ = 0;
   double totalRays_ = 0.0;
@@ -169,6 +171,9 @@ ViewFactorRun::ViewFactorRun(const Scene& scene, Sampler& sampler, const ViewFac
     twoWay_.push_back(P.coincidentWith == kNoPatch && !sampler.observes());
     if (wanted[i] && P.triangleCount > 0 && P.area > 0.0) rowList_.push_back(i);
   }
+  const ViewFactorDistribution& dist = opt.distribution;
+  for (const uint32_t i : rowList_)
+    if (!dist.active() || dist.owned[i]) traced_.push_back(i);
   batches_ = static_cast<uint32_t>(std::min<uint64_t>(opt.batches, opt.raysPerPatch));
   perBatch_.assign(n, 0);
   for (const uint32_t i : rowList_) perBatch_[i] = opt.raysPerPatch / batches_;
@@ -189,6 +194,11 @@ void ViewFactorRun::checkOptions() const {
     if (error.empty() && r >= scene_.patchCount())
       error = "ViewFactorPatchIds names patch " + std::to_string(r) + "; the scene has " +
               std::to_string(scene_.patchCount()) + " patches";
+  if (error.empty() && opt_.distribution.active() &&
+      opt_.distribution.owned.size() != scene_.patchCount())
+    error = "the view factors' distribution owns " +
+            std::to_string(opt_.distribution.owned.size()) + " patches; the scene has " +
+            std::to_string(scene_.patchCount());
   if (error.empty() && opt_.raysPerPatch < opt_.batches)
     error = "ViewFactorRaysPerPatch is " + std::to_string(opt_.raysPerPatch) +
             "; it must be at least Batches (" + std::to_string(opt_.batches) + ")";
@@ -243,12 +253,16 @@ bool ViewFactorRun::runBatch(uint32_t b) {
   batch.rows.resize(n);
   batch.sky.assign(n, 0.0);
   batch.back.assign(n, 0.0);
-  double done = static_cast<double>(b) * totalRays_ / batches_;
-  for (uint32_t pass = 0; pass < passes; ++pass) {
+  double done = static_cast<double>(b) * totalRays_ / batches_ *
+                static_cast<double>(traced_.size()) /
+                static_cast<double>(std::max<size_t>(1, rowList_.size()));
+  bool stopped = false;
+  for (uint32_t pass = 0; pass < passes && !stopped; ++pass) {
     const uint64_t perRow = opt_.raysPerPatch / batches_ / passes +
                             (pass < opt_.raysPerPatch / batches_ % passes ? 1 : 0);
-    if (!tracePass(detail::streamOf(b, pass), perRow, batch, done)) return false;
+    stopped = !tracePass(detail::streamOf(b, pass), perRow, batch, done);
   }
+  if (!exchange(batch, stopped)) return false;
   for (const uint32_t i : rowList_) {
     const double k = static_cast<double>(perBatch_[i]);
     for (Entry& e : batch.rows[i]) e.value /= k;
@@ -269,7 +283,7 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
                               double& doneRays) {
   const size_t n = scene_.patchCount();
   std::vector<uint64_t> counts(n, 0);
-  for (const uint32_t i : rowList_) counts[i] = raysPerRow;
+  for (const uint32_t i : traced_) counts[i] = raysPerRow;
   sampler_.beginIteration(counts, stream, *points_);
   const bool observes = sampler_.observes();
   std::vector<uint64_t> offsets(n + 1, 0);
@@ -278,14 +292,17 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
   const detail::RayCaster caster(scene_, sampler_, *points_, frames_);
   const size_t rowsPerGroup =
       std::max<size_t>(1, detail::kBlockRays / std::max<uint64_t>(1, raysPerRow));
-  for (size_t g = 0; g < rowList_.size(); g += rowsPerGroup) {
-    const size_t gEnd = std::min(rowList_.size(), g + rowsPerGroup);
+  // Progress over this process's rays (all of them in a serial run).
+  const double tracedRays = totalRays_ * static_cast<double>(traced_.size()) /
+                            static_cast<double>(std::max<size_t>(1, rowList_.size()));
+  for (size_t g = 0; g < traced_.size(); g += rowsPerGroup) {
+    const size_t gEnd = std::min(traced_.size(), g + rowsPerGroup);
     tbb::parallel_for(tbb::blocked_range<size_t>(g, gEnd, 1),
                       [&](const tbb::blocked_range<size_t>& r) {
                         std::vector<Entry> row;
                         RowScratch scratch;
                         for (size_t k = r.begin(); k < r.end(); ++k) {
-                          const uint32_t i = rowList_[k];
+                          const uint32_t i = traced_[k];
                           row.clear();
                           traceRow(caster, scratch, i, raysPerRow, stream, row, out.sky[i],
                                    out.back[i], observes ? regions.data() + offsets[i] : nullptr,
@@ -294,7 +311,7 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
                         }
                       });
     doneRays += static_cast<double>(gEnd - g) * static_cast<double>(raysPerRow);
-    if (!report(totalRays_ > 0 ? std::min(1.0, doneRays / totalRays_) : 1.0,
+    if (!report(tracedRays > 0 ? std::min(1.0, doneRays / tracedRays) : 1.0,
                 "View factors: batch " + std::to_string((stream >> 24) + 1) + " of " +
                     std::to_string(batches_)))
       return false;
@@ -308,6 +325,58 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
     sampler_.observe(view);
   }
   return true;
+}
+
+// A distributed run (ViewFactorDistribution): every process's traced rows of
+// the batch, and whether it was stopped, to every process, which then holds
+// the batch as a serial run does. A process's part is [stopped, rows], then
+// per row [patch, entries, sky, back, (column, weight) x entries] (counts,
+// patches and columns are exact in a double). False when any process was
+// stopped (on every process alike); a serial run returns !stopped.
+bool ViewFactorRun::exchange(BatchRows& batch, bool stopped) const {
+  if (!opt_.distribution.active()) return !stopped;
+  std::vector<double> mine{stopped ? 1.0 : 0.0, static_cast<double>(traced_.size())};
+  for (const uint32_t i : traced_) {
+    const std::vector<Entry>& row = batch.rows[i];
+    mine.insert(mine.end(), {static_cast<double>(i), static_cast<double>(row.size()),
+                             batch.sky[i], batch.back[i]});
+    for (const Entry& e : row) mine.insert(mine.end(), {static_cast<double>(e.column), e.value});
+  }
+  const std::vector<double> all = opt_.distribution.concatenate(mine);
+  const size_t n = scene_.patchCount();
+  auto malformed = [] {
+    throw std::runtime_error("the view factors' exchange between processes is malformed");
+  };
+  bool anyStopped = false;
+  std::vector<uint32_t> senders(n, 0);
+  size_t k = 0;
+  while (k < all.size()) {
+    if (k + 2 > all.size()) malformed();
+    anyStopped = anyStopped || all[k] != 0.0;
+    const auto rows = static_cast<size_t>(all[k + 1]);
+    k += 2;
+    for (size_t r = 0; r < rows; ++r) {
+      if (k + 4 > all.size()) malformed();
+      const auto i = static_cast<size_t>(all[k]);
+      const auto entries = static_cast<size_t>(all[k + 1]);
+      if (i >= n || k + 4 + 2 * entries > all.size()) malformed();
+      ++senders[i];
+      batch.sky[i] = all[k + 2];
+      batch.back[i] = all[k + 3];
+      k += 4;
+      std::vector<Entry>& row = batch.rows[i];
+      row.resize(entries);
+      for (size_t e = 0; e < entries; ++e, k += 2)
+        row[e] = {static_cast<uint32_t>(all[k]), all[k + 1]};
+    }
+  }
+  // Every computed row from exactly one process (the same check on every one).
+  for (const uint32_t i : rowList_)
+    if (senders[i] != 1)
+      throw std::invalid_argument("the view-factor row of patch " + std::to_string(i) +
+                                  " was traced by " + std::to_string(senders[i]) +
+                                  " processes; every patch must be owned by exactly one");
+  return !anyStopped;
 }
 
 // Patch i's `count` rays of the stream: the weights of those that met each

@@ -18,6 +18,7 @@
 #include "hemirad/criteria.h"
 #include "hemirad/hemisphere_sampler.h"
 #include "hemirad/solver.h"
+#include "hemirad/view_factors.h"
 #include "scenes.h"
 
 using namespace hemirad;
@@ -74,6 +75,19 @@ class FakeWorld {
       values[k] = s;
     }
     barrier();  // every rank has read before any deposits again
+  }
+
+  /// Every rank's values, concatenated in rank order.
+  std::vector<double> concatenate(int rank, const std::vector<double>& values) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      slots_[rank] = values;
+    }
+    barrier();
+    std::vector<double> all;
+    for (int r = 0; r < size_; ++r) all.insert(all.end(), slots_[r].begin(), slots_[r].end());
+    barrier();
+    return all;
   }
 
  private:
@@ -401,4 +415,134 @@ TEST(Distributed, TargetErrorEqualsTheSerialSolve) {
     EXPECT_EQ(serial.batchHistory.size(), run.result.batchHistory.size());
   }
   expectRanksIdentical(runs);
+}
+
+// View factors with their rows split over ranks (ViewFactorDistribution):
+// each rank traces the rows it owns, the batches' rows are exchanged, and
+// every rank holds the serial matrix to the bit, reciprocal combination and
+// closure included, whatever the partition (a rank owning nothing too).
+namespace {
+
+struct ViewFactorRank {
+  ViewFactorResult result;
+  std::string error;
+};
+
+ViewFactorOptions viewFactorOptions(EstimatorKind estimator, bool closure) {
+  ViewFactorOptions o;
+  o.raysPerPatch = 512;
+  o.batches = 4;
+  o.seed = 5;
+  o.threads = 1;
+  o.estimator = estimator;
+  o.closure = closure;
+  return o;
+}
+
+std::vector<ViewFactorRank> viewFactorRanks(
+    int ranks, const SceneDescription& d, const std::string& strategy, const ViewFactorOptions& base,
+    const std::function<int(uint32_t)>& owner,
+    const std::function<void(int, ViewFactorOptions&)>& tweak = {}) {
+  FakeWorld world(ranks);
+  std::vector<ViewFactorRank> runs(ranks);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+    threads.emplace_back([&, r] {
+      try {
+        ViewFactorOptions o = base;
+        o.distribution.owned.assign(d.reflectance.size(), 0);
+        for (uint32_t i = 0; i < d.reflectance.size(); ++i)
+          o.distribution.owned[i] = owner(i) == r ? 1 : 0;
+        o.distribution.concatenate = [&world, r](const std::vector<double>& v) {
+          return world.concatenate(r, v);
+        };
+        if (tweak) tweak(r, o);
+        Scene scene(d);
+        auto sampler = makeSampler(strategy);
+        runs[r].result = computeViewFactors(scene, *sampler, o);
+      } catch (const std::exception& e) {
+        runs[r].error = e.what();
+      }
+    });
+  for (auto& t : threads) t.join();
+  return runs;
+}
+
+template <class T>
+bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expectSameMatrix(const ViewFactorResult& serial, const ViewFactorResult& r) {
+  EXPECT_TRUE(sameBits(serial.rowOffsets, r.rowOffsets));
+  EXPECT_TRUE(sameBits(serial.columns, r.columns));
+  EXPECT_TRUE(sameBits(serial.factor, r.factor));
+  EXPECT_TRUE(sameBits(serial.stdError, r.stdError));
+  EXPECT_TRUE(sameBits(serial.rowSum, r.rowSum));
+  EXPECT_TRUE(sameBits(serial.sky, r.sky));
+  EXPECT_TRUE(sameBits(serial.backFace, r.backFace));
+  EXPECT_TRUE(sameBits(serial.computed, r.computed));
+  EXPECT_EQ(serial.reciprocal, r.reciprocal);
+  EXPECT_EQ(serial.largestCorrection, r.largestCorrection);
+  EXPECT_EQ(serial.transportRays, r.transportRays);
+  EXPECT_EQ(serial.subdivisionRays, r.subdivisionRays);
+}
+
+}  // namespace
+
+TEST(Distributed, ViewFactorRowsSplitOverRanksAreTheSerialMatrixBitForBit) {
+  const SceneDescription d = test::openBox();
+  const uint32_t n = static_cast<uint32_t>(d.reflectance.size());
+  struct Case {
+    const char* strategy;
+    EstimatorKind estimator;
+    bool closure;
+  };
+  for (const Case& c : {Case{"Uniform", EstimatorKind::Bidirectional, false},
+                        Case{"Uniform", EstimatorKind::Shooting, true},
+                        Case{"VisibleSurface", EstimatorKind::Bidirectional, true},
+                        Case{"VisibleSurfaceDynamic", EstimatorKind::Bidirectional, false}}) {
+    SCOPED_TRACE(std::string(c.strategy) + (c.closure ? " closed" : ""));
+    const ViewFactorOptions o = viewFactorOptions(c.estimator, c.closure);
+    Scene scene(d);
+    auto sampler = makeSampler(c.strategy);
+    const ViewFactorResult serial = computeViewFactors(scene, *sampler, o);
+    ASSERT_GT(serial.entries(), 0u);
+    // Interleaved over three ranks; in two blocks with rank 1 owning nothing.
+    for (const auto& owner : {std::function<int(uint32_t)>([](uint32_t i) { return i % 3; }),
+                              std::function<int(uint32_t)>([n](uint32_t i) {
+                                return i < n / 3 ? 0 : 2;
+                              })}) {
+      const auto runs = viewFactorRanks(3, d, c.strategy, o, owner);
+      for (const auto& run : runs) {
+        ASSERT_EQ(run.error, "");
+        expectSameMatrix(serial, run.result);
+      }
+    }
+  }
+}
+
+TEST(Distributed, ViewFactorOwnershipAndAbortsAgreeOnEveryRank) {
+  const SceneDescription d = test::openBox();
+  const ViewFactorOptions o = viewFactorOptions(EstimatorKind::Bidirectional, false);
+  // Patch 0 owned twice: every rank refuses, naming it.
+  auto twice = viewFactorRanks(2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
+                               [](int, ViewFactorOptions& mine) { mine.distribution.owned[0] = 1; });
+  for (const auto& run : twice)
+    EXPECT_EQ(run.error,
+              "the view-factor row of patch 0 was traced by 2 processes; every patch must be "
+              "owned by exactly one");
+  // A stop on rank 1 only: every rank ends the run, none with factors, none hangs.
+  auto stopped = viewFactorRanks(2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
+                                 [](int r, ViewFactorOptions& mine) {
+                                   if (r == 1)
+                                     mine.progress = [](double fraction, const std::string&) {
+                                       return fraction < 0.3;
+                                     };
+                                 });
+  for (const auto& run : stopped) {
+    ASSERT_EQ(run.error, "");
+    EXPECT_TRUE(run.result.aborted);
+    EXPECT_EQ(run.result.entries(), 0u);
+  }
 }

@@ -51,6 +51,23 @@ namespace hemirad {
 class Scene;
 class Sampler;
 
+/// How the rows are split over processes (the engine knows nothing of MPI):
+/// each process traces the rows it owns, and after every batch the traced
+/// rows are exchanged, so that every process combines, accumulates and
+/// closes the whole matrix as a serial run does (bitwise the same result,
+/// a row's rays depending on its patch, batch and seed alone).
+struct ViewFactorDistribution {
+  /// Per patch, in the Scene's order: non-zero if this process traces its
+  /// row. Every patch must be owned by exactly one process.
+  std::vector<char> owned;
+  /// Every process's `values`, concatenated in rank order (the same on
+  /// every process). Called the same number of times on every process; may
+  /// throw to abort.
+  std::function<std::vector<double>(const std::vector<double>& values)> concatenate;
+  /// Empty `concatenate`: every row is this process's.
+  bool active() const { return static_cast<bool>(concatenate); }
+};
+
 struct ViewFactorOptions {
   /// Rays each computed row traces (all batches together).
   uint64_t raysPerPatch = settingDefault<uint64_t>(Setting::ViewFactorRaysPerPatch);
@@ -66,6 +83,7 @@ struct ViewFactorOptions {
   /// MiB the factors may take (0: no limit); checked before each batch
   /// from the entries so far.
   double memoryLimitMiB = 0.0;
+  ViewFactorDistribution distribution;
   /// Called from the calling thread with the fraction of rays traced and the
   /// phase; return false to abort (the result is then empty, marked so).
   std::function<bool(double fraction, const std::string& phase)> progress;
