@@ -166,9 +166,9 @@ def table(rows, skipped, rays_per_patch, command):
 def runnable_level(resolution, strategy, a):
     """(MaxLevel to run at, None for the default; why the default is not
     run, None when it is). A row whose estimate is above --skip-above, or
-    whose leaves reach the sampler's cap (the solve would stop with 'needs
-    more than N leaves' after building them), runs at the highest lower
-    MaxLevel that fits, or not at all (MaxLevel None, with a reason)."""
+    whose leaves reach the sampler's cap (refused by the filter, or the
+    solve would stop once past it), runs at the highest lower MaxLevel that
+    fits, or not at all (MaxLevel None, with a reason)."""
     from hemirad import vtkHemisphereRadiosity
     why = None
     default = vtkHemisphereRadiosity().GetMaxLevel()
@@ -178,8 +178,9 @@ def runnable_level(resolution, strategy, a):
         if est > a.skip_above:
             reason = "estimate %.0f MiB, above %.0f MiB" % (est, a.skip_above)
         elif leaves >= MAX_LEAVES:
-            reason = ("its leaves reach the sampler's cap of %d: the solve would stop with "
-                      "'needs more than %d leaves' after building them" % (MAX_LEAVES, MAX_LEAVES))
+            reason = ("its leaves (%d) reach the sampler's cap of %d: the filter refuses it "
+                      "('the hemisphere subdivision would need about ... leaves')"
+                      % (leaves, MAX_LEAVES))
         if reason is None:
             return (None if candidate == default else candidate), why
         if why is None:
