@@ -6,12 +6,14 @@ vtk_module_add_module(HemiRad::Filters
     vtkRadiositySmoothShading
   SOURCES
     HemiRadDistributed.cxx
+    HemiRadFailureReport.cxx
     HemiRadGlyphs.cxx
     HemiRadOutput.cxx
     HemiRadSceneBuilder.cxx
     HemiRadViewFactors.cxx
   PRIVATE_HEADERS
     HemiRadDistributed.h
+    HemiRadFailureReport.h
     HemiRadGlyphs.h
     HemiRadOutput.h
     HemiRadSceneBuilder.h

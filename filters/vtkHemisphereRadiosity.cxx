@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "HemiRadDistributed.h"
+#include "HemiRadFailureReport.h"
 #include "HemiRadGlyphs.h"
 #include "HemiRadOutput.h"
 #include "HemiRadSceneBuilder.h"
@@ -38,6 +39,14 @@
 #include "vtksys/SystemInformation.hxx"
 
 vtkStandardNewMacro(vtkHemisphereRadiosity);
+
+// The filter's errors: vtkErrorMacro's, noted so that the executive's
+// failure report after them is dropped (HemiRadFailureReport.h).
+#define hemiradErrorMacro(x)     \
+  do {                           \
+    this->Failures->noteError(); \
+    vtkErrorMacro(x);            \
+  } while (false)
 
 using hemirad::Setting;
 using hemirad::SettingKind;
@@ -136,7 +145,8 @@ Setting settingOf(const SettingSpec& s) { return static_cast<Setting>(&s - hemir
 
 }  // namespace
 
-vtkHemisphereRadiosity::vtkHemisphereRadiosity() {
+vtkHemisphereRadiosity::vtkHemisphereRadiosity()
+    : Failures(std::make_unique<hemirad::adapter::FailureReport>()) {
   static_assert(Property::inTableOrder(), "one property per settings-table row, in its order");
   this->SetNumberOfOutputPorts(3);
   for (const Property& p : Property::all())
@@ -145,6 +155,18 @@ vtkHemisphereRadiosity::vtkHemisphereRadiosity() {
 }
 
 vtkHemisphereRadiosity::~vtkHemisphereRadiosity() = default;
+
+void vtkHemisphereRadiosity::SetExecutive(vtkExecutive* executive) {
+  this->Superclass::SetExecutive(executive);
+  this->Failures->watch(executive);
+}
+
+vtkTypeBool vtkHemisphereRadiosity::ProcessRequest(vtkInformation* request,
+                                                   vtkInformationVector** inputVector,
+                                                   vtkInformationVector* outputVector) {
+  this->Failures->startRequest();
+  return this->Superclass::ProcessRequest(request, inputVector, outputVector);
+}
 
 void vtkHemisphereRadiosity::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
@@ -215,16 +237,6 @@ std::string vtkHemisphereRadiosity::ClampReport() const {
 
 namespace {
 bool IsOutOfMemory(const std::string& error) { return error.rfind("out of memory", 0) == 0; }
-
-// A step's error: an allocation failure as it is (OutOfMemory), anything
-// else as invalid input.
-void ReportError(vtkObject* self, const std::string& error) {
-  if (error.empty()) return;
-  if (IsOutOfMemory(error))
-    vtkErrorWithObjectMacro(self, << error << ".");
-  else
-    vtkErrorWithObjectMacro(self, "Invalid input: " << error);
-}
 
 // The id-list properties' element setters (ParaView sets them one by one).
 bool resizeIds(std::vector<vtkIdType>& ids, int n) {
@@ -332,7 +344,7 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   vtkPolyData* glyphs = vtkPolyData::GetData(outputVector, 1);
   vtkTable* factors = vtkTable::GetData(outputVector, 2);
   if (!given || !output || !glyphs || !factors) {
-    vtkErrorMacro("The input must be a vtkDataSet, the outputs vtkPolyData and a vtkTable.");
+    hemiradErrorMacro("The input must be a vtkDataSet, the outputs vtkPolyData and a vtkTable.");
     return 0;
   }
   glyphs->Initialize();
@@ -357,11 +369,11 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   try {
     this->WriteOutputs(run, output, glyphs, factors);
   } catch (const std::bad_alloc&) {
-    vtkErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
+    hemiradErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
     output->Initialize();
     return 0;
   } catch (const std::length_error&) {
-    vtkErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
+    hemiradErrorMacro(<< OutOfMemory(run, "writing the output") << ".");
     output->Initialize();
     return 0;
   }
@@ -421,7 +433,7 @@ bool vtkHemisphereRadiosity::MakeSettings(Run& run) {
     run.sampler = hemirad::makeSampler(run.strategy, run.criterion, run.hemisphere);
     run.memoryPlan = hemirad::memoryPlan(run.strategy, run.criterion, run.hemisphere, run.solver);
   } catch (const std::exception& e) {
-    vtkErrorMacro(<< e.what());
+    hemiradErrorMacro(<< e.what());
     return false;
   }
   // What an allocation failure before CheckMemory reports: the input's counts,
@@ -440,6 +452,14 @@ bool vtkHemisphereRadiosity::GatherScene(Run& run) {
   if (!this->GatherPieces(run) || !this->CheckMemory(run) || !this->BuildScene(run)) return false;
   this->WarnAboutCells(run);
   return true;
+}
+
+void vtkHemisphereRadiosity::ReportError(const std::string& error) {
+  if (error.empty()) return;
+  if (IsOutOfMemory(error))
+    hemiradErrorMacro(<< error << ".");
+  else
+    hemiradErrorMacro("Invalid input: " << error);
 }
 
 // Geometry and materials: this process's piece, then every piece in the
@@ -477,7 +497,7 @@ bool vtkHemisphereRadiosity::GatherPieces(Run& run) {
       error = PieceError(run, e.what());
     }
   }
-  ReportError(this, error);
+  this->ReportError(error);
   return error.empty();
 }
 
@@ -489,7 +509,7 @@ bool vtkHemisphereRadiosity::CheckMemory(Run& run) {
   run.memory = hemirad::estimateMemory(run.gathered.scene.description, plan);
   const std::string error = hemirad::adapter::firstError(
       run.controller, hemirad::memoryRefusal(run.memory, plan, run.memoryLimit));
-  if (!error.empty()) vtkErrorMacro(<< "Refused: " << error << ".");
+  if (!error.empty()) hemiradErrorMacro(<< "Refused: " << error << ".");
   return error.empty();
 }
 
@@ -505,7 +525,7 @@ bool vtkHemisphereRadiosity::BuildScene(Run& run) {
   } catch (const std::exception& e) {
     error = PieceError(run, e.what());
   }
-  ReportError(this, error);
+  this->ReportError(error);
   return error.empty();
 }
 
@@ -564,13 +584,13 @@ bool vtkHemisphereRadiosity::Solve(Run& run) {
   try {
     run.result = hemirad::solve(*run.engineScene, *run.sampler, opt);
   } catch (const std::bad_alloc&) {
-    vtkErrorMacro(<< OutOfMemory(run, "solving") << ".");
+    hemiradErrorMacro(<< OutOfMemory(run, "solving") << ".");
     return false;
   } catch (const std::length_error&) {
-    vtkErrorMacro(<< OutOfMemory(run, "solving") << ".");
+    hemiradErrorMacro(<< OutOfMemory(run, "solving") << ".");
     return false;
   } catch (const std::exception& e) {
-    vtkErrorMacro("Radiosity solve failed: " << e.what());
+    hemiradErrorMacro("Radiosity solve failed: " << e.what());
     return false;
   }
   this->SetProgressText("Writing the output");
@@ -615,7 +635,7 @@ bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
   }
   this->SetProgressText(nullptr);
   if (!error.empty()) {
-    vtkErrorMacro(<< error << (IsOutOfMemory(error) ? "." : ""));
+    hemiradErrorMacro(<< error << (IsOutOfMemory(error) ? "." : ""));
     return false;
   }
   if (run.viewFactors.aborted) {

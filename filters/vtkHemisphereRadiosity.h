@@ -74,6 +74,12 @@
  * Emission, Irradiance 0). Bad materials or non-finite points are errors
  * naming the cell and value. Settings outside their ranges are clamped, with
  * one warning listing each (requested, used, accepted range).
+ *
+ * Errors: a rejected input or solve is one vtkErrorMacro message, and the
+ * request returns failure. The executive's "returned failure for request:
+ * vtkInformation ..." dump that VTK adds after it is dropped (it is kept
+ * after a failure that came with no message of the filter's own); the
+ * executive's other errors are shown as usual (HemiRadFailureReport.h).
  */
 #ifndef vtkHemisphereRadiosity_h
 #define vtkHemisphereRadiosity_h
@@ -87,8 +93,14 @@
 #include "vtkPolyDataAlgorithm.h"
 
 class vtkDataSet;
+class vtkExecutive;
 class vtkPolyData;
 class vtkTable;
+namespace hemirad {
+namespace adapter {
+class FailureReport;
+}
+}  // namespace hemirad
 
 /// A setter clamped to the range of the settings-table row `name`
 /// (hemirad/settings.h) that also remembers a request outside it, so that
@@ -112,6 +124,14 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   static vtkHemisphereRadiosity* New();
   vtkTypeMacro(vtkHemisphereRadiosity, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// As vtkPolyDataAlgorithm's, and the executive's failure report after
+  /// an error of the filter's own is dropped (see Errors above).
+  void SetExecutive(vtkExecutive* executive) override;
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputVector,
+                             vtkInformationVector* outputVector) override;
+  ///@}
 
   // Strategy, Subdivision and Allocation take the values of the engine's
   // tables (hemirad::Strategy: the rows of hemirad/strategy.h; the choices
@@ -458,6 +478,12 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// filter or its container), without CheckAbort's AbortOutput, which would
   /// make the executive discard the partial result.
   bool AbortRequested();
+  /// A step's error (nothing when empty): an allocation failure as it is
+  /// (OutOfMemory), anything else as invalid input.
+  void ReportError(const std::string& error);
+
+  /// Drops the executive's dump after this filter's errors (hemiradErrorMacro).
+  std::unique_ptr<hemirad::adapter::FailureReport> Failures;
 
   struct Clamp {
     double requested, used, min, max;

@@ -2,7 +2,7 @@
 # vtkCornellBoxSource through their public API, linked like bench/ links the
 # filters library, with the engine (hemirad_core) for its settings table and
 # tone map.
-add_executable(hemirad_filter_tests test_hemisphere_radiosity.cpp)
+add_executable(hemirad_filter_tests test_hemisphere_radiosity.cpp test_error_report.cpp)
 target_link_libraries(hemirad_filter_tests PRIVATE HemiRad::Filters hemirad_core VTK::CommonCore
                       VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest GTest::gtest_main)
 gtest_discover_tests(hemirad_filter_tests PROPERTIES LABELS filters DISCOVERY_TIMEOUT 60)
