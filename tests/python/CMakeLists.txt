@@ -94,6 +94,18 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
     LABELS python TIMEOUT 600)
+  # A bad input in the GUI: the Output Messages window opens by itself with the
+  # filter's message as its one entry (no executive dump), a later good Apply
+  # solves and a warning is the next entry, read from the Qt widgets by a
+  # QtTesting playback (gui_error_messages.xml). --dr: ParaView's default
+  # settings, not the user's.
+  add_test(NAME gui.error_messages
+    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 930 -s "-screen 0 1280x1024x24"
+      ${HEMIRAD_PARAVIEW} --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_error_messages.xml --exit)
+  set_tests_properties(gui.error_messages PROPERTIES
+    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir}"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-ERRORS closed=ok opens=ok one-entry=ok message=ok empty-output=ok usable=ok no-new-message=ok solved=ok cells=ok warning=ok"
+    LABELS python TIMEOUT 300)
 endif()
 
 # The stress corpus (tests/stress/), label stress.
