@@ -16,8 +16,8 @@ import time
 from . import materials, options, pipeline
 from .errors import PipelineError
 from .options import Option, OptionError
-from .parallel import (gather_result, gather_table, parallel_context, patch_totals, piece_of,
-                       with_global_ids, write_pvtu)
+from .parallel import (any_process, gather_result, gather_table, parallel_context, patch_totals,
+                       piece_of, with_global_ids, write_pvtu)
 from .readers import cornell_box, read_surface
 from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
@@ -182,9 +182,10 @@ def _complete(p, args, settings):
             p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
 
 
-def main(argv=None):
+def main(argv=None, interrupt=None):
     """Parses, checks and runs; returns the exit status (2: bad input or
-    options, or a file that could not be written; 130: interrupted)."""
+    options, or a file that could not be written; 130: interrupted).
+    `interrupt`: the Interrupt to install (default: one for SIGINT)."""
     p = parser()
     args = p.parse_args(argv)
     try:
@@ -192,18 +193,17 @@ def main(argv=None):
     except OptionError as e:
         p.error(str(e))
     _complete(p, args, settings)
-    interrupt = Interrupt()
+    interrupt = interrupt or Interrupt()
     interrupt.install()
     try:
         return run(args, settings, interrupt)
     except PipelineError as e:
         print("error: %s" % e, file=sys.stderr)
         return 2
-    except Interrupted as e:
-        print(str(e), file=sys.stderr)
-        return 130
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
+    except (Interrupted, KeyboardInterrupt) as e:
+        # Under MPI every process stops: process 0 alone says so.
+        if _rank() == 0:
+            print(str(e) if isinstance(e, Interrupted) else "interrupted", file=sys.stderr)
         return 130
 
 
@@ -230,16 +230,27 @@ class Interrupt:
     solve() raises Interrupted. Raising KeyboardInterrupt inside a VTK
     observer would make VTK end the process instead. Elsewhere SIGINT raises
     KeyboardInterrupt: a file being written is left as it was (hemirad.atomic).
+
+    Under MPI, Open MPI's mpiexec turns a Ctrl-C into SIGTERM to every process
+    (it cannot forward SIGINT): the pvbatch driver passes both signals
+    (`signals`), and `received` tells it which came. The processes agree
+    after the solve whether any was interrupted (the engine stops them all
+    when one stops, but only process 0 has the filter's warnings), so every
+    process raises Interrupted or none does.
     """
 
-    def __init__(self):
+    def __init__(self, signals=(signal.SIGINT,)):
+        self.signals = signals
         self.requested = False
+        self.received = None  #: the signal that interrupted the run, if any
         self._solving = False
 
     def install(self):
-        signal.signal(signal.SIGINT, self._handle)
+        for s in self.signals:
+            signal.signal(s, self._handle)
 
     def _handle(self, signum, frame):
+        self.received = signum
         if not self._solving:
             raise KeyboardInterrupt
         self.requested = True
@@ -253,10 +264,10 @@ class Interrupt:
             return self.requested
         return progress
 
-    def solve(self, piece, settings, bar):
+    def solve(self, piece, settings, bar, controller=None):
         """pipeline.run_filter with SIGINT as a request to stop; raises
         Interrupted (with the rays traced, from the filter's warning) when
-        it was interrupted."""
+        it was interrupted, under MPI (`controller`) on any process."""
         self._solving = True
         try:
             result = pipeline.run_filter(piece, dict(settings, progress=self.progress(bar)))
@@ -264,11 +275,21 @@ class Interrupt:
             self._solving = False
             if bar:
                 bar.done()
-        if self.requested:
+        if any_process(controller, self.requested):
             traced = [re.search(r"aborted after (\d+) of", w) for w in result[3]]
             rays = [m.group(1) for m in traced if m]
             raise Interrupted("interrupted after %s rays" % rays[0] if rays else "interrupted")
         return result
+
+
+def _rank():
+    """This process's rank under MPI (0 in a serial run)."""
+    try:
+        from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    except ImportError:
+        return 0
+    c = vtkMultiProcessController.GetGlobalController()
+    return c.GetLocalProcessId() if c is not None else 0
 
 
 # --- The run --------------------------------------------------------------
@@ -329,7 +350,8 @@ def run(args, settings, interrupt=None):
         surface = with_global_ids(surface)  # the pieces' rows are named by it
     piece = piece_of(surface, rank, size) if controller else surface
     bar = ProgressBar() if rank == 0 else None
-    result, glyphs, table, warnings = (interrupt or Interrupt()).solve(piece, settings, bar)
+    result, glyphs, table, warnings = (interrupt or Interrupt()).solve(piece, settings, bar,
+                                                                   controller)
     if rank == 0:
         for w in warnings:
             print("warning: " + w, file=sys.stderr)

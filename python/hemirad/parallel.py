@@ -310,6 +310,14 @@ def _array_element(parent, array, name=None):
                   NumberOfComponents=str(array.GetNumberOfComponents()))
 
 
+def any_process(controller, flag):
+    """True on every process when `flag` is true on any (collective; `flag`
+    itself in a serial run, controller None)."""
+    if controller is None:
+        return flag
+    return _all_reduce(controller, 1 if flag else 0, "MAX_OP") == 1
+
+
 def _all_ok(controller, ok):
     """True on every process when `ok` is true on every process (collective)."""
     if controller is None:

@@ -63,6 +63,9 @@ find_program(HEMIRAD_PVSERVER pvserver)
 if(HEMIRAD_MPIEXEC)
   hemirad_python_test(python.mpi test_mpi.py)
   set_tests_properties(python.mpi PROPERTIES RUN_SERIAL TRUE)
+  # Ctrl-C during a parallel solve: one line, no stack traces, no file, no hang.
+  hemirad_python_test(python.interrupt.mpi test_interrupt_mpi.py)
+  set_tests_properties(python.interrupt.mpi PROPERTIES RUN_SERIAL TRUE)
   # README's MPI lines as written (they failed as root without --allow-run-as-root).
   hemirad_python_test(python.readme.mpi test_readme.py ARGS mpi-commands)
   set_tests_properties(python.readme.mpi PROPERTIES RUN_SERIAL TRUE)
