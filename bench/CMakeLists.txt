@@ -2,10 +2,18 @@
 add_executable(hemirad_bench_engine_overhead engine_overhead.cpp)
 target_link_libraries(hemirad_bench_engine_overhead PRIVATE hemirad_core embree TBB::tbb)
 target_include_directories(hemirad_bench_engine_overhead PRIVATE ${CMAKE_SOURCE_DIR}/tests/core)
+# The suspicious-geometry checks (core/src/geometry_checks.h) as a share of
+# the solve: it calls the engine's private detail::geometryWarnings.
+add_executable(hemirad_bench_geometry_checks geometry_checks.cpp)
+target_link_libraries(hemirad_bench_geometry_checks PRIVATE hemirad_core)
+target_include_directories(hemirad_bench_geometry_checks PRIVATE ${CMAKE_SOURCE_DIR}/tests/core)
 if(HEMIRAD_BUILD_TESTING)
   # A quick run under the bench label: it checks the program works, not a speed.
   add_test(NAME bench.engine_overhead.quick COMMAND hemirad_bench_engine_overhead 200000 1)
   set_tests_properties(bench.engine_overhead.quick PROPERTIES LABELS bench TIMEOUT 300)
+  # Checks the program works (and the timed checks say what the solves said), not a speed.
+  add_test(NAME bench.geometry_checks.quick COMMAND hemirad_bench_geometry_checks 20000 1)
+  set_tests_properties(bench.geometry_checks.quick PROPERTIES LABELS bench TIMEOUT 300)
   if(HEMIRAD_BUILD_PARAVIEW)
     # bench/run.sh --quick into the build tree: runs the whole pipeline, checks
     # it works (not a speed), keeps the committed results untouched.

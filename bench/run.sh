@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Benchmarks: engine overhead against raw Embree and a VTK-only ray caster,
 # run time against error for every strategy on every scene, scaling with the
-# mesh, threads and MPI ranks, the matrix method, micro-kernels; then
-# bench/RESULTS.md from the files they wrote.
+# mesh, threads and MPI ranks, the matrix method, micro-kernels, the geometry
+# checks' cost; then bench/RESULTS.md from the files they wrote.
 #   bench/run.sh                full run (about an hour on 2 cores with the committed
 #                               reference solutions; 40 minutes more without):
 #                               bench/results/ and bench/RESULTS.md
@@ -28,8 +28,11 @@ bin="$HEMIRAD_BUILD/bin"
 if [ "$measure" = 1 ]; then
   if [ -n "$quick" ]; then
     "$bin/hemirad_bench_engine_overhead" 400000 1 > "$out/engine_overhead.csv"
+    "$bin/hemirad_bench_geometry_checks" 20000 1 > "$out/geometry_checks.csv"
   else
     "$bin/hemirad_bench_engine_overhead" 4000000 3 > "$out/engine_overhead.csv"
+    # The geometry checks' share of a solve (under a minute; its section: sections_extra.py).
+    "$bin/hemirad_bench_geometry_checks" 1e5,1e6 3 > "$out/geometry_checks.csv"
   fi
   pvpython "$root/bench/strategies.py" $quick --out "$out"
   pvpython "$root/bench/paired.py" $quick --out "$out"
@@ -42,7 +45,8 @@ if [ "$measure" = 1 ]; then
       pvpython "$root/bench/error_profile.py" "$scene" --cache "$out/cache" --out "$out/error_profile_$scene.md"
     done
   fi
-  # The VTK-only baseline and the micro-kernels (sections by bench/sections_extra.py).
+  # The VTK-only baseline and the micro-kernels (sections by bench/sections_extra.py,
+  # as the geometry checks' above).
   if [ -x "$bin/hemirad_bench_vtk_baseline" ]; then
     if [ -n "$quick" ]; then
       "$bin/hemirad_bench_vtk_baseline" 50000 1 "$root/data/cornell_box_r4.vtp" > "$out/vtk_baseline.csv"

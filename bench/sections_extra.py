@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Markdown sections of RESULTS.md for the VTK-only baseline and the
-micro-kernels, from the files bench/run.sh wrote:
+"""Markdown sections of RESULTS.md for the VTK-only baseline, the
+micro-kernels and the geometry checks' cost, from the files bench/run.sh
+wrote:
 
     python3 bench/sections_extra.py OUT_DIR        (markdown on stdout)
 
-OUT_DIR/vtk_baseline.csv   (hemirad_bench_vtk_baseline)
-OUT_DIR/micro_kernels.json (hemirad_bench_micro_kernels --benchmark_out_format=json)
+OUT_DIR/vtk_baseline.csv    (hemirad_bench_vtk_baseline)
+OUT_DIR/micro_kernels.json  (hemirad_bench_micro_kernels --benchmark_out_format=json)
+OUT_DIR/geometry_checks.csv (hemirad_bench_geometry_checks)
 
 A missing file gives a line saying so, not an error, so that the other
 sections of RESULTS.md are still written. Standard library only.
@@ -115,12 +117,67 @@ def micro_kernels(path):
     print()
 
 
+def geometry_checks(path):
+    print("## The geometry checks' cost (issue 15)")
+    print()
+    if not os.path.exists(path):
+        print(f"(no {os.path.basename(path)}: hemirad_bench_geometry_checks did not run)")
+        print()
+        return
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    print("What the suspicious-geometry warnings (README, Inputs) cost, as a share of the solve")
+    print("that makes them, both timed in one process (`hemirad_bench_geometry_checks`,")
+    print("bench/geometry_checks.cpp; rerun: `build/bin/hemirad_bench_geometry_checks 1e5,1e6 3 >")
+    print("bench/results/geometry_checks.csv`, then `python3 bench/sections_extra.py bench/results`).")
+    print("Default settings, Uniform; rays: the budget (`Rays`); solve s: the solve's own time, the")
+    print("median of 3 solves. *checks*: the call the solve makes at its end")
+    print("(`detail::geometryWarnings`: the tallies' verdicts and, when more than half of the")
+    print("emitted power escaped, at most 256 x 16 back-side probe rays, serial), timed on its own")
+    print("right after each solve with its energy totals; the warnings it gives are checked to be")
+    print("the solve's. *tally*: what the checks keep during the solve, the per-ray sum of the")
+    print("weights that met a front face and the per-batch copies of the two per-patch sums, run")
+    print("over records of real rays of the scene as the estimate step walks them (in cache, as in")
+    print("the solve, and streamed from memory: they agree within noise, the loop is bound by its")
+    print("chain of additions, not by memory); with ControlVariate on (the default)")
+    print("the per-ray sum is the control variate's own and predates the checks, so this is their")
+    print("cost only with ControlVariate off. Scenes: the closed furnace (nothing escapes: no")
+    print("probe), the furnace turned inside out (everything escapes: probes and its warnings) and")
+    print("a lit ground open to the sky (most light escapes: probes, no warning). The inside-out")
+    print("furnace's batches end after their first iteration (all the light escapes at once), so")
+    print("its solve traces about half its budget in a few milliseconds: there the probes' ~1 ms")
+    print("is the largest share. The probes are serial: with more cores the solve is faster and")
+    print("their share larger (on this shared machine 2 threads were seldom faster than 1).")
+    print()
+    print("| scene | triangles | patches | threads | rays | transport rays | solve s | probes "
+          "| warnings | checks ms | checks % | tally ms | tally % | tally % streamed |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['scene']} | {r['triangles']} | {r['patches']} | {r['threads']} | {r['rays']} "
+              f"| {r['transport_rays']} | {r['solve_s']} | {r['probes']} | {r['warnings']} "
+              f"| {r['checks_ms']} | {r['checks_share_pct']} | {r['tally_ms']} "
+              f"| {r['tally_share_pct']} | {r['tally_cold_share_pct']} |")
+    print()
+    for rays in sorted({int(r["rays"]) for r in rows}):
+        at = [r for r in rows if int(r["rays"]) == rays]
+        checks = max(at, key=lambda r: float(r["checks_share_pct"]))
+        tally = max(at, key=lambda r: float(r["tally_share_pct"]))
+        cold = max(at, key=lambda r: float(r["tally_cold_share_pct"]))
+        threads = checks["threads"] + (" thread" if checks["threads"] == "1" else " threads")
+        print(f"- {rays:,} rays: the checks take at most {checks['checks_share_pct']}% of the solve"
+              f" ({checks['scene']}, {threads}, {checks['checks_ms']} ms of {checks['solve_s']} s);"
+              f" the tally at most {tally['tally_share_pct']}% ({tally['scene']}),"
+              f" {cold['tally_cold_share_pct']}% streamed ({cold['scene']}).")
+    print()
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: sections_extra.py OUT_DIR")
     out = sys.argv[1]
     vtk_baseline(os.path.join(out, "vtk_baseline.csv"))
     micro_kernels(os.path.join(out, "micro_kernels.json"))
+    geometry_checks(os.path.join(out, "geometry_checks.csv"))
 
 
 if __name__ == "__main__":
