@@ -128,8 +128,8 @@ int main(int argc, char** argv) {
       };
       const double r = median(raw), r2 = median(raw2), e = median(eng);
       std::printf("furnace_%d,%zu,%d,%llu,%.2f,%.2f,%.2f,%.2f,%.2f\n", m, d.triangles.size(),
-                  threads, static_cast<unsigned long long>(rays), r / 1e6, r2 / 1e6, e / 1e6,
-                  r / e, r / r2);
+                  threads, static_cast<unsigned long long>(rays), r / 1e6, r2 / 1e6, e / 1e6, r / e,
+                  r / r2);
       std::fflush(stdout);
     }
   }

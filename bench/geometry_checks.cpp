@@ -102,7 +102,7 @@ double timeChecks(const Scene& scene, const SolverResult& r, const detail::Light
   const auto start = Clock::now();
   int calls = 0;
   do {
-    warnings = detail::geometryWarnings(scene, r.energy, t);
+    warnings = detail::geometryWarnings(scene, r.energy, t, r.transportRayCount);
     ++calls;
   } while (seconds(start) < 0.2 || calls < 3);
   return seconds(start) / calls;

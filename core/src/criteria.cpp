@@ -1,5 +1,7 @@
 #include "hemirad/criteria.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <functional>
 #include <glm/geometric.hpp>
 #include <stdexcept>
-#include <tbb/parallel_for.h>
 #include <unordered_map>
 
 #include "hemirad/centroid_tree.h"
@@ -279,8 +280,7 @@ DescribedPatches describePatches(const SceneDescription& d) {
     out.centroid[p] /= out.area[p];
     const double len = glm::length(out.normal[p]);
     out.normal[p] = len > 0.0 ? out.normal[p] / len : glm::dvec3(0.0, 0.0, 1.0);
-    if (canShoot(true, p < d.emission.size() ? d.emission[p] : glm::dvec3(0.0),
-                 d.reflectance[p]))
+    if (canShoot(true, p < d.emission.size() ? d.emission[p] : glm::dvec3(0.0), d.reflectance[p]))
       out.shooting.push_back(p);
   }
   return out;

@@ -43,12 +43,16 @@ Lost lostShooters(const Scene& scene, const LightTallies& t, bool emittersOnly, 
 
 // Whether rays from the back sides of the patches stay inside the mesh
 // (kEnclosedShare of the probes meet a patch): the mesh looks closed there.
-bool backSidesEnclosed(const Scene& scene) {
+bool backSidesEnclosed(const Scene& scene, uint64_t transportRays) {
   std::vector<uint32_t> probed;
   for (uint32_t i = 0; i < scene.patchCount(); ++i)
     if (scene.patch(i).triangleCount > 0 && scene.patch(i).area > 0.0) probed.push_back(i);
   if (probed.empty()) return false;
-  const size_t step = std::max<size_t>(1, probed.size() / kProbePatches);
+  // A few percent of a solve at most: the probes' share of its rays.
+  const auto affordable = static_cast<size_t>(kProbeShare * static_cast<double>(transportRays) /
+                                              static_cast<double>(kProbeRays));
+  const size_t patches = std::clamp<size_t>(affordable, kMinProbePatches, kProbePatches);
+  const size_t step = std::max<size_t>(1, probed.size() / patches);
   size_t rays = 0, met = 0;
   for (size_t k = 0; k < probed.size(); k += step) {
     const uint32_t p = probed[k];
@@ -71,7 +75,7 @@ bool backSidesEnclosed(const Scene& scene) {
 }  // namespace
 
 std::vector<std::string> geometryWarnings(const Scene& scene, const EnergyTotals& energy,
-                                          const LightTallies& tallies) {
+                                          const LightTallies& tallies, uint64_t transportRays) {
   std::vector<std::string> out;
   const double emitted = sum3(energy.emitted);
   if (!(emitted > 0.0)) return out;
@@ -97,7 +101,7 @@ std::vector<std::string> geometryWarnings(const Scene& scene, const EnergyTotals
                   " of the emitted power was absorbed on back faces of one-sided patches" + which +
                   ": normals facing the wrong way, or thin sheets that need TwoSided?");
   const double escaped = sum3(energy.escaped) / emitted;
-  if (escaped > kEscapedShare && backSidesEnclosed(scene))
+  if (escaped > kEscapedShare && backSidesEnclosed(scene, transportRays))
     out.push_back(
         "the mesh looks closed (rays from the back sides of its patches stay inside) "
         "but " +

@@ -4,6 +4,7 @@
 // Private to the engine: solver.cpp adds them to the result's warnings.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,14 @@ struct LightTallies {
 constexpr double kBackFaceShare = 0.25;
 constexpr double kEscapedShare = 0.5;
 /// The closedness probe: rays from the back sides of at most kProbePatches
-/// patches (evenly spread), kProbeRays fixed directions each; the mesh
+/// patches (evenly spread; fewer when the solve was small: at most
+/// kProbeShare of its transport rays, but kMinProbePatches at least),
+/// kProbeRays fixed directions each; the mesh
 /// looks closed when at least kEnclosedShare of them meet a patch.
 constexpr unsigned kProbePatches = 256;
 constexpr unsigned kProbeRays = 16;
+constexpr unsigned kMinProbePatches = 16;
+constexpr double kProbeShare = 0.01;
 constexpr double kEnclosedShare = 0.9;
 /// A patch is named as losing its light only when its rays' weights add up
 /// to at least this (about as many rays): with fewer, all of them may leave
@@ -36,9 +41,11 @@ constexpr double kEnclosedShare = 0.9;
 constexpr double kMinRayWeight = 16.0;
 
 /// The warnings for a finished solve (mean energy totals over its batches).
-/// Deterministic; costs at most kProbePatches x kProbeRays rays.
+/// Deterministic; costs at most kProbePatches x kProbeRays rays, and at
+/// most kProbeShare of `transportRays` (the solve's) above
+/// kMinProbePatches x kProbeRays.
 std::vector<std::string> geometryWarnings(const Scene& scene, const EnergyTotals& energy,
-                                          const LightTallies& tallies);
+                                          const LightTallies& tallies, uint64_t transportRays);
 
 }  // namespace detail
 }  // namespace hemirad

@@ -142,8 +142,7 @@ std::string memoryRefusal(const MemoryEstimate& e, const MemoryPlan& plan,
     << "ray-tracing index " << formatMiB(e.scene) << ", solver " << formatMiB(e.solver);
   if (plan.hemispheres())
     m << ", hemispheres " << formatMiB(e.hemispheres) << " for "
-      << (e.sampled ? "about " : "up to ") << e.leafBound << " leaves at MaxLevel "
-      << plan.maxLevel
+      << (e.sampled ? "about " : "up to ") << e.leafBound << " leaves at MaxLevel " << plan.maxLevel
       << (e.sampled ? std::string(" (from a sample of the patches)")
                     : " and " + std::to_string(e.probeLimit) + " probe rays a patch");
   m << "), more than MemoryLimit " << limit.mib << " MiB"

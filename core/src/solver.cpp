@@ -415,7 +415,7 @@ void Solve::finish() {
     res_.warnings.push_back("no patch emits light: every radiosity is zero");
   if (scene_.coincidentPatchCount() > 0) warnCoincident();
   if (done_ > 0 && !res_.aborted)
-    for (auto& w : detail::geometryWarnings(scene_, res_.energy, tallies_))
+    for (auto& w : detail::geometryWarnings(scene_, res_.energy, tallies_, res_.transportRayCount))
       res_.warnings.push_back(std::move(w));
   if (res_.aborted)
     res_.warnings.push_back(

@@ -338,8 +338,8 @@ bool ViewFactorRun::exchange(BatchRows& batch, bool stopped) const {
   std::vector<double> mine{stopped ? 1.0 : 0.0, static_cast<double>(traced_.size())};
   for (const uint32_t i : traced_) {
     const std::vector<Entry>& row = batch.rows[i];
-    mine.insert(mine.end(), {static_cast<double>(i), static_cast<double>(row.size()),
-                             batch.sky[i], batch.back[i]});
+    mine.insert(mine.end(), {static_cast<double>(i), static_cast<double>(row.size()), batch.sky[i],
+                             batch.back[i]});
     for (const Entry& e : row) mine.insert(mine.end(), {static_cast<double>(e.column), e.value});
   }
   const std::vector<double> all = opt_.distribution.concatenate(mine);

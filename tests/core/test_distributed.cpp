@@ -440,8 +440,8 @@ ViewFactorOptions viewFactorOptions(EstimatorKind estimator, bool closure) {
 }
 
 std::vector<ViewFactorRank> viewFactorRanks(
-    int ranks, const SceneDescription& d, const std::string& strategy, const ViewFactorOptions& base,
-    const std::function<int(uint32_t)>& owner,
+    int ranks, const SceneDescription& d, const std::string& strategy,
+    const ViewFactorOptions& base, const std::function<int(uint32_t)>& owner,
     const std::function<void(int, ViewFactorOptions&)>& tweak = {}) {
   FakeWorld world(ranks);
   std::vector<ViewFactorRank> runs(ranks);
@@ -509,10 +509,9 @@ TEST(Distributed, ViewFactorRowsSplitOverRanksAreTheSerialMatrixBitForBit) {
     const ViewFactorResult serial = computeViewFactors(scene, *sampler, o);
     ASSERT_GT(serial.entries(), 0u);
     // Interleaved over three ranks; in two blocks with rank 1 owning nothing.
-    for (const auto& owner : {std::function<int(uint32_t)>([](uint32_t i) { return i % 3; }),
-                              std::function<int(uint32_t)>([n](uint32_t i) {
-                                return i < n / 3 ? 0 : 2;
-                              })}) {
+    for (const auto& owner :
+         {std::function<int(uint32_t)>([](uint32_t i) { return i % 3; }),
+          std::function<int(uint32_t)>([n](uint32_t i) { return i < n / 3 ? 0 : 2; })}) {
       const auto runs = viewFactorRanks(3, d, c.strategy, o, owner);
       for (const auto& run : runs) {
         ASSERT_EQ(run.error, "");
@@ -526,20 +525,20 @@ TEST(Distributed, ViewFactorOwnershipAndAbortsAgreeOnEveryRank) {
   const SceneDescription d = test::openBox();
   const ViewFactorOptions o = viewFactorOptions(EstimatorKind::Bidirectional, false);
   // Patch 0 owned twice: every rank refuses, naming it.
-  auto twice = viewFactorRanks(2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
-                               [](int, ViewFactorOptions& mine) { mine.distribution.owned[0] = 1; });
+  auto twice = viewFactorRanks(
+      2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
+      [](int, ViewFactorOptions& mine) { mine.distribution.owned[0] = 1; });
   for (const auto& run : twice)
     EXPECT_EQ(run.error,
               "the view-factor row of patch 0 was traced by 2 processes; every patch must be "
               "owned by exactly one");
   // A stop on rank 1 only: every rank ends the run, none with factors, none hangs.
-  auto stopped = viewFactorRanks(2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
-                                 [](int r, ViewFactorOptions& mine) {
-                                   if (r == 1)
-                                     mine.progress = [](double fraction, const std::string&) {
-                                       return fraction < 0.3;
-                                     };
-                                 });
+  auto stopped = viewFactorRanks(
+      2, d, "Uniform", o, [](uint32_t i) { return i % 2; },
+      [](int r, ViewFactorOptions& mine) {
+        if (r == 1)
+          mine.progress = [](double fraction, const std::string&) { return fraction < 0.3; };
+      });
   for (const auto& run : stopped) {
     ASSERT_EQ(run.error, "");
     EXPECT_TRUE(run.result.aborted);

@@ -493,11 +493,11 @@ TEST(History, OneRecordPerIterationAndPerBatch) {
 
 // Geometry that loses its light is named (issue 15, item 3).
 namespace {
-std::vector<std::string> geometryWarningsOf(const SceneDescription& d) {
+std::vector<std::string> geometryWarningsOf(const SceneDescription& d, uint64_t rays = 200000) {
   const Scene scene(d);
   UniformSampler sampler;
   SolverOptions o;
-  o.rays = 200000;
+  o.rays = rays;
   const SolverResult r = solve(scene, sampler, o);
   std::vector<std::string> out;
   for (const auto& w : r.warnings)
@@ -520,6 +520,10 @@ TEST(GeometryWarnings, AClosedMeshWithNormalsOutwardIsNamed) {
       << ::testing::PrintToString(ws);
   EXPECT_TRUE(anyHas(ws, "looks closed")) << ::testing::PrintToString(ws);
   EXPECT_TRUE(anyHas(ws, "100% of the emitted power left it")) << ::testing::PrintToString(ws);
+  // A small solve affords fewer probes (1% of its rays, 16 patches at least):
+  // 5000 rays still tell the mesh is closed.
+  const auto small = geometryWarningsOf(d, 5000);
+  EXPECT_TRUE(anyHas(small, "looks closed")) << ::testing::PrintToString(small);
 }
 
 TEST(GeometryWarnings, SoundScenesGetNone) {

@@ -115,7 +115,7 @@ struct MemoryEstimate {
   /// The sample's total less three standard errors is above the sampler's
   /// leaf cap: the subdivision would fail after building (leafRefusal).
   bool leafCapPassed = false;
-  uint64_t probeLimit = 0;   ///< probe rays a shooting patch may trace
+  uint64_t probeLimit = 0;  ///< probe rays a shooting patch may trace
   /// What would lower `hemispheres`' leaves: half the Rays (a lower probe
   /// limit), MaxLevel - 1.
   bool fewerRaysHelp = false, lowerLevelHelps = false;
