@@ -283,6 +283,12 @@ const char* vtkHemisphereRadiosity::GetSettingsTable() {
   return table.c_str();
 }
 
+std::string vtkHemisphereRadiosity::GetSettingRangeError(const char* name, vtkIdType value) {
+  const SettingSpec* s = name ? hemirad::findSetting(name) : nullptr;
+  if (!s || (s->kind != SettingKind::Integer && s->kind != SettingKind::IdList)) return {};
+  return hemirad::wholeRangeError(settingOf(*s), static_cast<int64_t>(value));
+}
+
 vtkIdType vtkHemisphereRadiosity::GetEffectiveMemoryLimit() const {
   if (this->MemoryLimit > 0) return this->MemoryLimit;
   vtksys::SystemInformation info;

@@ -407,6 +407,13 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   /// line are made from it.
   static const char* GetSettingsTable();
 
+  /// The table's message for a whole number outside the range of setting
+  /// `name` (an Integer setting or an id list's id), exact up to 2^63-1:
+  /// "Rays is 0; it must be a whole number in [1, 2^62]"; empty within the
+  /// range or when no such setting has that name. The plugin's id widgets
+  /// (plugin/pqHemiRadIdsWidget) mark what they hold with it.
+  static std::string GetSettingRangeError(const char* name, vtkIdType value);
+
   /// Bytes the memory estimate counts per hemisphere leaf
   /// (hemirad::kBytesPerLeaf, from the engine's types).
   static double GetBytesPerLeaf();

@@ -118,6 +118,13 @@ std::string rangeError(Setting id, double v) {
          formatSettingNumber(s.minimum) + ", " + formatSettingNumber(s.maximum) + "]";
 }
 
+std::string wholeRangeError(Setting id, int64_t v) {
+  if (clampSetting(id, v) == v) return {};
+  const SettingSpec& s = settingSpec(id);
+  return std::string(s.name) + " is " + std::to_string(v) + "; it must be a whole number in [" +
+         formatSettingNumber(s.minimum) + ", " + formatSettingNumber(s.maximum) + "]";
+}
+
 std::string settingsTableJson() {
   std::ostringstream o;
   o << "{\"settings\": [";

@@ -67,6 +67,14 @@ TEST(Settings, RangesClampAndName) {
   EXPECT_EQ(clampSetting(Setting::Seed, int64_t{-5}), 0);
   EXPECT_EQ(clampSetting(Setting::Seed, INT64_MAX), INT64_MAX);
   EXPECT_EQ(clampSetting(Setting::Rays, INT64_MAX), int64_t{1} << 62);
+  // Whole numbers exactly, beyond 2^53 (2^62 + 1 is 2^62 as a double).
+  EXPECT_EQ(wholeRangeError(Setting::Rays, int64_t{1} << 62), "");
+  EXPECT_EQ(wholeRangeError(Setting::Rays, (int64_t{1} << 62) + 1),
+            "Rays is 4611686018427387905; it must be a whole number in [1, 2^62]");
+  EXPECT_EQ(wholeRangeError(Setting::Rays, 0), "Rays is 0; it must be a whole number in [1, 2^62]");
+  EXPECT_EQ(wholeRangeError(Setting::Seed, INT64_MAX), "");
+  EXPECT_EQ(wholeRangeError(Setting::GlyphPatchIds, -1),
+            "GlyphPatchIds is -1; it must be a whole number in [0, 2^63-1]");
   SolverOptions o;
   o.batches = 1;
   EXPECT_THROW(

@@ -288,6 +288,9 @@ double clampSetting(Setting s, double value);
 int64_t clampSetting(Setting s, int64_t value);
 /// "Rays is 0; it must be in [1, 2^62]" for an invalid value (empty when valid).
 std::string rangeError(Setting s, double value);
+/// The same for a whole number, exact beyond 2^53 (an Integer setting or an
+/// IdList's id): empty when clampSetting leaves it as it is.
+std::string wholeRangeError(Setting s, int64_t value);
 /// A number as the messages and the table print it: whole numbers in full,
 /// 2^62 and 2^63-1 by name, others with 6 significant digits.
 std::string formatSettingNumber(double value);
