@@ -128,7 +128,7 @@
           default: 1.3-5x fewer rays for the same error on the bench scenes, on top of the
           other defaults.</Documentation>
       </IntVectorProperty>
-      <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000">
+      <IdTypeVectorProperty name="Rays" command="SetRays" number_of_elements="1" default_values="1000000" panel_widget="hemirad_ids">
         <IntRangeDomain name="range" min="1" max="4611686018427387904"/>
         <Documentation>Rays of the whole solve, at most 2^62: the transport rays and the
           strategy's hemisphere probe rays (at most half) come out of this budget. The error of
@@ -153,7 +153,7 @@
         <IntRangeDomain name="range" min="1" max="16777215"/>
         <Documentation>Upper bound on shooting iterations (bounces) of each batch.</Documentation>
       </IntVectorProperty>
-      <IdTypeVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0">
+      <IdTypeVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0" panel_widget="hemirad_ids">
         <IntRangeDomain name="range" min="0" max="9223372036854775807"/>
         <Documentation>Seed of the random streams. The same seed gives bitwise-identical results
           on any number of threads; different seeds give independent estimates.</Documentation>
@@ -204,9 +204,10 @@
           reflectance array.</Documentation>
       </DoubleVectorProperty>
 
-      <IdTypeVectorProperty name="GlyphPatchIds" command="SetGlyphPatchId" set_number_command="SetNumberOfGlyphPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1">
+      <IdTypeVectorProperty name="GlyphPatchIds" command="SetGlyphPatchId" set_number_command="SetNumberOfGlyphPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1" panel_widget="hemirad_ids">
         <Documentation>Input cell ids whose subdivided hemispheres are drawn on the Hemispheres
-          output. When empty, the GlyphCount patches with the most leaves are drawn.</Documentation>
+          output. When empty, the GlyphCount patches with the most leaves are drawn. In the
+          properties panel: the ids separated by spaces or commas.</Documentation>
       </IdTypeVectorProperty>
       <IntVectorProperty name="GlyphCount" command="SetGlyphCount" number_of_elements="1" default_values="4">
         <IntRangeDomain name="range" min="0" max="100000"/>
@@ -219,7 +220,7 @@
           of the patch area, in input length units).</Documentation>
       </DoubleVectorProperty>
 
-      <IdTypeVectorProperty name="MemoryLimit" command="SetMemoryLimit" number_of_elements="1" default_values="0" panel_visibility="advanced">
+      <IdTypeVectorProperty name="MemoryLimit" command="SetMemoryLimit" number_of_elements="1" default_values="0" panel_visibility="advanced" panel_widget="hemirad_ids">
         <IntRangeDomain name="range" min="0" max="9223372036854775807"/>
         <Documentation>Memory the solve may use, in MiB. Before the solve the filter estimates,
           conservatively, what it needs (scene and ray-tracing index per triangle, solver state per
@@ -281,7 +282,7 @@
           BackFaceViewFactor. With the Bidirectional estimator A_i F_ij = A_j F_ji holds to
           rounding.</Documentation>
       </IntVectorProperty>
-      <IdTypeVectorProperty name="ViewFactorRaysPerPatch" command="SetViewFactorRaysPerPatch" number_of_elements="1" default_values="4096">
+      <IdTypeVectorProperty name="ViewFactorRaysPerPatch" command="SetViewFactorRaysPerPatch" number_of_elements="1" default_values="4096" panel_widget="hemirad_ids">
         <IntRangeDomain name="range" min="2" max="1099511627776"/>
         <Documentation>Rays each patch traces for its row of view factors; the standard errors
           fall like one over its square root.</Documentation>
@@ -292,10 +293,11 @@
           BackFaceViewFactor (1 in a closed enclosure), keeping reciprocity (symmetric scaling);
           the largest relative change is in the field data (ViewFactorLargestCorrection).</Documentation>
       </IntVectorProperty>
-      <IdTypeVectorProperty name="ViewFactorPatchIds" command="SetViewFactorPatchId" set_number_command="SetNumberOfViewFactorPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1" panel_visibility="advanced">
+      <IdTypeVectorProperty name="ViewFactorPatchIds" command="SetViewFactorPatchId" set_number_command="SetNumberOfViewFactorPatchIds" number_of_elements="0" repeat_command="1" use_index="1" number_of_elements_per_command="1" panel_visibility="advanced" panel_widget="hemirad_ids">
         <Documentation>Input cell ids whose rows of view factors are computed (empty: every
           cell), for meshes too large for the whole matrix. Rows computed alone come from their
-          own rays only, so they are not made reciprocal.</Documentation>
+          own rays only, so they are not made reciprocal. In the properties panel: the ids
+          separated by spaces or commas.</Documentation>
       </IdTypeVectorProperty>
 
       <!-- The groups of the settings table (hemirad/settings.h, column group). -->

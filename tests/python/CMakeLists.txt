@@ -109,6 +109,17 @@ if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
     ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir}"
     PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-ERRORS closed=ok opens=ok one-entry=ok message=ok empty-output=ok usable=ok no-new-message=ok solved=ok cells=ok warning=ok"
     LABELS python TIMEOUT 300)
+  # The vtkIdType properties (Rays, Seed, MemoryLimit, ViewFactorRaysPerPatch,
+  # GlyphPatchIds, ViewFactorPatchIds) typed into the properties panel and
+  # applied reach the filter (QtTesting playback gui_id_properties.xml, its
+  # Python half gui_id_properties.py in the Python Shell).
+  add_test(NAME gui.id_properties
+    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 970 -s "-screen 0 1280x1024x24"
+      ${HEMIRAD_PARAVIEW} --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_id_properties.xml --exit)
+  set_tests_properties(gui.id_properties PROPERTIES
+    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_TESTS=${CMAKE_CURRENT_SOURCE_DIR}"
+    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-IDS rays=ok seed=ok memory-limit=ok glyph-ids=ok view-factor-rays=ok view-factor-ids=ok glyph-ids-cleared=ok rays-as-typed=ok"
+    LABELS python TIMEOUT 300)
 endif()
 
 # The stress corpus (tests/stress/), label stress.

@@ -10,7 +10,9 @@ table setting.
 ParaView 5.11 reads IntRangeDomain bounds as int: an IdType property's
 maximum beyond 2^31 (Rays 2^62, Seed and MemoryLimit 2^63-1) is in the XML
 for the reader and this test, ParaView itself leaves it open and the filter
-clamps.
+clamps. Its properties panel draws no widget for an IdTypeVectorProperty, so
+every one names the plugin's (panel_widget="hemirad_ids",
+plugin/pqHemiRadIdsWidget), which takes its range from the same table.
 """
 import json
 import os
@@ -87,6 +89,10 @@ def check_property(s, p):
           "%s: panel_visibility advanced iff the table says advanced (%s)" % (name, s["advanced"]))
     check(groups.get(name) == s["group"],
           "%s: in property group %s (table: %s)" % (name, groups.get(name), s["group"]))
+    if p.tag == "IdTypeVectorProperty":
+        check(p.get("panel_widget") == "hemirad_ids",
+              "%s: panel_widget hemirad_ids (ParaView 5.11 draws none for an IdTypeVectorProperty;"
+              " it has %r)" % (name, p.get("panel_widget")))
 
 
 # The filter itself: defaults and ranges from the same table.
@@ -94,10 +100,22 @@ def check_filter(s, f):
     name, kind = s["name"], s["kind"]
     if kind == "ids":
         check(f.GetNumberOfGlyphPatchIds() == 0, "filter: no %s by default" % name)
+        check(vtkHemisphereRadiosity.GetSettingRangeError(name, 0) == ""
+              and vtkHemisphereRadiosity.GetSettingRangeError(name, -1) != "",
+              "filter: GetSettingRangeError(%s) takes ids from 0" % name)
         return
     value = getattr(f, "Get" + name)()
     expected = int(s["default"]) if kind == "boolean" else s["default"]
     check(value == expected, "filter: %s defaults to %r (table %r)" % (name, value, expected))
+    if kind == "integer":
+        # The GUI's id widgets mark values by the same range, exactly.
+        error = vtkHemisphereRadiosity.GetSettingRangeError
+        lo, hi = s["minimum"], s["maximum"]
+        check(error(name, lo) == "" and error(name, hi) == "",
+              "filter: GetSettingRangeError(%s) accepts the table's bounds" % name)
+        outside = [v for v in (lo - 1, hi + 1) if -2**63 <= v < 2**63]
+        check(all(error(name, v).startswith("%s is %d; it must be" % (name, v)) for v in outside),
+              "filter: GetSettingRangeError(%s) names %s" % (name, outside))
     if hasattr(f, "Get%sMinValue" % name):
         bounds = (getattr(f, "Get%sMinValue" % name)(), getattr(f, "Get%sMaxValue" % name)())
         check(bounds == (s["minimum"], s["maximum"]),
