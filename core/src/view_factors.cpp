@@ -149,6 +149,7 @@ class ViewFactorRun {
   std::vector<uint64_t> perBatch_;  ///< rays of each row in each batch (0: not computed)
   uint32_t batches_ = 0;
   double totalRays_ = 0.0;
+  double tracedRays_ = 0.0;              ///< of those, this process's (all in a serial run)
   std::vector<std::vector<Sums>> sums_;  ///< per row, over the batches
   std::vector<Moments> rowSum_, sky_, back_;
   size_t lastBatchEntries_ = 0;
@@ -179,6 +180,8 @@ ViewFactorRun::ViewFactorRun(const Scene& scene, Sampler& sampler, const ViewFac
   for (const uint32_t i : rowList_) perBatch_[i] = opt.raysPerPatch / batches_;
   totalRays_ = static_cast<double>(rowList_.size()) *
                static_cast<double>(opt.raysPerPatch / batches_ * batches_);
+  tracedRays_ = static_cast<double>(traced_.size()) *
+                static_cast<double>(opt.raysPerPatch / batches_ * batches_);
   sums_.resize(n);
   rowSum_.resize(n);
   sky_.resize(n);
@@ -253,9 +256,7 @@ bool ViewFactorRun::runBatch(uint32_t b) {
   batch.rows.resize(n);
   batch.sky.assign(n, 0.0);
   batch.back.assign(n, 0.0);
-  double done = static_cast<double>(b) * totalRays_ / batches_ *
-                static_cast<double>(traced_.size()) /
-                static_cast<double>(std::max<size_t>(1, rowList_.size()));
+  double done = static_cast<double>(b) * tracedRays_ / batches_;
   bool stopped = false;
   for (uint32_t pass = 0; pass < passes && !stopped; ++pass) {
     const uint64_t perRow = opt_.raysPerPatch / batches_ / passes +
@@ -292,9 +293,6 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
   const detail::RayCaster caster(scene_, sampler_, *points_, frames_);
   const size_t rowsPerGroup =
       std::max<size_t>(1, detail::kBlockRays / std::max<uint64_t>(1, raysPerRow));
-  // Progress over this process's rays (all of them in a serial run).
-  const double tracedRays = totalRays_ * static_cast<double>(traced_.size()) /
-                            static_cast<double>(std::max<size_t>(1, rowList_.size()));
   for (size_t g = 0; g < traced_.size(); g += rowsPerGroup) {
     const size_t gEnd = std::min(traced_.size(), g + rowsPerGroup);
     tbb::parallel_for(tbb::blocked_range<size_t>(g, gEnd, 1),
@@ -311,7 +309,8 @@ bool ViewFactorRun::tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& o
                         }
                       });
     doneRays += static_cast<double>(gEnd - g) * static_cast<double>(raysPerRow);
-    if (!report(tracedRays > 0 ? std::min(1.0, doneRays / tracedRays) : 1.0,
+    // Progress over this process's rays.
+    if (!report(tracedRays_ > 0 ? std::min(1.0, doneRays / tracedRays_) : 1.0,
                 "View factors: batch " + std::to_string((stream >> 24) + 1) + " of " +
                     std::to_string(batches_)))
       return false;

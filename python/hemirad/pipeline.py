@@ -97,10 +97,9 @@ def run_filter(surface, settings):
     f = make_filter(surface, settings)
     errors = collect(f, vtkCommand.ErrorEvent)
     warnings = collect(f, vtkCommand.WarningEvent)
-    # The executive's "returned failure for request: vtkInformation ..." (a
-    # ten-line dump after every rejected input) goes to an observer too, so
-    # only the filter's own message reaches the user.
-    collect(f.GetExecutive(), vtkCommand.ErrorEvent)
+    # The executive's "returned failure for request: vtkInformation ..." dump
+    # after the filter's own error is dropped by the filter itself
+    # (HemiRadFailureReport.h), so only its message reaches the user.
     progress = settings.get("progress")
     if progress:
         def on_progress(caller, ev):

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataPipeline.h"
@@ -66,32 +67,6 @@ class SilentFailure : public vtkHemisphereRadiosity {
 };
 vtkStandardNewMacro(SilentFailure);
 
-/// Two unit squares facing each other, the first emitting, the second of
-/// reflectance 1 (rejected: cell 1).
-vtkSmartPointer<vtkPolyData> badReflectance() {
-  auto pd = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPoints> pts;
-  const double corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  for (const double z : {0.0, 1.0})
-    for (const auto& xy : corners) pts->InsertNextPoint(xy[0], xy[1], z);
-  pd->SetPoints(pts);
-  vtkNew<vtkCellArray> polys;
-  const vtkIdType up[4] = {0, 1, 2, 3}, down[4] = {4, 7, 6, 5};
-  polys->InsertNextCell(4, up);
-  polys->InsertNextCell(4, down);
-  pd->SetPolys(polys);
-  vtkNew<vtkDoubleArray> rho, emission;
-  rho->SetName("Reflectance");
-  rho->InsertNextValue(0.5);
-  rho->InsertNextValue(1.0);
-  emission->SetName("Emission");
-  emission->InsertNextValue(1.0);
-  emission->InsertNextValue(0.0);
-  pd->GetCellData()->AddArray(rho);
-  pd->GetCellData()->AddArray(emission);
-  return pd;
-}
-
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -109,7 +84,7 @@ TEST(ErrorReport, ARejectedInputIsItsOwnMessageWithoutTheExecutivesDump) {
       vtkNew<vtkCompositeDataPipeline> executive;
       filter->SetExecutive(executive);
     }
-    filter->SetInputDataObject(badReflectance());
+    filter->SetInputDataObject(hemirad::test::facingSquares(0.5, 1.0));
     filter->SetRays(20000);
     EXPECT_EQ(filter->GetExecutive()->Update(), 0);
     ASSERT_EQ(captured.errors().size(), 1u) << captured.all();
@@ -131,7 +106,7 @@ TEST(ErrorReport, ARejectedInputIsItsOwnMessageWithoutTheExecutivesDump) {
 TEST(ErrorReport, AFailureWithNoMessageOfItsOwnKeepsTheExecutivesReport) {
   CapturedErrors captured;
   vtkNew<SilentFailure> filter;
-  filter->SetInputDataObject(badReflectance());
+  filter->SetInputDataObject(hemirad::test::facingSquares(0.5, 1.0));
   EXPECT_EQ(filter->GetExecutive()->Update(), 0);
   ASSERT_EQ(captured.errors().size(), 1u) << captured.all();
   EXPECT_TRUE(contains(captured.errors()[0], "Algorithm SilentFailure") &&

@@ -14,6 +14,7 @@
 #include "hemirad/criteria.h"
 #include "hemirad/settings.h"
 #include "hemirad/tone_map.h"
+#include "scenes.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -80,31 +81,6 @@ vtkSmartPointer<vtkPolyData> cornellBox(int resolution) {
   return box->GetOutput();
 }
 
-/// Two unit squares facing each other (z = 0 up, z = 1 down), the first emitting.
-vtkSmartPointer<vtkPolyData> facingSquares(double reflectance0, double reflectance1) {
-  auto pd = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPoints> pts;
-  const double corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  for (const double z : {0.0, 1.0})
-    for (const auto& xy : corners) pts->InsertNextPoint(xy[0], xy[1], z);
-  pd->SetPoints(pts);
-  vtkNew<vtkCellArray> polys;
-  const vtkIdType up[4] = {0, 1, 2, 3}, down[4] = {4, 7, 6, 5};
-  polys->InsertNextCell(4, up);
-  polys->InsertNextCell(4, down);
-  pd->SetPolys(polys);
-  vtkNew<vtkDoubleArray> rho, emission;
-  rho->SetName("Reflectance");
-  rho->InsertNextValue(reflectance0);
-  rho->InsertNextValue(reflectance1);
-  emission->SetName("Emission");
-  emission->InsertNextValue(1.0);
-  emission->InsertNextValue(0.0);
-  pd->GetCellData()->AddArray(rho);
-  pd->GetCellData()->AddArray(emission);
-  return pd;
-}
-
 glm::dvec3 tuple3(vtkDataArray* a, vtkIdType i) {
   return {a->GetComponent(i, 0), a->GetComponent(i, 1), a->GetComponent(i, 2)};
 }
@@ -138,7 +114,7 @@ TEST(HemisphereRadiosity, EmptyInputGivesEmptyOutput) {
 }
 
 TEST(HemisphereRadiosity, BadReflectanceIsAnErrorNamingCellArrayAndValue) {
-  FilterRun run(facingSquares(0.5, 1.0));
+  FilterRun run(hemirad::test::facingSquares(0.5, 1.0));
   EXPECT_EQ(run.update(), 0);
   ASSERT_EQ(run.messages.errors.size(), 1u);
   const std::string& e = run.messages.errors[0];

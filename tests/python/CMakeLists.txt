@@ -78,48 +78,46 @@ endif()
 # The GUI loads the plugin from PV_PLUGIN_PATH and runs the filter.
 find_program(HEMIRAD_PARAVIEW paraview)
 if(HEMIRAD_PARAVIEW AND HEMIRAD_XVFB_RUN)
-  # Each GUI test searches for a free X display from its own start
-  # (testing.xvfb_run).
-  add_test(NAME gui.plugin_path
-    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 910 -s "-screen 0 1280x1024x24"
-      ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_smoke.py --exit)
   get_filename_component(plugin_dir "${CMAKE_BINARY_DIR}/lib/paraview-5.11/plugins/HemiRad" ABSOLUTE)
-  set_tests_properties(gui.plugin_path PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
-    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI menu=ok image=ok left-red=ok right-green=ok ceiling-bright=ok cells=ok glyphs=ok screenshot=ok"
-    LABELS python TIMEOUT 300)
+  # hemirad_gui_test(NAME DISPLAY TIMEOUT PASS ENV ARGS...): `paraview ARGS
+  # --exit` under xvfb-run with the plugin on PV_PLUGIN_PATH and ENV (a list
+  # of VAR=value, or ""); passes when its output matches PASS. Each GUI test
+  # searches for a free X display from DISPLAY on (testing.xvfb_run).
+  function(hemirad_gui_test name display timeout pass env)
+    add_test(NAME ${name}
+      COMMAND ${HEMIRAD_XVFB_RUN} -a -n ${display} -s "-screen 0 1280x1024x24"
+        ${HEMIRAD_PARAVIEW} ${ARGN} --exit)
+    set(environment "PV_PLUGIN_PATH=${plugin_dir}")
+    if(env)
+      list(APPEND environment ${env})
+    endif()
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${environment}"
+      PASS_REGULAR_EXPRESSION "${pass}" LABELS python TIMEOUT ${timeout})
+  endfunction()
+  hemirad_gui_test(gui.plugin_path 910 300
+    "HEMIRAD-GUI menu=ok image=ok left-red=ok right-green=ok ceiling-bright=ok cells=ok glyphs=ok screenshot=ok"
+    "HEMIRAD_BUILD=${CMAKE_BINARY_DIR}" --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_smoke.py)
   # README's GUI steps only (source, filter, Apply's display and camera reset),
   # the screenshot against --render's picture of the same solve.
-  add_test(NAME gui.readme_steps
-    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 950 -s "-screen 0 1280x1024x24"
-      ${HEMIRAD_PARAVIEW} --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_readme.py --exit)
-  set_tests_properties(gui.readme_steps PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_BUILD=${CMAKE_BINARY_DIR}"
-    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
-    LABELS python TIMEOUT 600)
+  hemirad_gui_test(gui.readme_steps 950 600
+    "HEMIRAD-GUI-README cli=ok left-red=ok right-green=ok ceiling-brighter=ok light-white=ok as-render=ok unlit-display=ok"
+    "HEMIRAD_BUILD=${CMAKE_BINARY_DIR}" --script=${CMAKE_CURRENT_SOURCE_DIR}/gui_readme.py)
   # A bad input in the GUI: the Output Messages window opens by itself with the
   # filter's message as its one entry (no executive dump), a later good Apply
   # solves and a warning is the next entry, read from the Qt widgets by a
   # QtTesting playback (gui_error_messages.xml). --dr: ParaView's default
   # settings, not the user's.
-  add_test(NAME gui.error_messages
-    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 930 -s "-screen 0 1280x1024x24"
-      ${HEMIRAD_PARAVIEW} --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_error_messages.xml --exit)
-  set_tests_properties(gui.error_messages PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir}"
-    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-ERRORS closed=ok opens=ok one-entry=ok message=ok empty-output=ok usable=ok no-new-message=ok solved=ok cells=ok warning=ok"
-    LABELS python TIMEOUT 300)
+  hemirad_gui_test(gui.error_messages 930 300
+    "HEMIRAD-GUI-ERRORS closed=ok opens=ok one-entry=ok message=ok empty-output=ok usable=ok no-new-message=ok solved=ok cells=ok warning=ok"
+    "" --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_error_messages.xml)
   # The vtkIdType properties (Rays, Seed, MemoryLimit, ViewFactorRaysPerPatch,
   # GlyphPatchIds, ViewFactorPatchIds) typed into the properties panel and
   # applied reach the filter (QtTesting playback gui_id_properties.xml, its
   # Python half gui_id_properties.py in the Python Shell).
-  add_test(NAME gui.id_properties
-    COMMAND ${HEMIRAD_XVFB_RUN} -a -n 970 -s "-screen 0 1280x1024x24"
-      ${HEMIRAD_PARAVIEW} --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_id_properties.xml --exit)
-  set_tests_properties(gui.id_properties PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${plugin_dir};HEMIRAD_TESTS=${CMAKE_CURRENT_SOURCE_DIR}"
-    PASS_REGULAR_EXPRESSION "HEMIRAD-GUI-IDS rays=ok seed=ok memory-limit=ok glyph-ids=ok view-factor-rays=ok view-factor-ids=ok glyph-ids-cleared=ok rays-as-typed=ok"
-    LABELS python TIMEOUT 300)
+  hemirad_gui_test(gui.id_properties 970 300
+    "HEMIRAD-GUI-IDS rays=ok seed=ok memory-limit=ok glyph-ids=ok view-factor-rays=ok view-factor-ids=ok glyph-ids-cleared=ok rays-as-typed=ok"
+    "HEMIRAD_TESTS=${CMAKE_CURRENT_SOURCE_DIR}"
+    --dr --test-script=${CMAKE_CURRENT_SOURCE_DIR}/gui_id_properties.xml)
 endif()
 
 # The stress corpus (tests/stress/), label stress.
