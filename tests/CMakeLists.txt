@@ -26,10 +26,12 @@ if(HEMIRAD_BUILD_PARAVIEW)
 endif()
 
 # A short libFuzzer run (about a minute, clang build in build-fuzz/): bad
-# bytes must be rejected cleanly, results finite, energy conserved.
+# bytes must be rejected cleanly, results finite, energy conserved. A fixed
+# seed and count of inputs, so that it is the same run on every machine; look
+# for new findings with scripts/fuzz.sh --seconds N (DEVELOPING.md).
 find_program(HEMIRAD_CLANGXX clang++)
 if(HEMIRAD_CLANGXX AND NOT HEMIRAD_SANITIZE AND NOT HEMIRAD_FUZZ)
-  add_test(NAME fuzz.short COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --seconds 60)
+  add_test(NAME fuzz.short COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --runs 100000 -seed=1)
   set_tests_properties(fuzz.short PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 

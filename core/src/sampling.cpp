@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <stdexcept>
+#include <string>
 
 namespace hemirad {
 
@@ -84,8 +86,33 @@ glm::dvec3 sampleTriangleBarycentric(double u1, double u2) {
   return {1.0 - s, s * (1.0 - u2), s * u2};
 }
 
-std::vector<uint64_t> systematicCounts(const std::vector<double>& weights, uint64_t total,
+namespace {
+
+// The weights times 2^-e, where 2^(e-1) <= max w < 2^e: they lie in [0, 1),
+// so their sum cannot overflow and total/sum cannot either, however small or
+// large the weights are (subnormal powers, say). A power of two scales without
+// rounding, so weights in the normal range give the very counts they gave
+// unscaled.
+std::vector<double> inUnitRange(const std::vector<double>& weights) {
+  double largest = 0.0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    if (!std::isfinite(weights[i]))
+      throw std::invalid_argument("systematicCounts: weight " + std::to_string(i) + " is " +
+                                  std::to_string(weights[i]));
+    largest = std::max(largest, weights[i]);
+  }
+  int e = 0;
+  std::frexp(largest, &e);
+  std::vector<double> scaled(weights.size());
+  for (size_t i = 0; i < weights.size(); ++i) scaled[i] = std::ldexp(weights[i], -e);
+  return scaled;
+}
+
+}  // namespace
+
+std::vector<uint64_t> systematicCounts(const std::vector<double>& rawWeights, uint64_t total,
                                        double offset) {
+  const std::vector<double> weights = inUnitRange(rawWeights);
   std::vector<uint64_t> counts(weights.size(), 0);
   double sum = 0.0;
   size_t last = weights.size();

@@ -134,6 +134,23 @@ TEST(Systematic, TotalsExactAndCountsFloorOrCeil) {
   }
 }
 
+TEST(Systematic, CountsDoNotDependOnTheWeightsRange) {
+  // Subnormal weights (total / sum overflowed: a fuzzed scene with powers of
+  // 1e-310) and weights whose sum overflows give the counts of the same
+  // weights in the normal range, offset by offset.
+  const std::vector<double> w = {3.0, 1.0, 0.0, 2.0, 5.0};
+  for (const int e : {-1072, 1021}) {
+    std::vector<double> scaled(w.size());
+    for (size_t i = 0; i < w.size(); ++i) scaled[i] = std::ldexp(w[i], e);
+    for (int k = 0; k < 1000; ++k)
+      ASSERT_EQ(systematicCounts(scaled, 1000003, (k + 0.5) / 1000),
+                systematicCounts(w, 1000003, (k + 0.5) / 1000))
+          << "2^" << e << ", offset " << k;
+  }
+  EXPECT_THROW(systematicCounts({1.0, HUGE_VAL}, 10, 0.5), std::invalid_argument);
+  EXPECT_THROW(systematicCounts({std::nan(""), 1.0}, 10, 0.5), std::invalid_argument);
+}
+
 TEST(Systematic, ExpectedCountsAreExact) {
   // Averaged over a uniform grid of offsets, the counts equal the expectation
   // (the offset is the only randomness; a grid of K offsets integrates the
