@@ -610,6 +610,18 @@ void ViewFactorRun::close() {
                             scene_.describePatch(first) + ")");
 }
 
+// When no symmetric scaling meets the targets (patches that see only each
+// other, e.g. two plates, and ask for a_1 t_1 != a_2 t_2), the factors
+// s_i s_j converge while the scales drift apart, each step by the targets'
+// ratio, until s_i overflows and inf * 0 gives NaN. The first patch whose
+// scale left [2^-256, 2^256] (n if none): the iteration stops there.
+size_t firstScaleOutOfRange(const std::vector<double>& s) {
+  const double low = std::ldexp(1.0, -256), high = std::ldexp(1.0, 256);
+  for (size_t i = 0; i < s.size(); ++i)
+    if (!(s[i] >= low && s[i] <= high)) return i;
+  return s.size();
+}
+
 // The symmetric scaling s_i <- sqrt(s_i t_i a_i / (G s)_i) of G_ij = a_i
 // F_ij (Knight's symmetric Sinkhorn iteration), until every row sum s_i (G
 // s)_i is within kClosureTolerance of t_i a_i.
@@ -633,8 +645,21 @@ void ViewFactorRun::scaleSymmetric(const std::vector<double>& target, std::vecto
         worst = std::max(worst, std::abs(s[i] * gs[i] / (target[i] * area_[i]) - 1.0));
     res_.closureIterations = it;
     if (worst <= kClosureTolerance) return;
+    std::vector<double> next = s;
     for (size_t i = 0; i < n; ++i)
-      if (gs[i] > 0.0 && target[i] > 0.0) s[i] = std::sqrt(s[i] * target[i] * area_[i] / gs[i]);
+      if (gs[i] > 0.0 && target[i] > 0.0) next[i] = std::sqrt(s[i] * target[i] * area_[i] / gs[i]);
+    const size_t drifted = firstScaleOutOfRange(next);
+    if (drifted < n) {
+      res_.warnings.push_back(
+          "closure stopped after " + std::to_string(it) + " iterations with a row sum " +
+          std::to_string(worst) +
+          " (relative) from its target: no reciprocal scaling meets every row's target (the "
+          "rows of " +
+          scene_.describePatch(static_cast<uint32_t>(drifted)) +
+          " and the patches it sees ask for sums that reciprocity cannot give together)");
+      return;
+    }
+    s.swap(next);
   }
   res_.closureIterations = kClosureIterations;
   res_.warnings.push_back("closure stopped after " + std::to_string(kClosureIterations) +

@@ -304,3 +304,35 @@ TEST(ViewFactors, RefusalsNameTheProblem) {
     EXPECT_NE(std::string(e.what()).find("MemoryLimit"), std::string::npos) << e.what();
   }
 }
+
+// Two patches that see only each other: a symmetric scaling meets both row
+// targets only if t_1 a_1 = t_2 a_2, which noise breaks. The scales then
+// drift apart (their product, the factor, settles), and with few rays the
+// drift overflowed to inf * 0 = NaN (a fuzzer's finding). The closure must
+// stop with finite factors and say that it could not meet the targets.
+TEST(ViewFactors, ClosureWithoutASymmetricScalingStaysFinite) {
+  const Scene scene(parallelSquares(1.0));
+  int inconsistent = 0;
+  for (uint64_t seed = 1; seed <= 64; ++seed) {
+    ViewFactorOptions o = options(4, EstimatorKind::Bidirectional, seed);
+    o.batches = 2;
+    auto s1 = sampler();
+    const ViewFactorResult open = computeViewFactors(scene, *s1, o);
+    const double t0 = 1.0 - open.sky[0] - open.backFace[0];
+    const double t1 = 1.0 - open.sky[1] - open.backFace[1];
+    o.closure = true;
+    auto s2 = sampler();
+    const ViewFactorResult r = computeViewFactors(scene, *s2, o);
+    for (size_t e = 0; e < r.entries(); ++e)
+      ASSERT_TRUE(std::isfinite(r.factor[e]) && std::isfinite(r.stdError[e])) << "seed " << seed;
+    ASSERT_TRUE(std::isfinite(r.largestCorrection)) << "seed " << seed;
+    if (r.entries() == 2 && t0 > 0.0 && t1 > 0.0 && std::abs(std::log(t0 / t1)) > std::log(1.5)) {
+      ++inconsistent;
+      // The factor settles at the geometric mean of what the two rows ask.
+      EXPECT_NEAR(factor(r, 0, 1).first, std::sqrt(t0 * t1), 1e-9) << "seed " << seed;
+      ASSERT_FALSE(r.warnings.empty()) << "seed " << seed;
+      EXPECT_NE(r.warnings[0].find("closure"), std::string::npos) << r.warnings[0];
+    }
+  }
+  EXPECT_GE(inconsistent, 3);  // the case was met
+}
