@@ -93,12 +93,13 @@ void excludeSource(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-// A ray from origin along dir, every field set, t in (0, inf).
-RTCRayHit newRayHit(const glm::dvec3& origin, const glm::dvec3& dir) {
+// A ray from origin (recentred coordinates, times toTracer for the ray
+// tracer's) along dir, every field set, t in (0, inf).
+RTCRayHit newRayHit(const glm::dvec3& origin, const glm::dvec3& dir, double toTracer) {
   RTCRayHit rh{};
-  rh.ray.org_x = static_cast<float>(origin.x);
-  rh.ray.org_y = static_cast<float>(origin.y);
-  rh.ray.org_z = static_cast<float>(origin.z);
+  rh.ray.org_x = static_cast<float>(origin.x * toTracer);
+  rh.ray.org_y = static_cast<float>(origin.y * toTracer);
+  rh.ray.org_z = static_cast<float>(origin.z * toTracer);
   rh.ray.dir_x = static_cast<float>(dir.x);
   rh.ray.dir_y = static_cast<float>(dir.y);
   rh.ray.dir_z = static_cast<float>(dir.z);
@@ -223,11 +224,18 @@ void Scene::validate(const SceneDescription& d) const {
       if (!(e >= 0.0) || !std::isfinite(e))
         throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
                          " is " + formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
-      // Emission times area, summed over the scene, must stay finite too.
+      // Emission times area, summed over the scene, must stay finite too;
+      // and squared (the variances) it must not underflow, which would leave
+      // a few bits of precision (subnormals) or none.
       if (e > 1e100)
         throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
                          " is " + formatValue(e) +
                          "; at most 1e100 W/m^2 keeps powers and variances finite");
+      if (e > 0.0 && e < 1e-100)
+        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
+                         " is " + formatValue(e) +
+                         "; it must be 0 or at least 1e-100 W/m^2, which keeps powers and "
+                         "variances from underflowing (rescale the units)");
     }
   }
 }
@@ -292,10 +300,18 @@ double Scene::recentre(const SceneDescription& d) {
   center_ = boundingBoxCentre(d, &half);
   double scale = std::max({half.x, half.y, half.z});
   if (!(scale > 0.0)) scale = 1.0;
-  // Embree works in float; beyond this the coordinates (and areas) overflow.
+  // Areas, powers and their variances are doubles in the input's units.
   if (!(scale < 1e30))
     throw InputError("the points span " + formatValue(2 * scale) +
-                     " units; at most 1e30 fits in the ray tracer's float coordinates");
+                     " units; at most 1e30 keeps areas and their variances finite "
+                     "(rescale the units)");
+  if (!(scale > 1e-30))
+    throw InputError("the points span " + formatValue(2 * scale) +
+                     " units; at least 1e-30 keeps areas and their variances from underflowing "
+                     "(rescale the units)");
+  int e = 0;
+  std::frexp(scale, &e);
+  toTracer_ = std::ldexp(1.0, -e);
   return scale;
 }
 
@@ -371,7 +387,8 @@ void Scene::buildBvh() {
       throwEmbree(bvh_->lastError.empty() ? "Embree: cannot allocate buffers" : bvh_->lastError);
     for (size_t t = 0; t < n; ++t)
       for (int k = 0; k < 3; ++k) {
-        for (int c = 0; c < 3; ++c) v[9 * t + 3 * k + c] = static_cast<float>(triVerts_[t][k][c]);
+        for (int c = 0; c < 3; ++c)
+          v[9 * t + 3 * k + c] = static_cast<float>(triVerts_[t][k][c] * toTracer_);
         idx[3 * t + k] = static_cast<unsigned>(3 * t + k);
       }
     rtcCommitGeometry(geom);
@@ -470,11 +487,11 @@ void Scene::findCoincidentPatches() {
     ctx.normal = triNormal_[t];
     ctx.twoSided = options_.twoSided;
     ctx.self = p;
-    ctx.lo = static_cast<float>(lift - tol);
-    ctx.hi = static_cast<float>(lift + tol);
+    ctx.lo = static_cast<float>((lift - tol) * toTracer_);
+    ctx.hi = static_cast<float>((lift + tol) * toTracer_);
     ctx.found = kNoPatch;
-    RTCRayHit rh = newRayHit(c + lift * triNormal_[t], -triNormal_[t]);
-    rh.ray.tfar = static_cast<float>(lift + 2.0 * tol);
+    RTCRayHit rh = newRayHit(c + lift * triNormal_[t], -triNormal_[t], toTracer_);
+    rh.ray.tfar = static_cast<float>((lift + 2.0 * tol) * toTracer_);
     rtcIntersect1(bvh_->scene, &ctx.base, &rh);
     if (ctx.found == kNoPatch) continue;
     for (const uint32_t q : {p, ctx.found})
@@ -500,7 +517,7 @@ uint32_t Scene::countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& di
   ctx.triPatch = triPatch_.data();
   ctx.exclude = excludePatch;
   ctx.seen = &seen;
-  RTCRayHit rh = newRayHit(origin, dir);
+  RTCRayHit rh = newRayHit(origin, dir, toTracer_);
   rtcIntersect1(bvh_->scene, &ctx.base, &rh);
   return static_cast<uint32_t>(seen.size());
 }
@@ -519,7 +536,7 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   ctx.backDistance = std::numeric_limits<float>::infinity();
   ctx.backPrim = 0;
 
-  RTCRayHit rh = newRayHit(origin, dir);
+  RTCRayHit rh = newRayHit(origin, dir, toTracer_);
   rtcIntersect1(bvh_->scene, &ctx.base, &rh);
   const bool front = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   // A front face within float rounding of the nearest back face wins.
@@ -527,12 +544,12 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   if (front && !(rh.ray.tfar > ctx.backDistance + tol)) {
     hit.patch = triPatch_[rh.hit.primID];
     hit.triangle = rh.hit.primID;
-    hit.distance = rh.ray.tfar;
+    hit.distance = rh.ray.tfar / toTracer_;
     hit.frontFace = true;
   } else if (ctx.backDistance < std::numeric_limits<float>::infinity()) {
     hit.patch = triPatch_[ctx.backPrim];
     hit.triangle = ctx.backPrim;
-    hit.distance = ctx.backDistance;
+    hit.distance = ctx.backDistance / toTracer_;
     hit.frontFace = false;
   }
   return hit;

@@ -4,8 +4,11 @@
 #include <limits>
 #include <set>
 
+#include "hemirad/criteria.h"
 #include "hemirad/sampler.h"
 #include "hemirad/solver.h"
+#include "hemirad/strategy.h"
+#include "hemirad/view_factors.h"
 #include "scenes.h"
 
 using namespace hemirad;
@@ -190,4 +193,44 @@ TEST(SceneGeometry, CoincidentCopiesAreFound) {
   test::addQuad(lifted, V(0, 0, 1e-3), V(0.5, 0, 1e-3), V(0.5, 0.5, 1e-3), V(0, 0.5, 1e-3), 2,
                 V(0.5), V(1), 9);
   EXPECT_EQ(Scene(lifted).coincidentPatchCount(), 0u);
+}
+
+// The ray tracer works in float; its triangle tests multiply three
+// coordinates, so a scene of 1e-14 units (a part in metres, say) gave NaN and
+// one of 1e15 lost its light. The Scene hands the tracer coordinates scaled
+// by a power of two: a scene scaled by a power of two gives bitwise the same
+// radiosity (W per unit^2, the same numbers) and view factors.
+TEST(SceneGeometry, ResultsDoNotDependOnTheUnits) {
+  const SceneDescription d = test::openBox();
+  CriterionOptions co;
+  co.maxLevel = 2;
+  auto solveAt = [&](double s, Strategy strategy) {
+    SceneDescription scaled = d;
+    for (auto& p : scaled.points) p *= s;
+    const Scene scene(scaled);
+    auto sampler = makeSampler(strategy, co, HemisphereOptions{});
+    SolverOptions o;
+    o.rays = 20000;
+    o.threads = 1;
+    ViewFactorOptions v;
+    v.raysPerPatch = 64;
+    v.threads = 1;
+    auto vfSampler = makeSampler(strategy, co, HemisphereOptions{});
+    return std::make_pair(solve(scene, *sampler, o).radiosity,
+                          computeViewFactors(scene, *vfSampler, v).factor);
+  };
+  for (const Strategy strategy : {Strategy::Uniform, Strategy::VisibleSurfaceNeighbours}) {
+    const auto reference = solveAt(1.0, strategy);
+    for (const int e : {-90, -45, 40, 90}) {
+      const auto scaled = solveAt(std::ldexp(1.0, e), strategy);
+      EXPECT_EQ(scaled.first, reference.first) << "radiosity, scale 2^" << e;
+      EXPECT_EQ(scaled.second, reference.second) << "view factors, scale 2^" << e;
+    }
+  }
+  // Beyond what doubles hold for areas and their variances: refused.
+  for (const double s : {1e-32, 1e32}) {
+    SceneDescription scaled = d;
+    for (auto& p : scaled.points) p *= s;
+    EXPECT_NE(errorOf(scaled).find("rescale the units"), std::string::npos) << errorOf(scaled);
+  }
 }

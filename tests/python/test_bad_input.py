@@ -81,6 +81,9 @@ rejected_with(set_material(parallel_squares(), "E", [[1, 1, 1], [0, float("-inf"
 rejected_with(set_material(parallel_squares(), "Emission", [1e300, 0.0]),
               ["cell 0: Emission array 'Emission' channel 0 is 1e+300", "at most 1e100"],
               "huge emission")
+rejected_with(set_material(parallel_squares(), "Emission", [1.0, 1e-200]),
+              ["cell 1: Emission array 'Emission' channel 0 is 1e-200",
+               "0 or at least 1e-100"], "emission whose square underflows")
 rejected_with(set_material(parallel_squares(), "Emission", [-1.0, 0.0]),
               ["cell 0: Emission array 'Emission' channel 0 is -1", "must be finite and >= 0"],
               "negative emission: what is accepted")

@@ -197,6 +197,13 @@ class Scene {
   size_t degeneratePatches_ = 0;
   size_t coincidentPatches_ = 0;
   glm::dvec3 center_{0.0};
+  // The ray tracer's coordinates are the recentred ones times toTracer_, a
+  // power of two that brings the scene's half-extent into [0.5, 1): Embree's
+  // float triangle tests multiply three coordinates, which underflowed below
+  // about 1e-12 units and overflowed above about 1e12 (light escaping, NaN).
+  // A power of two scales without rounding, so results do not depend on the
+  // units (bitwise, for units a power of two apart).
+  double toTracer_ = 1.0;
 
   struct Bvh;
   std::unique_ptr<Bvh> bvh_;
