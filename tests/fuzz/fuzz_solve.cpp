@@ -6,7 +6,9 @@
 // Inf in a result, a negative radiosity or factor, energy not conserved, a
 // cosine-sampled row that does not close) is a finding. The bytes are read
 // in a fixed order and the later choices come last, so the corpus's older
-// inputs (tests/fuzz/corpus) still make the scenes they were kept for.
+// inputs (tests/fuzz/corpus) still make the scenes they were kept for. The
+// last byte also sets the length unit, a power of two (2^-96 to 2^95): the
+// Scene's results do not change with it, bitwise, unless it is refused.
 //   scripts/fuzz.sh [--seconds N]      (builds build-fuzz/ with clang)
 #include <cmath>
 #include <cstdint>
@@ -43,6 +45,8 @@ class Bytes {
     return special[kind % 8];
   }
   double unit() { return byte() / 256.0; }
+  // The last byte, whatever has been read (0 for no bytes).
+  uint8_t lastByte() const { return n_ > 0 ? d_[n_ - 1] : 0; }
 
  private:
   const uint8_t* d_;
@@ -181,7 +185,12 @@ void checkViewFactors(Bytes& in, const hemirad::Scene& scene, const Choices& c) 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Bytes in(data, size);
   try {
-    const hemirad::SceneDescription d = readScene(in);
+    hemirad::SceneDescription d = readScene(in);
+    // The length unit, a power of two from the last byte (0: none): results
+    // must not depend on it (the Scene scales for its ray tracer).
+    const uint8_t unit = in.lastByte();
+    if (unit != 0)
+      for (auto& p : d.points) p *= std::ldexp(1.0, (static_cast<int>(unit) - 128) * 3 / 4);
     describe(d);
     const Choices c = readChoices(in);
     hemirad::Scene scene(d, c.scene);
