@@ -365,13 +365,19 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
   this->UpdateProgress(0.0);
   this->TakeSurface(given, run);
   if (!run.controller && run.input->GetNumberOfCells() == 0) {
+    this->LastSolve.reset();
     output->Initialize();
     return 1;
   }
   const bool solves = this->ViewFactors != static_cast<int>(hemirad::ViewFactorMode::Only);
-  if (!this->MakeSettings(run) || !this->GatherScene(run) || (solves && !this->Solve(run)) ||
-      !this->ComputeViewFactors(run))
+  if (!this->MakeSettings(run)) return 0;
+  const std::string key = this->SolveKey(given);
+  if (this->TakeLastSolve(key, run))
+    this->WarnAboutCells(run);
+  else if (!this->GatherScene(run) || (solves && !this->Solve(run)) ||
+           !this->ComputeViewFactors(run))
     return 0;
+  this->WarnAboutResults(run);
   try {
     this->WriteOutputs(run, output, glyphs, factors);
   } catch (const std::bad_alloc&) {
@@ -383,7 +389,55 @@ int vtkHemisphereRadiosity::RequestData(vtkInformation*, vtkInformationVector** 
     output->Initialize();
     return 0;
   }
+  if (!run.result.aborted && !run.viewFactors.aborted) {
+    this->LastSolve = std::make_unique<Run>(std::move(run));
+    this->LastSolveKey = key;
+  }
   return 1;
+}
+
+namespace {
+void appendValue(std::ostringstream& key, double v) { key << std::hexfloat << v; }
+void appendValue(std::ostringstream& key, int v) { key << v; }
+void appendValue(std::ostringstream& key, vtkIdType v) { key << v; }
+void appendValue(std::ostringstream& key, bool v) { key << v; }
+void appendValue(std::ostringstream& key, const std::string& v) { key << v.size() << ':' << v; }
+void appendValue(std::ostringstream& key, const std::vector<vtkIdType>& v) {
+  key << v.size() << ':';
+  for (const vtkIdType id : v) key << id << ',';
+}
+}  // namespace
+
+// The input by identity and modification time (a new object, or new data in
+// the same one, has a later MTime), then the value of every setting that
+// shapes the solve.
+std::string vtkHemisphereRadiosity::SolveKey(vtkDataSet* given) const {
+  std::ostringstream key;
+  key << static_cast<const void*>(given) << '@' << given->GetMTime();
+  for (const Property& p : Property::all()) {
+    if (!hemirad::settingShapesTheSolve(p.setting)) continue;
+    key << '|';
+    std::visit([&](auto member) { appendValue(key, this->*member); }, p.member);
+  }
+  return key.str();
+}
+
+bool vtkHemisphereRadiosity::TakeLastSolve(const std::string& key, Run& run) {
+  const bool mine = this->LastSolve && this->LastSolveKey == key;
+  // Every process redraws, or every process solves (the solve is collective).
+  const bool every = hemirad::adapter::firstError(run.controller, mine ? "" : "solve").empty();
+  std::unique_ptr<Run> last = std::move(this->LastSolve);
+  this->LastSolveKey.clear();
+  if (!every) return false;
+  run.local = std::move(last->local);
+  run.gathered = std::move(last->gathered);
+  run.memory = last->memory;
+  run.engineScene = std::move(last->engineScene);
+  run.sampler = std::move(last->sampler);
+  run.result = std::move(last->result);
+  run.viewFactors = std::move(last->viewFactors);
+  this->UpdateProgress(1.0);
+  return true;
 }
 
 void vtkHemisphereRadiosity::TakeSurface(vtkDataSet* given, Run& run) {
@@ -603,8 +657,6 @@ bool vtkHemisphereRadiosity::Solve(Run& run) {
   this->SetProgressText("Writing the output");
   this->UpdateProgress(1.0);
   this->SetProgressText(nullptr);
-  if (run.lead)
-    for (const auto& w : run.result.warnings) vtkWarningMacro(<< w << ".");
   return true;
 }
 
@@ -651,13 +703,15 @@ bool vtkHemisphereRadiosity::ComputeViewFactors(Run& run) {
     hemiradErrorMacro(<< error << (IsOutOfMemory(error) ? "." : ""));
     return false;
   }
-  if (run.viewFactors.aborted) {
-    vtkWarningMacro("View factors interrupted: none are output.");
-    return true;
-  }
-  if (run.lead)
-    for (const auto& w : run.viewFactors.warnings) vtkWarningMacro(<< w << ".");
+  if (run.viewFactors.aborted) vtkWarningMacro("View factors interrupted: none are output.");
   return true;
+}
+
+void vtkHemisphereRadiosity::WarnAboutResults(const Run& run) {
+  if (!run.lead) return;
+  for (const auto& w : run.result.warnings) vtkWarningMacro(<< w << ".");
+  if (!run.viewFactors.aborted)
+    for (const auto& w : run.viewFactors.warnings) vtkWarningMacro(<< w << ".");
 }
 
 void vtkHemisphereRadiosity::WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs,

@@ -463,8 +463,18 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
   bool Solve(Run& run);
   /// The view factors, when asked for (after the solve).
   bool ComputeViewFactors(Run& run);
+  /// The solve's and the view factors' warnings (process 0).
+  void WarnAboutResults(const Run& run);
   /// Port 0's cell and field arrays, port 1's glyphs.
   void WriteOutputs(const Run& run, vtkPolyData* output, vtkPolyData* glyphs, vtkTable* factors);
+
+  /// The input and every setting that shapes the solve
+  /// (hemirad::settingShapesTheSolve), as one string.
+  std::string SolveKey(vtkDataSet* given) const;
+  /// Collective: moves the last finished solve into run when its key is
+  /// `key` on every process, and returns true; otherwise frees it (before a
+  /// new solve allocates) and returns false.
+  bool TakeLastSolve(const std::string& key, Run& run);
 
   /// The value clamped to the table's range of setting `name`; a clamped
   /// request is recorded for the report (see hemiradSettingMacro).
@@ -491,6 +501,13 @@ class HEMIRADFILTERS_EXPORT vtkHemisphereRadiosity : public vtkPolyDataAlgorithm
 
   /// Drops the executive's dump after this filter's errors (hemiradErrorMacro).
   std::unique_ptr<hemirad::adapter::FailureReport> Failures;
+
+  /// The last finished (not interrupted) solve and its SolveKey: a change of
+  /// Color or Glyphs settings alone redraws from it instead of solving again.
+  /// It holds the solve's memory (the Scene, the sampler, the results) until
+  /// the next update that needs a new solve, or the filter's deletion.
+  std::unique_ptr<Run> LastSolve;
+  std::string LastSolveKey;
 
   struct Clamp {
     double requested, used, min, max;

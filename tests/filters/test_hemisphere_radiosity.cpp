@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "hemirad/criteria.h"
@@ -224,6 +225,69 @@ TEST(HemisphereRadiosity, GlyphPortHasHemispheresOnlyWhenTheStrategySubdivides) 
   EXPECT_GT(visible.output(1)->GetNumberOfCells(), 0);
   EXPECT_NE(visible.output(1)->GetCellData()->GetArray("Density"), nullptr);
   EXPECT_EQ(uniform.output(1)->GetNumberOfCells(), 0);
+}
+
+// A Color or Glyphs setting (or NumberOfThreads) changed alone redraws from
+// the last solve; any other setting, or new input data, solves again. The
+// solve's progress events tell the two apart: a redraw sends at most four
+// (the executive's two and the filter's), this solve about a hundred.
+TEST(HemisphereRadiosity, DisplaySettingsRedrawTheLastSolve) {
+  vtkNew<vtkCornellBoxSource> box;
+  box->SetResolution(2);
+  vtkNew<vtkHemisphereRadiosity> filter;
+  filter->SetInputConnection(box->GetOutputPort());
+  filter->SetStrategy(static_cast<int>(hemirad::Strategy::VisibleSurface));
+  filter->SetMaxLevel(2);
+  filter->SetRays(30000);
+  Messages messages;
+  messages.watch(filter);
+  int events = 0;
+  vtkNew<vtkCallbackCommand> count;
+  count->SetClientData(&events);
+  count->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  filter->AddObserver(vtkCommand::ProgressEvent, count);
+  auto update = [&]() {
+    events = 0;
+    EXPECT_EQ(filter->GetExecutive()->Update(), 1);
+    vtkPolyData* out = filter->GetOutput(0);
+    return std::make_tuple(bytes(out->GetCellData()->GetArray("Radiosity")),
+                           bytes(out->GetCellData()->GetArray("RadiosityColor")),
+                           filter->GetOutput(1)->GetNumberOfCells(), events);
+  };
+  const auto [b0, c0, g0, solve] = update();
+  ASSERT_GT(solve, 20);
+  const size_t warnings = messages.warnings.size();
+
+  filter->SetExposure(1.0);  // Color: redrawn, brighter, the same radiosity
+  const auto [b1, c1, g1, e1] = update();
+  EXPECT_LE(e1, 4);
+  EXPECT_EQ(b1, b0);
+  EXPECT_NE(c1, c0);
+  EXPECT_EQ(messages.warnings.size(), 2 * warnings);  // the solve's warnings again
+
+  filter->SetGlyphCount(1);  // Glyphs: fewer hemispheres, from the same sampler
+  filter->SetNumberOfThreads(1);
+  const auto [b2, c2, g2, e2] = update();
+  EXPECT_LE(e2, 4);
+  EXPECT_EQ(b2, b0);
+  EXPECT_EQ(c2, c1);
+  EXPECT_LT(g2, g0);
+  EXPECT_GT(g2, 0);
+
+  filter->SetSeed(7);  // shapes the solve: solved again
+  const auto [b3, c3, g3, e3] = update();
+  EXPECT_GT(e3, 20);
+  EXPECT_NE(b3, b0);
+
+  box->SetResolution(3);  // new input data: solved again
+  const auto [b4, c4, g4, e4] = update();
+  EXPECT_GT(e4, 20);
+  EXPECT_NE(b4.size(), b3.size());
+
+  filter->SetExposure(0.0);  // and the new solve is kept in turn
+  const auto [b5, c5, g5, e5] = update();
+  EXPECT_LE(e5, 4);
+  EXPECT_EQ(b5, b4);
 }
 
 TEST(HemisphereRadiosity, ClampedPropertiesAreReportedInOneWarning) {

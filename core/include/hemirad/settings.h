@@ -270,6 +270,15 @@ static_assert(std::size(kSettings) == static_cast<size_t>(Setting::Count),
 
 constexpr const SettingSpec& settingSpec(Setting s) { return kSettings[static_cast<size_t>(s)]; }
 
+/// Whether the setting changes what a solve computes. The groups Color and
+/// Glyphs only shape what is shown of a finished solve, and Resources
+/// (NumberOfThreads: bitwise the same results on any number; MemoryLimit:
+/// only refuses) neither: a filter may keep its solve when only these change.
+constexpr bool settingShapesTheSolve(Setting s) {
+  const std::string_view group = settingSpec(s).group;
+  return group != "Color" && group != "Glyphs" && group != "Resources";
+}
+
 /// The default of a numeric, boolean or choice setting, as T (Choice: its
 /// index; use it as the enum of the choice).
 template <class T>
