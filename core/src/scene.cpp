@@ -112,6 +112,31 @@ RTCRayHit newRayHit(const glm::dvec3& origin, const glm::dvec3& dir, double toTr
   return rh;
 }
 
+// The first problem of patch p's materials, "" when there is none.
+std::string materialError(const SceneDescription& d, size_t p) {
+  for (int c = 0; c < 3; ++c) {
+    const double r = d.reflectance[p][c];
+    if (!(r >= 0.0 && r < 1.0))
+      return d.reflectanceName + " channel " + std::to_string(c) + " is " + formatValue(r) +
+             "; it must be in [0, 1) (1 or more would create energy)";
+    const double e = d.emission[p][c];
+    if (!(e >= 0.0) || !std::isfinite(e))
+      return d.emissionName + " channel " + std::to_string(c) + " is " + formatValue(e) +
+             "; it must be finite and >= 0 (W/m^2)";
+    // Emission times area, summed over the scene, must stay finite too; and
+    // squared (the variances) it must not underflow, which would leave a few
+    // bits of precision (subnormals) or none.
+    if (e > 1e100)
+      return d.emissionName + " channel " + std::to_string(c) + " is " + formatValue(e) +
+             "; at most 1e100 W/m^2 keeps powers and variances finite";
+    if (e > 0.0 && e < 1e-100)
+      return d.emissionName + " channel " + std::to_string(c) + " is " + formatValue(e) +
+             "; it must be 0 or at least 1e-100 W/m^2, which keeps powers and variances from "
+             "underflowing (rescale the units)";
+  }
+  return {};
+}
+
 }  // namespace
 
 struct Scene::Bvh {
@@ -213,31 +238,23 @@ void Scene::validate(const SceneDescription& d) const {
       throw InputError("point " + std::to_string(v) + " (of " +
                        label(d.trianglePatch[firstUse[v]]) + ") has a non-finite coordinate " +
                        formatVec(d.points[v]) + "; every coordinate must be finite");
+  // Every patch is checked, so that the message names the bad cell of the
+  // lowest id (patches come in the filter's canonical order) and counts the rest.
+  size_t bad = 0, first = 0;
+  std::string firstError;
   for (size_t p = 0; p < nPatches; ++p) {
-    for (int c = 0; c < 3; ++c) {
-      const double r = d.reflectance[p][c];
-      if (!(r >= 0.0 && r < 1.0))
-        throw InputError(label(p) + ": " + d.reflectanceName + " channel " + std::to_string(c) +
-                         " is " + formatValue(r) +
-                         "; it must be in [0, 1) (1 or more would create energy)");
-      const double e = d.emission[p][c];
-      if (!(e >= 0.0) || !std::isfinite(e))
-        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
-                         " is " + formatValue(e) + "; it must be finite and >= 0 (W/m^2)");
-      // Emission times area, summed over the scene, must stay finite too;
-      // and squared (the variances) it must not underflow, which would leave
-      // a few bits of precision (subnormals) or none.
-      if (e > 1e100)
-        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
-                         " is " + formatValue(e) +
-                         "; at most 1e100 W/m^2 keeps powers and variances finite");
-      if (e > 0.0 && e < 1e-100)
-        throw InputError(label(p) + ": " + d.emissionName + " channel " + std::to_string(c) +
-                         " is " + formatValue(e) +
-                         "; it must be 0 or at least 1e-100 W/m^2, which keeps powers and "
-                         "variances from underflowing (rescale the units)");
+    std::string e = materialError(d, p);
+    if (e.empty()) continue;
+    if (bad++ == 0 || (!d.patchLabel.empty() && d.patchLabel[p] < d.patchLabel[first])) {
+      first = p;
+      firstError = std::move(e);
     }
   }
+  if (bad > 1)
+    firstError += " (and " + std::to_string(bad - 1) + " other " +
+                  (d.patchLabel.empty() ? "patch" : "cell") + (bad > 2 ? "s" : "") +
+                  " with a bad material)";
+  if (bad > 0) throw InputError(label(first) + ": " + firstError);
 }
 
 void Scene::buildPatches(const SceneDescription& d) {

@@ -37,6 +37,24 @@ TEST(SceneInput, RejectsReflectanceOutsideZeroOne) {
   EXPECT_NE(errorOf(d).find("is nan"), std::string::npos) << errorOf(d);
 }
 
+// Patches come in the filter's canonical order, not in cell order: the
+// message names the bad cell of the lowest id, and counts the others.
+TEST(SceneInput, BadMaterialsNameTheLowestCellAndCountTheRest) {
+  SceneDescription d = hemirad::test::furnace(2, 0.5, 1.0);
+  for (size_t p = 0; p < d.reflectance.size(); ++p)
+    d.patchLabel.push_back(static_cast<int64_t>(100 - p));
+  d.reflectance[3] = glm::dvec3(1.5);
+  d.emission[7] = glm::dvec3(-1.0);
+  d.reflectance[9] = glm::dvec3(2.0);
+  const std::string m = errorOf(d);
+  EXPECT_EQ(m.rfind("cell 91: Reflectance channel 0 is 2;", 0), 0u) << m;
+  EXPECT_NE(m.find("(and 2 other cells with a bad material)"), std::string::npos) << m;
+  d.reflectance[9] = glm::dvec3(0.5);
+  d.reflectance[3] = glm::dvec3(0.5);
+  EXPECT_EQ(errorOf(d).find("other"), std::string::npos) << errorOf(d);
+  EXPECT_EQ(errorOf(d).rfind("cell 93: Emission channel 0 is -1;", 0), 0u) << errorOf(d);
+}
+
 TEST(SceneInput, RejectsBadEmission) {
   SceneDescription d = hemirad::test::parallelSquares(1);
   d.emission[0] = glm::dvec3(1, -2, 1);

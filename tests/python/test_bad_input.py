@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from hemirad import vtkHemisphereRadiosity
+from hemirad import vtkCornellBoxSource, vtkHemisphereRadiosity
 from testing import Messages, cell_array, check, field, finish, parallel_squares, polydata
 from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.util.numpy_support import numpy_to_vtk
@@ -84,6 +84,18 @@ rejected_with(set_material(parallel_squares(), "Emission", [1e300, 0.0]),
 rejected_with(set_material(parallel_squares(), "Emission", [1.0, 1e-200]),
               ["cell 1: Emission array 'Emission' channel 0 is 1e-200",
                "0 or at least 1e-100"], "emission whose square underflows")
+# Several bad cells: the lowest id is named (the filter orders patches by a
+# key of their own, not by cell id), and the others are counted.
+source = vtkCornellBoxSource()
+source.Update()
+box = vtkPolyData()
+box.DeepCopy(source.GetOutput())
+reflectance = box.GetCellData().GetArray("Reflectance")
+for cell in (57, 3, 21):
+    reflectance.SetTuple3(cell, 0.5, 1.25, 0.5)
+rejected_with(box, ["cell 3: Reflectance array 'Reflectance' channel 1 is 1.25",
+                    "(and 2 other cells with a bad material)"],
+              "three bad cells: the lowest named, the rest counted")
 rejected_with(set_material(parallel_squares(), "Emission", [-1.0, 0.0]),
               ["cell 0: Emission array 'Emission' channel 0 is -1", "must be finite and >= 0"],
               "negative emission: what is accepted")
