@@ -28,6 +28,8 @@
 //   hemirad_bench_geometry_checks [rays[,rays...]] [repeats]   (CSV on stdout)
 #include "../core/src/geometry_checks.h"
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -95,14 +97,16 @@ detail::LightTallies talliesOf(const SolverResult& r, bool insideOut) {
   return t;
 }
 
-// Seconds per call of the checks (mean over calls of at least 0.2 s in
-// all); `warnings` gets what they said.
+// Seconds per call of the checks on `threads` threads, as solve() makes it
+// (mean over calls of at least 0.2 s in all); `warnings` gets what they said.
 double timeChecks(const Scene& scene, const SolverResult& r, const detail::LightTallies& t,
-                  std::vector<std::string>& warnings) {
+                  int threads, std::vector<std::string>& warnings) {
+  tbb::task_arena arena(threads);
   const auto start = Clock::now();
   int calls = 0;
   do {
-    warnings = detail::geometryWarnings(scene, r.energy, t, r.transportRayCount);
+    arena.execute(
+        [&] { warnings = detail::geometryWarnings(scene, r.energy, t, r.transportRayCount); });
     ++calls;
   } while (seconds(start) < 0.2 || calls < 3);
   return seconds(start) / calls;
@@ -219,7 +223,7 @@ Row measure(const Scene& scene, bool insideOut, uint64_t rays, int threads, cons
   Row row;
   row.solve = r.seconds;
   row.rays = r.transportRayCount;
-  row.checks = timeChecks(scene, r, talliesOf(r, insideOut), said);
+  row.checks = timeChecks(scene, r, talliesOf(r, insideOut), threads, said);
   said.erase(
       std::remove_if(said.begin(), said.end(), [](auto& w) { return !isGeometryWarning(w); }),
       said.end());

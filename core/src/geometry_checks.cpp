@@ -1,7 +1,11 @@
 #include "geometry_checks.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <glm/geometric.hpp>
 #include <sstream>
 
@@ -41,6 +45,24 @@ Lost lostShooters(const Scene& scene, const LightTallies& t, bool emittersOnly, 
   return lost;
 }
 
+// How many of kProbeRays fixed cosine-distributed directions from the back
+// side of patch p meet a patch.
+size_t probeBackSide(const Scene& scene, uint32_t p) {
+  const Patch& P = scene.patch(p);
+  const Frame frame(-P.normal);
+  const glm::dvec3 origin = 2.0 * P.centroid - scene.probeOrigin(p);
+  size_t met = 0;
+  for (unsigned r = 0; r < kProbeRays; ++r) {
+    // A Fibonacci spiral on the disc, lifted to the hemisphere.
+    const double u = (r + 0.5) / kProbeRays, phi = 2.399963229728653 * r;
+    const double s = std::sqrt(u);
+    const glm::dvec3 d =
+        s * std::cos(phi) * frame.t + s * std::sin(phi) * frame.b + std::sqrt(1.0 - u) * frame.n;
+    met += scene.trace(origin, glm::normalize(d), p).patch != kNoPatch;
+  }
+  return met;
+}
+
 // Whether rays from the back sides of the patches stay inside the mesh
 // (kEnclosedShare of the probes meet a patch): the mesh looks closed there.
 bool backSidesEnclosed(const Scene& scene, uint64_t transportRays) {
@@ -53,22 +75,17 @@ bool backSidesEnclosed(const Scene& scene, uint64_t transportRays) {
                                               static_cast<double>(kProbeRays));
   const size_t patches = std::clamp<size_t>(affordable, kMinProbePatches, kProbePatches);
   const size_t step = std::max<size_t>(1, probed.size() / patches);
-  size_t rays = 0, met = 0;
-  for (size_t k = 0; k < probed.size(); k += step) {
-    const uint32_t p = probed[k];
-    const Patch& P = scene.patch(p);
-    const Frame frame(-P.normal);
-    const glm::dvec3 origin = 2.0 * P.centroid - scene.probeOrigin(p);
-    for (unsigned r = 0; r < kProbeRays; ++r) {
-      // Fixed cosine-distributed directions (a Fibonacci spiral on the disc).
-      const double u = (r + 0.5) / kProbeRays, phi = 2.399963229728653 * r;
-      const double s = std::sqrt(u);
-      const glm::dvec3 d =
-          s * std::cos(phi) * frame.t + s * std::sin(phi) * frame.b + std::sqrt(1.0 - u) * frame.n;
-      met += scene.trace(origin, glm::normalize(d), p).patch != kNoPatch;
-      ++rays;
-    }
-  }
+  const size_t count = (probed.size() + step - 1) / step;
+  // In parallel (the solve's threads): a sum of counts, the same on any number.
+  const size_t met = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, count, 4), size_t{0},
+      [&](const tbb::blocked_range<size_t>& range, size_t sum) {
+        for (size_t k = range.begin(); k < range.end(); ++k)
+          sum += probeBackSide(scene, probed[k * step]);
+        return sum;
+      },
+      std::plus<size_t>());
+  const size_t rays = count * kProbeRays;
   return met >= kEnclosedShare * rays;
 }
 

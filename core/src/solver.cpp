@@ -164,8 +164,8 @@ SolverResult Solve::run() {
   tbb::task_arena arena(threads);
   arena.execute([&] {
     if (prepare()) runBatches();
+    finish();  // its geometry checks trace in parallel too
   });
-  finish();
   res_.seconds = since(std::chrono::steady_clock::now());
   return res_;
 }
