@@ -475,8 +475,12 @@ glm::dvec3 BatchRunner::nextEventRay(const IterationPlan& plan, uint32_t j, cons
   }
   if (!(cosJ > 0.0 && cosL > 0.0)) return glm::dvec3(0.0);
   const glm::dvec3 origin = from.position + (side * scene_.triangleOffset(from.triangle)) * nj;
-  const Hit hit = scene_.traceFrom(j, from, origin, dir);
-  if (hit.patch != y.patch || !hit.frontFace || std::abs(hit.distance - r) > 1e-3 * r)
+  // A shadow ray that stops short of y by what float rounding can move y's
+  // plane along the ray. Asking the ray to meet y's triangle instead lost
+  // the rays aimed near its edges (float directions miss a small triangle):
+  // 38% of the direct light of an emitter 1e-6 of the scene wide.
+  const double margin = 4.0 * scene_.triangleOffset(y.triangle) / cosL;
+  if (scene_.occludedFrom(j, from, origin, dir, glm::length(y.position - origin) - margin))
     return glm::dvec3(0.0);
   const double g = cosJ * cosL / (kPi * r2);
   const double pL = static_cast<double>(plan.counts[y.patch]) * g / shootingArea_[y.patch] *

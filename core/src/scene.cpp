@@ -539,6 +539,24 @@ uint32_t Scene::countPatchesAlong(const glm::dvec3& origin, const glm::dvec3& di
   return static_cast<uint32_t>(seen.size());
 }
 
+bool Scene::occluded(const glm::dvec3& origin, const glm::dvec3& dir, double distance,
+                     uint32_t excludePatch, uint32_t excludeTriangle) const {
+  if (triVerts_.empty() || !(distance > 0.0)) return false;
+  ExcludeContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = excludeSource;
+  ctx.triPatch = triPatch_.data();
+  ctx.excludePatch = excludePatch;
+  ctx.excludeTriangle = excludeTriangle;
+  ctx.oneSided = false;  // a back face blocks as a front face does
+  ctx.backDistance = std::numeric_limits<float>::infinity();
+  ctx.backPrim = 0;
+  RTCRayHit rh = newRayHit(origin, dir, toTracer_);
+  rh.ray.tfar = static_cast<float>(distance * toTracer_);
+  rtcOccluded1(bvh_->scene, &ctx.base, &rh.ray);
+  return rh.ray.tfar < 0.0f;  // Embree sets -inf when something is met
+}
+
 Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t excludePatch,
                  uint32_t excludeTriangle) const {
   Hit hit;

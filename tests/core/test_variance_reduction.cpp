@@ -253,3 +253,32 @@ TEST(VarianceReduction, ControlVariateIsUnbiasedWhereTheSceneIsOpen) {
     }
   }
 }
+
+// A closed box (every wall rho = 0.5) lit by an emitter 1e-6 wide: the walls
+// receive Phi / (1 - rho) in all. The next-event rays asked to meet the
+// emitter's triangle, which float directions aimed near its edges missed:
+// 38% of the direct light was lost, with a tiny error bar and no warning.
+TEST(VarianceReduction, DirectLightReachesATinyEmitter) {
+  using V = glm::dvec3;
+  const double rho = 0.5, side = 1e-6, power = 1.0;
+  SceneDescription d = test::furnace(2, rho, 0.0);
+  const V c(0.5, 0.5, 0.999);
+  test::addQuad(d, c + V(-side / 2, -side / 2, 0), c + V(-side / 2, side / 2, 0),
+                c + V(side / 2, side / 2, 0), c + V(side / 2, -side / 2, 0), 1, V(rho),
+                V(power / (side * side)), 6);  // faces -z, into the box
+  Scene scene(d);
+  for (const bool direct : {true, false}) {
+    UniformSampler sampler;
+    SolverOptions o;
+    o.rays = 200000;
+    o.directLight = direct;
+    const SolverResult r = solve(scene, sampler, o);
+    double received = 0.0, bound = 0.0;  // sum of A H and of A SE(H)
+    for (uint32_t i = 0; i < scene.patchCount(); ++i) {
+      received += scene.patch(i).area * r.irradiance[i].x;
+      bound += scene.patch(i).area * r.radiosityStdError[i].x / rho;
+    }
+    EXPECT_NEAR(received, power / (1.0 - rho), 5.0 * bound) << "direct light " << direct;
+    EXPECT_LT(bound, 0.02);  // the test can tell 38% of the direct light
+  }
+}

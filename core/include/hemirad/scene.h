@@ -174,6 +174,15 @@ class Scene {
                 const glm::dvec3& dir) const {
     return trace(origin, dir, patches_[p].planar ? p : kNoPatch, from.triangle);
   }
+  /// Whether any face, front or back, lies on origin + t*dir for t in (0,
+  /// distance), ignoring what trace() ignores: a shadow ray.
+  bool occluded(const glm::dvec3& origin, const glm::dvec3& dir, double distance,
+                uint32_t excludePatch, uint32_t excludeTriangle = kNoPatch) const;
+  /// occluded() for a ray leaving point `from` of patch `p` (as traceFrom).
+  bool occludedFrom(uint32_t p, const SurfacePoint& from, const glm::dvec3& origin,
+                    const glm::dvec3& dir, double distance) const {
+    return occluded(origin, dir, distance, patches_[p].planar ? p : kNoPatch, from.triangle);
+  }
 
  private:
   void validate(const SceneDescription& d) const;
