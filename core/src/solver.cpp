@@ -100,6 +100,8 @@ class Solve {
   bool prepare();
   void runBatches();
   void runToTarget(detail::BatchRunner& runner, uint64_t transport);
+  /// The target was met in spread, not in the light still unshot.
+  void warnUnshotBias();
   bool runBatch(detail::BatchRunner& runner, uint32_t b, uint64_t budget, const std::string& phase);
   void restartSeries();
   void merge(uint32_t batch, const BatchOutput& o);
@@ -298,11 +300,16 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
       restartSeries();
       continue;
     }
-    if (done_ < least) continue;
+    // Two batches at least: one has no spread, so no error estimate.
+    if (done_ < std::max<uint32_t>(least, 2)) continue;
     const double e = res_.estimatedError =
         relativeError(scene_.patches(), res_.radiosity, m2_, done_);
     if (e <= opt_.targetError) {
-      res_.targetReached = true;
+      // Below the target in spread, but if the batches still leave more than
+      // a tenth of the target unshot (and could not be made larger, above),
+      // that bias is not in the estimate: the target is not reached.
+      res_.targetReached = notConverged_ == 0 || worstUnshot_ <= kUnshotShare * opt_.targetError;
+      if (!res_.targetReached) warnUnshotBias();
       return;
     }
     const double need = done_ * (e / opt_.targetError) * (e / opt_.targetError);
@@ -315,6 +322,20 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
     restartSeries();
   }
   if (!res_.aborted) warnTargetMissed(seriesRays, left >= size);
+}
+
+void Solve::warnUnshotBias() {
+  std::ostringstream s;
+  s << "TargetError " << formatNumber(opt_.targetError) << " not reached: the estimated error is "
+    << formatNumber(res_.estimatedError) << ", but the batches left up to "
+    << formatNumber(worstUnshot_)
+    << " of the emitted power unshot, a bias the estimate does not show ("
+    << (iterationsReached_
+            ? "MaxIterations " + std::to_string(opt_.maxIterations) +
+                  " stopped them; raise MaxIterations or Rays"
+            : "Rays " + std::to_string(opt_.rays) + " is too few for larger batches; raise Rays")
+    << ")";
+  res_.warnings.push_back(s.str());
 }
 
 // A new series of batches: the merged state starts afresh.
@@ -343,6 +364,9 @@ void Solve::warnTargetMissed(uint64_t seriesRays, bool batchLimit) {
   if (done_ >= 2 && e > 0.0)
     s << "; about " << formatNumber(static_cast<double>(seriesRays) * (e / t) * (e / t))
       << " rays would reach it (raise Rays)";
+  if (notConverged_ > 0 && worstUnshot_ > kUnshotShare * t)
+    s << "; the batches also left up to " << formatNumber(worstUnshot_)
+      << " of the emitted power unshot, a bias the estimate does not show";
   res_.warnings.push_back(s.str());
 }
 

@@ -184,3 +184,30 @@ TEST(TargetError, TwoFacingSquaresReachTheirAnalyticRadiosity) {
     EXPECT_LT(std::sqrt(e2 / (3.0 * r.radiosity.size())) / B, 1.25 * target);
   }
 }
+
+// Too few rays for the patches: every batch stops with most of the light
+// unshot, and the spread of such batches is small. That was reported as
+// "target reached" with the radiosity an eighth of the true one.
+TEST(TargetError, UnshotLightIsNotAReachedTarget) {
+  // Two facing unit squares of 100 x 100 patches, one emitting: the
+  // emitters' radiosity is nearly exact, which keeps the estimate low.
+  using V = glm::dvec3;
+  SceneDescription d;
+  test::addQuad(d, V(0, 0, 0), V(1, 0, 0), V(1, 1, 0), V(0, 1, 0), 100, V(0.5), V(1), 0);
+  test::addQuad(d, V(0, 0, 1), V(0, 1, 1), V(1, 1, 1), V(1, 0, 1), 100, V(0.5), V(0), 1);
+  const Scene scene(d);
+  UniformSampler sampler;
+  SolverOptions o = options(0.05, 20000, 1);
+  const SolverResult r = solve(scene, sampler, o);
+  ASSERT_GT(r.worstUnshotFraction, 0.5);  // the case: most light unshot
+  EXPECT_FALSE(r.targetReached);
+  bool said = false;
+  for (const auto& w : r.warnings)
+    said = said || (w.find("TargetError 0.05 not reached") != std::string::npos &&
+                    w.find("unshot") != std::string::npos);
+  EXPECT_TRUE(said) << (r.warnings.empty() ? "" : r.warnings.front());
+  // One ray: one batch, no spread, no estimate: not reached either.
+  o.rays = 1;
+  const SolverResult one = solve(scene, sampler, o);
+  EXPECT_FALSE(one.targetReached);
+}
