@@ -102,6 +102,7 @@ class Solve {
   void runToTarget(detail::BatchRunner& runner, uint64_t transport);
   /// The target was met in spread, not in the light still unshot.
   void warnUnshotBias();
+  std::string noLightWarning() const;
   bool runBatch(detail::BatchRunner& runner, uint32_t b, uint64_t budget, const std::string& phase);
   void restartSeries();
   void merge(uint32_t batch, const BatchOutput& o);
@@ -324,6 +325,19 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
   if (!res_.aborted) warnTargetMissed(seriesRays, left >= size);
 }
 
+// No power enters the scene: no emission at all, or only on patches
+// without area (they keep Radiosity = Emission and light nothing).
+std::string Solve::noLightWarning() const {
+  uint32_t emitters = 0, first = kNoPatch;
+  for (uint32_t i = 0; i < scene_.patchCount(); ++i)
+    if (sum3(scene_.patch(i).emission) > 0.0 && emitters++ == 0) first = i;
+  if (emitters == 0) return "no patch emits light: every radiosity is zero";
+  return "no light enters the scene: the " + std::to_string(emitters) +
+         (emitters == 1 ? " patch that emits has" : " patches that emit have") +
+         " zero area (the first: " + scene_.describePatch(first) +
+         "); every other radiosity is zero";
+}
+
 void Solve::warnUnshotBias() {
   std::ostringstream s;
   s << "TargetError " << formatNumber(opt_.targetError) << " not reached: the estimated error is "
@@ -435,8 +449,7 @@ void Solve::finish() {
   res_.converged = done_ > 0 && notConverged_ == 0 && !res_.aborted;
   res_.worstUnshotFraction = worstUnshot_;
   res_.tracedRayCount = res_.subdivisionRayCount + tracedRays_;
-  if (!(scene_.totalEmittedPowerSum() > 0.0))
-    res_.warnings.push_back("no patch emits light: every radiosity is zero");
+  if (!(scene_.totalEmittedPowerSum() > 0.0)) res_.warnings.push_back(noLightWarning());
   if (scene_.coincidentPatchCount() > 0) warnCoincident();
   if (done_ > 0 && !res_.aborted)
     for (auto& w : detail::geometryWarnings(scene_, res_.energy, tallies_, res_.transportRayCount))
@@ -475,8 +488,10 @@ void Solve::warnNotConverged() {
   s << "unshot power is above ConvergenceThreshold " << opt_.convergenceThreshold << " in "
     << notConverged_ << " of " << done_ << " batches (the worst stopped with "
     << formatNumber(worstUnshot_) << " of its emitted power unshot; mean over batches "
-    << formatNumber(sum3(res_.energy.unshot) / std::max(1e-300, sum3(res_.energy.emitted))) << ", "
-    << formatNumber(sum3(res_.energy.unshot)) << " W): stopped because ";
+    << formatNumber(sum3(res_.energy.unshot) / std::max(1e-300, sum3(res_.energy.emitted)))
+    << ", that is (" << formatNumber(res_.energy.unshot.x) << ", "
+    << formatNumber(res_.energy.unshot.y) << ", " << formatNumber(res_.energy.unshot.z)
+    << ") W in R, G, B): stopped because ";
   if (budgetSpent_ && iterationsReached_)
     s << "the ray budget (Rays) was spent in some batches and " << iterationBound
       << " was reached in others; radiosity misses that power (raise Rays and MaxIterations)";

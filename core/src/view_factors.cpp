@@ -202,9 +202,6 @@ void ViewFactorRun::checkOptions() const {
     error = "the view factors' distribution owns " +
             std::to_string(opt_.distribution.owned.size()) + " patches; the scene has " +
             std::to_string(scene_.patchCount());
-  if (error.empty() && opt_.raysPerPatch < opt_.batches)
-    error = "ViewFactorRaysPerPatch is " + std::to_string(opt_.raysPerPatch) +
-            "; it must be at least Batches (" + std::to_string(opt_.batches) + ")";
   if (!error.empty()) throw std::invalid_argument(error);
 }
 

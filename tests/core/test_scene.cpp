@@ -113,6 +113,20 @@ TEST(SceneInput, NoEmitterGivesZeroAndAWarning) {
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("no patch emits"), std::string::npos);
   EXPECT_EQ(r.energy.balanceError(), 0.0);
+  // The only emitter has no area: it keeps its Radiosity = Emission, so
+  // "no patch emits" would be wrong; the warning names it.
+  SceneDescription flat = hemirad::test::parallelSquares(1);
+  flat.patchLabel = {4, 5};
+  flat.emission[1] = glm::dvec3(0.0);
+  for (int v = 0; v < 4; ++v) flat.points[v] = glm::dvec3(0.5, 0.5, 0.0);  // the emitter's
+  Scene fs(flat);
+  ASSERT_EQ(fs.patch(0).area, 0.0);
+  const SolverResult fr = solve(fs, u, o);
+  ASSERT_FALSE(fr.warnings.empty());
+  EXPECT_NE(fr.warnings[0].find("no light enters the scene: the 1 patch that emits has zero area "
+                                "(the first: cell 4)"),
+            std::string::npos)
+      << fr.warnings[0];
 }
 
 TEST(SceneInput, EmptySceneIsNotAnError) {

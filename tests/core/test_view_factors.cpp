@@ -336,3 +336,13 @@ TEST(ViewFactors, ClosureWithoutASymmetricScalingStaysFinite) {
   }
   EXPECT_GE(inconsistent, 3);  // the case was met
 }
+
+// Fewer rays a row than Batches (the table allows 2): as many batches as
+// rays, as the solve does, not an error.
+TEST(ViewFactors, FewerRaysThanBatchesRunFewerBatches) {
+  ViewFactorOptions o = options(3, EstimatorKind::Bidirectional);  // Batches 32
+  const ViewFactorResult r = run(test::parallelSquares(1.0), o);
+  EXPECT_EQ(r.batches, 3u);
+  EXPECT_EQ(r.transportRays, 6u);  // 3 a row, 2 rows
+  for (size_t e = 0; e < r.entries(); ++e) EXPECT_TRUE(std::isfinite(r.factor[e]));
+}
