@@ -65,7 +65,8 @@ uint64_t HemisphereSampler::prepare(const Scene& scene) {
   for (size_t p = 0; p < n; ++p) shooting += scene.patch(static_cast<uint32_t>(p)).canShoot();
   criterion_->setProbeLimit(shooting > 0 ? probeBudget_ / shooting : probeBudget_);
   // A patch that can never hold power (no area, or black: E = 0, rho = 0)
-  // never shoots: it is not subdivided. Each patch is independent and writes
+  // never shoots: it is not subdivided, nor one the caller never samples
+  // (setPreparedPatches). Each patch is independent and writes
   // only its own slot, so the result does not depend on the thread count.
   // The leaf limit is watched while building (once passed, the remaining
   // patches are skipped and the error below is certain, whatever the order).
@@ -79,7 +80,7 @@ uint64_t HemisphereSampler::prepare(const Scene& scene) {
                       [&](const tbb::blocked_range<uint32_t>& r) {
                         for (uint32_t p = r.begin(); p < r.end(); ++p) {
                           if (built.load() > options_.maxLeaves) return;
-                          if (!scene.patch(p).canShoot()) continue;
+                          if (!scene.patch(p).canShoot() || !preparing(p)) continue;
                           hemispheres_[p] = criterion_->build(scene, p);
                           built += hemispheres_[p].leaves.size();
                         }

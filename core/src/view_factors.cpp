@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 
 #include "batch.h"
@@ -113,6 +114,7 @@ class ViewFactorRun {
  private:
   void checkOptions() const;
   bool prepare();
+  bool prepareEverywhere();
   bool runBatch(uint32_t b);
   bool tracePass(uint32_t stream, uint64_t raysPerRow, BatchRows& out, double& doneRays);
   bool exchange(BatchRows& batch, bool stopped) const;
@@ -210,7 +212,7 @@ ViewFactorResult ViewFactorRun::run() {
   tbb::task_arena arena(threads);
   bool complete = false;
   arena.execute([&] {
-    if (!prepare()) return;
+    if (!prepareEverywhere()) return;
     for (uint32_t b = 0; b < batches_; ++b)
       if (!runBatch(b)) return;
     complete = true;
@@ -240,6 +242,42 @@ bool ViewFactorRun::prepare() {
   }
   sampler_.setPreparationProgress(nullptr);
   return true;
+}
+
+// prepare() for the rows this process traces only; then, in a distributed
+// run, every process learns whether every other one finished (a stop or an
+// error on one ends the run on all, rather than leaving them waiting in the
+// first exchange) and what their subdivisions traced (their sum is the
+// serial run's: a patch's probes do not depend on which others are built).
+bool ViewFactorRun::prepareEverywhere() {
+  std::vector<char> mine(scene_.patchCount(), 0);
+  for (const uint32_t i : traced_) mine[i] = 1;
+  sampler_.setPreparedPatches(std::move(mine));
+  std::exception_ptr failure;
+  bool prepared = false;
+  try {
+    prepared = prepare();
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  sampler_.setPreparedPatches({});  // the sampler may serve a solve next
+  if (!opt_.distribution.active()) {
+    if (failure) std::rethrow_exception(failure);
+    return prepared;
+  }
+  const double state = failure ? 2.0 : prepared ? 0.0 : 1.0;
+  const std::vector<double> all =
+      opt_.distribution.concatenate({state, static_cast<double>(res_.subdivisionRays)});
+  double worst = 0.0, rays = 0.0;
+  for (size_t k = 0; k + 1 < all.size(); k += 2) {
+    worst = std::max(worst, all[k]);
+    rays += all[k + 1];
+  }
+  if (failure) std::rethrow_exception(failure);
+  if (worst == 2.0)
+    throw std::runtime_error("the hemisphere subdivision failed on another process");
+  res_.subdivisionRays = static_cast<uint64_t>(rays);
+  return worst == 0.0;
 }
 
 // One batch: its rows traced (in passes for a sampler that observes), made

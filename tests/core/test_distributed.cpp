@@ -545,3 +545,32 @@ TEST(Distributed, ViewFactorOwnershipAndAbortsAgreeOnEveryRank) {
     EXPECT_EQ(run.result.entries(), 0u);
   }
 }
+
+// A stop while the hemispheres are being subdivided, on one rank only: the
+// others were left waiting in the first exchange (a hang). Each rank now
+// subdivides only its own rows; what they traced adds up to the serial run.
+TEST(Distributed, ViewFactorStopInTheSubdivisionEndsEveryRank) {
+  const SceneDescription d = test::openBox();
+  const ViewFactorOptions o = viewFactorOptions(EstimatorKind::Bidirectional, false);
+  auto stopped = viewFactorRanks(
+      2, d, "VisibleSurface", o, [](uint32_t i) { return i % 2; },
+      [](int r, ViewFactorOptions& mine) {
+        if (r == 1)
+          mine.progress = [](double, const std::string& phase) {
+            return phase.find("Subdividing") == std::string::npos;
+          };
+      });
+  for (const auto& run : stopped) {
+    ASSERT_EQ(run.error, "");
+    EXPECT_TRUE(run.result.aborted);
+  }
+  Scene scene(d);
+  auto sampler = makeSampler("VisibleSurface");
+  const ViewFactorResult serial = computeViewFactors(scene, *sampler, o);
+  ASSERT_GT(serial.subdivisionRays, 0u);
+  for (const auto& run :
+       viewFactorRanks(2, d, "VisibleSurface", o, [](uint32_t i) { return i % 2; })) {
+    ASSERT_EQ(run.error, "");
+    expectSameMatrix(serial, run.result);  // subdivisionRays included
+  }
+}

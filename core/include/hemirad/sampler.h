@@ -73,6 +73,12 @@ class Sampler {
   void setPreparationProgress(std::function<bool(double fraction)> progress) {
     preparationProgress_ = std::move(progress);
   }
+  /// Only the patches marked here (non-zero, in the Scene's order) need
+  /// prepare()'s preprocessing: the caller never samples the others (a
+  /// view-factor row selection, another process's rows). Empty: every
+  /// patch. A patch's preprocessing must not depend on which others are
+  /// prepared, so its rays stay what they would be.
+  void setPreparedPatches(std::vector<char> patches) { preparedPatches_ = std::move(patches); }
   /// The most rays prepare() may trace (the solver passes half of Rays, so
   /// that preprocessing never eats the transport budget). Called before
   /// prepare(); samplers that trace nothing ignore it.
@@ -129,9 +135,12 @@ class Sampler {
   void reportPreparation(double fraction) const {
     if (preparationProgress_ && !preparationProgress_(fraction)) throw PreparationAborted{};
   }
+  /// For prepare(): whether patch p is to be prepared (setPreparedPatches).
+  bool preparing(uint32_t p) const { return preparedPatches_.empty() || preparedPatches_[p]; }
 
  private:
   std::function<bool(double)> preparationProgress_;
+  std::vector<char> preparedPatches_;
   Strategy strategy_;
 };
 
