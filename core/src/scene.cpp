@@ -93,6 +93,18 @@ void excludeSource(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+void initExclude(ExcludeContext& ctx, const uint32_t* triPatch, uint32_t excludePatch,
+                 uint32_t excludeTriangle, bool oneSided) {
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = excludeSource;
+  ctx.triPatch = triPatch;
+  ctx.excludePatch = excludePatch;
+  ctx.excludeTriangle = excludeTriangle;
+  ctx.oneSided = oneSided;
+  ctx.backDistance = std::numeric_limits<float>::infinity();
+  ctx.backPrim = 0;
+}
+
 // A ray from origin (recentred coordinates, times toTracer for the ray
 // tracer's) along dir, every field set, t in (0, inf).
 RTCRayHit newRayHit(const glm::dvec3& origin, const glm::dvec3& dir, double toTracer) {
@@ -543,14 +555,7 @@ bool Scene::occluded(const glm::dvec3& origin, const glm::dvec3& dir, double dis
                      uint32_t excludePatch, uint32_t excludeTriangle) const {
   if (triVerts_.empty() || !(distance > 0.0)) return false;
   ExcludeContext ctx;
-  rtcInitIntersectContext(&ctx.base);
-  ctx.base.filter = excludeSource;
-  ctx.triPatch = triPatch_.data();
-  ctx.excludePatch = excludePatch;
-  ctx.excludeTriangle = excludeTriangle;
-  ctx.oneSided = false;  // a back face blocks as a front face does
-  ctx.backDistance = std::numeric_limits<float>::infinity();
-  ctx.backPrim = 0;
+  initExclude(ctx, triPatch_.data(), excludePatch, excludeTriangle, false);  // back faces block
   RTCRayHit rh = newRayHit(origin, dir, toTracer_);
   rh.ray.tfar = static_cast<float>(distance * toTracer_);
   rtcOccluded1(bvh_->scene, &ctx.base, &rh.ray);
@@ -562,15 +567,7 @@ Hit Scene::trace(const glm::dvec3& origin, const glm::dvec3& dir, uint32_t exclu
   Hit hit;
   if (triVerts_.empty()) return hit;
   ExcludeContext ctx;
-  rtcInitIntersectContext(&ctx.base);
-  ctx.base.filter = excludeSource;
-  ctx.triPatch = triPatch_.data();
-  ctx.excludePatch = excludePatch;
-  ctx.excludeTriangle = excludeTriangle;
-  ctx.oneSided = !options_.twoSided;
-  ctx.backDistance = std::numeric_limits<float>::infinity();
-  ctx.backPrim = 0;
-
+  initExclude(ctx, triPatch_.data(), excludePatch, excludeTriangle, !options_.twoSided);
   RTCRayHit rh = newRayHit(origin, dir, toTracer_);
   rtcIntersect1(bvh_->scene, &ctx.base, &rh);
   const bool front = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
