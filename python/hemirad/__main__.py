@@ -373,7 +373,7 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
     parallel run the pieces' rows and cell arrays are gathered on process 0,
     which writes them."""
     import numpy
-    from .view_factors import ViewFactors, patches_path, write_matrix_market
+    from .view_factors import ViewFactors, input_cell_ids, patches_path, write_matrix_market
     if result.GetCellData().GetArray("ViewFactorRowSum") is None:
         raise PipelineError("the view factors were not computed")
     if controller:
@@ -381,7 +381,7 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
         result = gather_result(controller, surface, result)
         if result is None:  # not process 0
             return
-    factors = ViewFactors(result, table, warnings, settings)
+    factors = ViewFactors(result, table, warnings, settings, input_cell_ids(surface, result))
     if args.view_factors:
         write_matrix_market(factors, args.view_factors)
         print("wrote %s and %s" % (args.view_factors, patches_path(args.view_factors)))

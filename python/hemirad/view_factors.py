@@ -31,39 +31,55 @@ from . import pipeline
 from .atomic import write_atomically
 from .errors import PipelineError
 
-__all__ = ["ViewFactors", "view_factors", "write_matrix_market", "from_table"]
+__all__ = ["ViewFactors", "view_factors", "write_matrix_market", "from_table", "input_cell_ids"]
 
 _PER_CELL = (("row_sum", "ViewFactorRowSum"), ("row_sum_std_error", "ViewFactorRowSumStdError"),
              ("sky", "SkyViewFactor"), ("back_face", "BackFaceViewFactor"))
 
 
 class ViewFactors:
-    """The view factors of a mesh.
+    """The view factors of a mesh, every per-cell array indexed as the matrix is.
 
     matrix, std_error: scipy.sparse.csr_matrix (cells x cells, by input cell
       id; a parallel run's piece: by global id, its own cells' rows) of F_ij
       and of its standard error (the same pattern).
-    row_sum, row_sum_std_error, sky, back_face: numpy arrays per cell (0 for
-      rows not computed); row_sum + sky + back_face is 1 up to the noise.
-    area: numpy array of the cells' areas (the shooting area: twice it for
-      a two-sided mesh), for reciprocity: area[i] F[i, j] = area[j] F[j, i].
+    row_sum, row_sum_std_error, sky, back_face: numpy arrays of one value per
+      row of the matrix (by input cell id, as the matrix; 0 for rows not
+      computed and for the input's vertex and line cells, which are no
+      patches); row_sum + sky + back_face is 1 up to the noise.
+    area: numpy array of the cells' areas by input cell id (the shooting
+      area: twice it for a two-sided mesh; 0 for vertex and line cells), for
+      reciprocity: area[i] F[i, j] = area[j] F[j, i].
+    cell_id: numpy array, the input cell id (the matrix's index) of each
+      cell of `output`: the filter's output has only the input's polygons and
+      strips, so with vertex or line cells in the input output cell k is
+      input cell cell_id[k] (under MPI, its global id).
     reciprocal: whether the estimate was made reciprocal (Bidirectional and
       every row computed); largest_correction: the closure's largest
       relative change (0 without closure).
-    output: the filter's vtkPolyData (the cells with the per-cell arrays);
-    stats: its field data; warnings: the filter's warnings; settings: the
-    options used (options.resolve's dict).
+    output: the filter's vtkPolyData (the cells with the per-cell arrays, in
+    its own numbering: see cell_id); stats: its field data; warnings: the
+    filter's warnings; settings: the options used (options.resolve's dict).
     """
 
-    def __init__(self, output, table, warnings, settings):
+    def __init__(self, output, table, warnings, settings, cell_id=None):
+        """cell_id: the input cell id of each output cell (input_cell_ids);
+        default: output cell k is input cell k."""
         n = output.GetNumberOfCells()
         self.output, self.warnings, self.settings = output, warnings, settings
         self.stats = pipeline.field_values(output)
-        self.matrix, self.std_error = from_table(table, n)
+        self.cell_id = (numpy.arange(n) if cell_id is None
+                        else numpy.asarray(cell_id, dtype=numpy.int64).reshape(-1))
+        if len(self.cell_id) != n:
+            raise PipelineError("%d cell ids for %d output cells" % (len(self.cell_id), n))
+        cells = max(n, int(self.cell_id.max()) + 1 if n else 0)
+        self.matrix, self.std_error = from_table(table, cells)
+        rows = self.matrix.shape[0]
         cd = output.GetCellData()
         for attribute, name in _PER_CELL:
-            setattr(self, attribute, vtk_to_numpy(cd.GetArray(name)).copy())
-        self.area = _cell_areas(output) * (2.0 if settings["two_sided"] else 1.0)
+            setattr(self, attribute, _by_id(vtk_to_numpy(cd.GetArray(name)), self.cell_id, rows))
+        areas = _cell_areas(output) * (2.0 if settings["two_sided"] else 1.0)
+        self.area = _by_id(areas, self.cell_id, rows)
         self.reciprocal = bool(self.stats.get("ViewFactorReciprocal", 0))
         self.largest_correction = float(self.stats.get("ViewFactorLargestCorrection", 0.0))
 
@@ -85,6 +101,38 @@ def from_table(table, cells):
     f = scipy.sparse.csr_matrix((cols["F"], (cols["i"], cols["j"])), shape=shape)
     se = scipy.sparse.csr_matrix((cols["StdError"], (cols["i"], cols["j"])), shape=shape)
     return f, se
+
+
+def _by_id(values, cell_id, rows):
+    """An array of `rows` values, values[k] at cell_id[k] and 0 elsewhere."""
+    out = numpy.zeros(rows, dtype=float)
+    out[cell_id] = values.reshape(-1)
+    return out
+
+
+def input_cell_ids(surface, output):
+    """The id by which the filter's table and the matrix name each cell of
+    `output`, the filter's output for `surface`: the input cell id (the
+    output drops vertex and line cells, which come first in a vtkPolyData:
+    output cell k is input cell k + their number), or under MPI (more than
+    one process, and `surface` with global cell ids) the global id, read
+    from `output`'s copy of that array."""
+    n = output.GetNumberOfCells()
+    ids = surface.GetCellData().GetGlobalIds()
+    if ids is not None and _processes() > 1:
+        copied = output.GetCellData().GetArray(ids.GetName())
+        if copied is not None and copied.GetNumberOfTuples() == n:
+            return vtk_to_numpy(copied).astype(numpy.int64).reshape(-1)
+    return surface.GetNumberOfVerts() + surface.GetNumberOfLines() + numpy.arange(n)
+
+
+def _processes():
+    try:
+        from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    except ImportError:
+        return 1
+    c = vtkMultiProcessController.GetGlobalController()
+    return c.GetNumberOfProcesses() if c is not None else 1
 
 
 def _cell_areas(polydata):
@@ -115,7 +163,7 @@ def view_factors(polydata, **options):
         _warnings.warn(message, HemiRadWarning, stacklevel=2)
     if out.GetCellData().GetArray("ViewFactorRowSum") is None:
         raise PipelineError("the view factors were not computed (interrupted?)")
-    return ViewFactors(out, table, messages, settings)
+    return ViewFactors(out, table, messages, settings, input_cell_ids(surface, out))
 
 
 def write_matrix_market(factors, path, comment=""):
@@ -123,8 +171,9 @@ def write_matrix_market(factors, path, comment=""):
     the Matrix Market file `path` (coordinate, real, 1-based, 17 digits),
     atomically (hemirad.atomic); for a ViewFactors the header comments record
     the rays, reciprocity and closure, and `path` with .mtx replaced by
-    .patches.csv gets, per computed row, the cell id, area, row sum and its
-    standard error, sky and back-face factors."""
+    .patches.csv gets, per computed row, the input cell id (0-based: the
+    .mtx's row is cell + 1), area, row sum and its standard error, sky and
+    back-face factors."""
     matrix = factors.matrix if isinstance(factors, ViewFactors) else factors
     lines = ["HemiRad view factors F[i, j], i and j input cell ids + 1",
              "written %s" % datetime.datetime.now().isoformat(timespec="seconds")]

@@ -21,6 +21,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import warnings
 
 import numpy as np
 import scipy.io
@@ -46,8 +47,9 @@ def parallel_rectangles_f(a, b, c):
         + y * np.sqrt(1 + x2) * np.arctan(y / np.sqrt(1 + x2)) - x * np.arctan(x) - y * np.arctan(y))
 
 
-def box(size, m, inward=True):
-    """A closed cube of edge `size` centred at 0, each face m x m quads."""
+def box(size, m, inward=True, **cells):
+    """A closed cube of edge `size` centred at 0, each face m x m quads
+    (cells: verts=, lines= of polydata(), before the quads)."""
     pts, polys = [], []
     h = size / 2.0
     faces = [((-h, -h, -h), (0, size, 0), (size, 0, 0)), ((-h, -h, h), (size, 0, 0), (0, size, 0)),
@@ -61,7 +63,7 @@ def box(size, m, inward=True):
                 base = len(pts)
                 pts.extend(tuple(o + u * (a + s) / m + v * (b + t) / m) for s, t in order)
                 polys.append((base, base + 1, base + 2, base + 3))
-    return polydata(pts, polys)
+    return polydata(pts, polys, **cells)
 
 
 def add_arrays(mesh, **arrays):
@@ -138,6 +140,51 @@ with tempfile.TemporaryDirectory() as tmp:
     p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx[:-4] + ".txt"],
                        capture_output=True, text=True, env=env, timeout=300)
     check(p.returncode == 2 and "must be a .mtx file" in p.stderr, "--view-factors X.txt refused")
+
+# --- vertex and line cells: every per-cell output by input cell id ---------------
+# The filter's output drops them (they come first: input cells 0-2 here), but
+# the matrix names cells by input id; the per-cell arrays, the areas and the
+# .patches.csv's cell column were by output cell (24 values for 27 rows).
+mixed = box(1.0, 2, verts=[(0,), (5,)], lines=[(0, 1)])
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore", hemirad.HemiRadWarning)  # "Ignored 2 vertex cells ..."
+    vm = hemirad.view_factors(mixed, view_factor_rays=1024, seed=1)
+vp = hemirad.view_factors(box(1.0, 2), view_factor_rays=1024, seed=1)
+per_cell = ("row_sum", "row_sum_std_error", "sky", "back_face", "area")
+check(vm.matrix.shape == (27, 27) and all(len(getattr(vm, a)) == 27 for a in per_cell),
+      "27 input cells: a 27 x 27 matrix and 27 values in each of %s (%s)"
+      % (", ".join(per_cell), [len(getattr(vm, a)) for a in per_cell]))
+check(list(getattr(vm, "cell_id", [])) == list(range(3, 27)), "cell_id: output cell k is input cell k + 3")
+check(abs(vm.matrix[3:, 3:] - vp.matrix).max() == 0 and vm.matrix[:3].nnz == 0 and
+      vm.matrix[:, :3].nnz == 0, "the quads' factors are those of the box alone, shifted by 3")
+if vm.matrix.shape == (27, 27) and len(vm.row_sum) == 27 and len(vm.area) == 27:
+    sums = np.asarray(vm.matrix.sum(axis=1)).ravel()
+    check(np.allclose(sums, vm.row_sum, rtol=0, atol=1e-12) and np.all(vm.row_sum[:3] == 0),
+          "row_sum[i] is the matrix's row i (0 for the vertex and line cells)")
+    check(np.array_equal(vm.area, [0.0] * 3 + [0.25] * 24) and
+          np.array_equal(vm.sky[3:], vp.sky) and np.array_equal(vm.back_face[3:], vp.back_face),
+          "area, sky and back_face by input cell id (0 for the vertex and line cells)")
+    g = vm.matrix.multiply(vm.area[:, None]).tocsr()
+    check(abs(g - g.T).max() / g.max() < 1e-12, "reciprocity with vf.area by input cell id")
+with tempfile.TemporaryDirectory() as tmp:
+    scene = os.path.join(tmp, "mixed.vtp")
+    pipeline.write_vtp(mixed, scene)
+    mtx = os.path.join(tmp, "F.mtx")
+    env = dict(os.environ, PYTHONPATH=os.path.join(build_dir(), "python"))
+    p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx,
+                        "--view-factor-rays", "1024", "--seed", "1"],
+                       capture_output=True, text=True, env=env, timeout=300)
+    check(p.returncode == 0, "--view-factors with vertex and line cells: exit %d, %s"
+          % (p.returncode, (p.stdout + p.stderr).strip()[-300:]))
+    if p.returncode == 0:
+        read = scipy.io.mmread(mtx).tocsr()
+        rows = np.loadtxt(mtx[:-4] + ".patches.csv", delimiter=",", skiprows=1)
+        cell = rows[:, 0].astype(int)
+        check(list(cell) == list(range(3, 27)), "F.patches.csv names the rows by input cell id")
+        check(read.shape == (27, 27) and
+              np.allclose(rows[:, 2], np.asarray(read.sum(axis=1)).ravel()[cell],
+                          rtol=0, atol=1e-14) and np.all(rows[:, 1] == 0.25),
+              "F.patches.csv joins the .mtx: its row sums are the .mtx's rows cell + 1")
 
 # --- grey body: a convex body in a black enclosure -------------------------------
 enclosure = box(4.0, 4)
