@@ -168,7 +168,8 @@ def view_factors(polydata, **options):
 
 def write_matrix_market(factors, path, comment=""):
     """Writes factors.matrix (a ViewFactors, or any scipy.sparse matrix) to
-    the Matrix Market file `path` (coordinate, real, 1-based, 17 digits),
+    the Matrix Market file `path` (coordinate real general, every entry,
+    also of a symmetric matrix; 1-based, 17 digits),
     atomically (hemirad.atomic); for a ViewFactors the header comments record
     the rays, reciprocity and closure, and `path` with .mtx replaced by
     .patches.csv gets, per computed row, the input cell id (0-based: the
@@ -189,8 +190,10 @@ def write_matrix_market(factors, path, comment=""):
 
     def write(temporary):
         with open(temporary, "wb") as out:
+            # general always: SciPy would write a symmetric matrix (equal
+            # areas) as "symmetric", its upper triangle left out.
             scipy.io.mmwrite(out, matrix.tocoo(), comment="\n".join(lines), field="real",
-                             precision=17)
+                             precision=17, symmetry="general")
     write_atomically(path, write)
     if isinstance(factors, ViewFactors):
         write_atomically(patches_path(path), lambda temporary: _write_patches(factors, temporary))

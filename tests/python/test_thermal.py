@@ -8,7 +8,11 @@ filter's ports and the command line.
   (rows sum to 1, still reciprocal).
 - the filter: port 2 is a vtkTable (i, j, F, StdError) equal to the matrix;
   WithRadiosity keeps the radiosity arrays, Only has none.
-- --view-factors F.mtx: scipy.io.mmread gives the same matrix to the bit.
+- --view-factors F.mtx: scipy.io.mmread gives the same matrix to the bit;
+  a symmetric matrix (equal areas) is written "general" with every entry.
+- an input with vertex and line cells: the matrix, every per-cell array
+  and the .patches.csv's cell column by input cell id (the arrays and the
+  CSV were by output cell, shorter than the matrix).
 - grey body: a convex body in a black enclosure has net flux eps sigma
   (T1^4 - T2^4) on every patch whatever its shape: exact with the default
   estimator (its rays gather a uniform enclosure), within 6 standard errors
@@ -86,6 +90,18 @@ check(vf.reciprocal and vf.matrix[1, 0] == f, "equal areas: F_21 = F_12 to the b
 check(abs(vf.sky[0] - (1 - f)) <= 6 * se and vf.back_face[0] == 0,
       "sky factor %.5f = 1 - F_12 within the noise" % vf.sky[0])
 check(np.allclose(vf.area, [1.0, 1.0]), "areas of the unit squares")
+with tempfile.TemporaryDirectory() as tmp:
+    # Equal areas: a symmetric matrix, which SciPy wrote as "symmetric" (one
+    # triangle) though README says general.
+    hemirad.write_matrix_market(vf, os.path.join(tmp, "F.mtx"))
+    with open(os.path.join(tmp, "F.mtx")) as f:
+        text = f.read().splitlines()
+    entries = [line for line in text[1:] if not line.startswith("%")][1:]
+    check(text[0] == "%%MatrixMarket matrix coordinate real general" and len(entries) == 2,
+          "a symmetric matrix is written general, both entries (%s, %d entries)"
+          % (text[0], len(entries)))
+    check(abs(scipy.io.mmread(os.path.join(tmp, "F.mtx")).tocsr() - vf.matrix).max() == 0,
+          "and reads back as the matrix, to the bit")
 
 closed = box(1.0, 3)
 vf = hemirad.view_factors(closed, view_factor_rays=2048, seed=1)
