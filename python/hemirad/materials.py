@@ -279,12 +279,18 @@ def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Ref
     `emissivity_array` (1 component), from a MaterialFile (or a dict of the same form,
     or a path; TypeError for anything else). Keys are matched against
     SurfaceNames, then as integer ids against `surface_array`; "*" covers
-    every other cell. Returns {key: number of cells it set}. Linear in the
-    number of keys and of cells."""
+    every other cell. Returns {key: number of patches it set}, patches being
+    the polygon and strip cells (the vertex and line cells, which the filter
+    drops, get the arrays too but are not counted). Linear in the number of
+    keys and of cells."""
     materials = material_file(materials)
     surfaces = _Surfaces(polydata, surface_array)
+    # Vertex and line cells come first in a vtkPolyData; the filter drops them.
+    patch = np.arange(surfaces.cells) >= polydata.GetNumberOfVerts() + polydata.GetNumberOfLines()
     keys = [k for k in materials.entries if k != "*"]
     slot = np.full(len(surfaces.ids), -1, dtype=np.int64)  # the key of each surface
+    patches = np.bincount(surfaces.inverse[patch[:len(surfaces.inverse)]],
+                          minlength=len(surfaces.ids))  # of each surface
     counts = {}
     for k, key in enumerate(keys):
         position = surfaces.position(key, materials)
@@ -292,15 +298,15 @@ def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Ref
             raise MaterialError("%s: these cells already have a material from another key (a "
                                 "surface named by its name and by its id?)" % materials.where(key))
         slot[position] = k
-        counts[key] = int(surfaces.counts[position])
+        counts[key] = int(patches[position])
     cell_key = slot[surfaces.inverse] if len(slot) else np.full(surfaces.cells, -1)
     if "*" in materials.entries:
         keys.append("*")
-        counts["*"] = int((cell_key < 0).sum())
+        counts["*"] = int(((cell_key < 0) & patch).sum())
         cell_key = np.where(cell_key < 0, len(keys) - 1, cell_key)
     entries = [materials.entries[k] for k in keys]
     if materials.grey_body:
-        _write_grey_body(polydata, materials, entries, cell_key, reflectance_array,
+        _write_grey_body(polydata, materials, entries, cell_key, patch, reflectance_array,
                          emission_array, temperature_array, emissivity_array)
         return counts
     for name, prop, fill in ((reflectance_array, "reflectance", [default_reflectance] * 3),
@@ -317,10 +323,10 @@ def apply(polydata, materials, surface_array="SurfaceId", reflectance_array="Ref
     return counts
 
 
-def _write_grey_body(polydata, materials, entries, cell_key, reflectance_array, emission_array,
-                     temperature_array, emissivity_array):
-    """apply() for a grey-body file: Temperature (every cell must get one)
-    and Emissivity (default 1) cell arrays."""
+def _write_grey_body(polydata, materials, entries, cell_key, patch, reflectance_array,
+                     emission_array, temperature_array, emissivity_array):
+    """apply() for a grey-body file: Temperature (every patch must get one;
+    `patch`: whether each cell is one) and Emissivity (default 1) cell arrays."""
     cd = polydata.GetCellData()
     for name in (reflectance_array, emission_array):
         if name and cd.GetAbstractArray(name) is not None:
@@ -335,8 +341,8 @@ def _write_grey_body(polydata, materials, entries, cell_key, reflectance_array, 
         table = np.array([e.get(prop, (np.nan,) * 3)[0] for e in entries] + [np.nan])
         given = table[cell_key]
         values = np.where(np.isnan(given), values, given)
-        if prop == "temperature" and np.isnan(values).any():
-            cells = np.flatnonzero(np.isnan(values))
+        if prop == "temperature" and (np.isnan(values) & patch).any():
+            cells = np.flatnonzero(np.isnan(values) & patch)
             raise MaterialError("%s: %d cells get no temperature (the first is cell %d); give "
                                 "their surfaces one, or \"*\"" % (materials.source, len(cells),
                                                                    cells[0]))

@@ -2,7 +2,9 @@
 
 Real files written here: an .obj with two material groups, an .stl, a
 multiblock .vtm and a partitioned collection .vtpc; the arrays they produce,
-the solve with the materials, and the messages for mistakes in the file.
+the solve with the materials, and the messages for mistakes in the file;
+point and line cells (not patches) neither counted in a material nor in
+need of a temperature.
 """
 import json
 import os
@@ -275,6 +277,27 @@ p = subprocess.run([PVPYTHON, "-m", "hemirad", obj, "--materials",
 check(p.returncode == 2 and "unknown_name.json line 3, key \"flor\"" in p.stderr and
       "Traceback" not in p.stderr, "CLI: a bad material file is exit 2 with the line and key (%s)"
       % p.stderr.strip()[-300:])
+
+# Point and line cells (which the filter drops) are not counted as cells of a
+# material: "* (4 cells)" for the 2 patches "*" gets here; nor do they need a
+# temperature ("2 cells get no temperature (the first is cell 0)").
+lp = write("points_lines.obj", SQUARES_V + "p 1\nl 1 2 3\nusemtl lamp\nf 1 2 3 4\n"
+           "usemtl floor\nf 5 8 7 6\nusemtl wall\nf 1 5 6 2\n")
+mat_lp = write("points_lines.json", json.dumps({"lamp": {"emission": 1, "reflectance": 0},
+                                                "*": {"reflectance": 0.5}}))
+p = subprocess.run([PVPYTHON, "-m", "hemirad", lp, "--materials", mat_lp, "-o",
+                    os.path.join(work, "lp.vtu"), "--rays", "20000"],
+                   capture_output=True, text=True, timeout=300)
+check(p.returncode == 0 and "materials: lamp (1 cells), * (2 cells)" in p.stdout,
+      "CLI: point and line cells are not counted in a material (%s)"
+      % (p.stdout + p.stderr)[-300:])
+grey_lp = {"lamp": {"temperature": 400}, "floor": {"temperature": 300},
+           "wall": {"temperature": 300}}
+mesh_lp = pipeline.read_surface(lp)
+counts = error_of(materials.apply, mesh_lp, grey_lp) or materials.apply(mesh_lp, grey_lp)
+check(counts == {"lamp": 1, "floor": 1, "wall": 1} and
+      cell_array(mesh_lp, "Temperature")[2:].tolist() == [400, 300, 300],
+      "a grey-body file need not give the point and line cells a temperature (%s)" % counts)
 
 # --prepare: the mesh with its material arrays as a .vtp, for the GUI; solving it
 # gives bitwise the result of solving the .obj with --materials.
