@@ -7,7 +7,15 @@ as the facets that are there, and end the process (an assertion) on an
 ASCII .ply cut short. These checks read the file first and raise
 PipelineError ("cannot read '<path>': ...") naming the line (text files) or
 the element (binary files) of the first problem; empty files are refused
-for every format. The bottom of the package with :mod:`hemirad.errors`.
+for every format.
+
+Some files VTK's readers misread as they are, but read right with their
+first bytes changed (vtk_copy_start says which): a UTF-8 byte order mark
+at the start of an .obj, ASCII .stl, .ply or legacy .vtk file (the .obj
+reader took "\ufeffv" for an unknown statement and dropped vertex 1, the
+others refused the file), and the header of a binary .stl that VTK would
+take for ASCII text. The checks themselves read past a byte order mark.
+The bottom of the package with :mod:`hemirad.errors`.
 """
 import math
 import os
@@ -26,6 +34,29 @@ def check_file(path):
         raise PipelineError("no such file: '%s'" % path)
     if os.path.getsize(path) == 0:
         raise PipelineError("cannot read '%s': the file is empty" % path)
+
+
+#: The UTF-8 byte order mark (U+FEFF) some editors put at the start of a text file.
+BOM = b"\xef\xbb\xbf"
+#: Formats whose files start with text VTK's readers parse, BOM and all.
+_TEXT_HEADS = (".obj", ".stl", ".ply", ".vtk")
+
+
+def vtk_copy_start(path, ext):
+    """None when VTK's reader for `ext` reads the file `path` right as it
+    is; otherwise (n, start): it must read a copy whose first n bytes are
+    replaced by the bytes `start`. A leading UTF-8 byte order mark is left
+    out (n 3, start b""), except from a binary .stl, whose 80-byte header is
+    free text; a binary .stl that VTK would take for ASCII (vtkSTLReader
+    decides by the first 256 bytes being text, as a header starting 'solid'
+    and no or few facets are) gets a header of zeros (n 80)."""
+    if ext not in _TEXT_HEADS:
+        return None
+    with open(path, "rb") as f:
+        head = f.read(256)
+    if ext == ".stl" and _stl_facets(path, head) is not None:
+        return (80, b"\0" * 80) if _looks_like_text(head) else None
+    return (len(BOM), b"") if head.startswith(BOM) else None
 
 
 def _error(path, text, line=None):
@@ -76,7 +107,7 @@ def obj_statements(path):
 
 def _obj_lines(path):
     """(line number, words) of every non-empty statement of an OBJ file."""
-    with open(path, "r", errors="replace") as f:
+    with open(path, "r", encoding="utf-8-sig", errors="replace") as f:
         pending, start = "", 0
         for number, raw in enumerate(f, 1):
             line = pending + raw.rstrip("\r\n")
@@ -119,10 +150,15 @@ _STL_FACET = np.dtype([("normal", "<f4", 3), ("vertices", "<f4", 9), ("attribute
 
 def check_stl(path):
     """An ASCII or binary STL file: every vertex coordinate finite, a binary
-    file as long as its facet count says, an ASCII file ended by endsolid."""
+    file as long as its facet count says, an ASCII file ended by endsolid
+    (any case). A file of exactly 84 + 50 n bytes, n the facet count in
+    bytes 80-84, is binary (its header may start 'solid' and be text: a
+    file of no facets is all header); otherwise a file whose first 256
+    bytes are text (VTK's rule) is ASCII."""
     with open(path, "rb") as f:
         head = f.read(256)
-    if _looks_like_text(head):
+    count = _stl_facets(path, head)
+    if count is None and _looks_like_text(head):
         return _check_stl_ascii(path)
     size = os.path.getsize(path)
     if size < 84:
@@ -138,6 +174,15 @@ def check_stl(path):
                      % (bad[0], _first_bad(facets["vertices"][bad[0]])))
 
 
+def _stl_facets(path, head):
+    """The facet count of a binary STL file (its size is 84 + 50 times the
+    count in bytes 80-84), or None."""
+    if len(head) < 84:
+        return None
+    count = struct.unpack("<I", head[80:84])[0]
+    return count if os.path.getsize(path) == 84 + 50 * count else None
+
+
 def _looks_like_text(head):
     """VTK's rule (vtksys DetectFileType): text unless more than 5% of the
     first 256 bytes are not printable ASCII."""
@@ -151,14 +196,14 @@ def _first_bad(values):
 
 def _check_stl_ascii(path):
     last = ""
-    with open(path, "r", errors="replace") as f:
+    with open(path, "r", encoding="utf-8-sig", errors="replace") as f:
         for number, line in enumerate(f, 1):
             words = line.split()
-            if words and words[0] == "vertex":
+            if words and words[0].lower() == "vertex":
                 for w in words[1:]:
                     _finite(path, w, number, "coordinate")
             if words:
-                last = words[0]
+                last = words[0].lower()
     if last != "endsolid":
         raise _error(path, "truncated: an ASCII STL file ends with 'endsolid'")
 
@@ -195,11 +240,12 @@ def _ply_header(path):
     item type)])], lines in the header, bytes in the header), or None."""
     with open(path, "rb") as f:
         head = f.read(1 << 16)
+    skip = len(BOM) if head.startswith(BOM) else 0  # VTK reads a copy without it
     end = head.find(b"end_header")
     newline = head.find(b"\n", end)
-    if not head.startswith(b"ply") or end < 0 or newline < 0:
+    if not head.startswith(b"ply", skip) or end < 0 or newline < 0:
         raise _error(path, "not a PLY file: no 'ply' ... 'end_header' header (truncated?)")
-    lines = head[:newline].decode("ascii", "replace").splitlines()
+    lines = head[skip:newline].decode("ascii", "replace").splitlines()
     form, elements = None, []
     for words in (line.split() for line in lines):
         if words[:1] == ["format"] and len(words) > 1:
@@ -218,7 +264,7 @@ def _ply_header(path):
 
 
 def _check_ply_ascii(path, elements, header_lines):
-    with open(path, "r", errors="replace") as f:
+    with open(path, "r", encoding="utf-8-sig", errors="replace") as f:
         lines = enumerate(f, 1)
         for _ in range(header_lines):
             next(lines, None)

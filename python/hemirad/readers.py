@@ -20,6 +20,8 @@ cell array ``SurfaceId`` with their names in the field array
 import contextlib
 import io
 import os
+import shutil
+import tempfile
 
 import numpy as np
 
@@ -29,7 +31,8 @@ from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkPolyData
 
 from .HemiRadFilters import vtkCornellBoxSource
 from .errors import PipelineError, collect, strip_vtk_prefix
-from .mesh_checks import check_file, check_ply, check_stl, check_xml_end, obj_statements
+from .mesh_checks import (check_file, check_ply, check_stl, check_xml_end, obj_statements,
+                          vtk_copy_start)
 
 READERS = {
     ".vtp": ("vtkmodules.vtkIOXML", "vtkXMLPolyDataReader"),
@@ -80,10 +83,27 @@ def read_surface(path, surface_array="SurfaceId"):
 
 
 def _read(path, ext):
-    """The data object of a mesh file (PipelineError with the reader's message)."""
+    """The data object of a mesh file (PipelineError with the reader's message).
+    A file VTK would misread as it is (mesh_checks.vtk_copy_start: a UTF-8
+    byte order mark, a binary .stl that looks like text) is read through a
+    corrected copy in a temporary directory."""
+    start = vtk_copy_start(path, ext)
+    if start is None:
+        return _read_as(path, path, ext)
+    with tempfile.TemporaryDirectory(prefix="hemirad-read-") as directory:
+        copy = os.path.join(directory, os.path.basename(path))
+        with open(path, "rb") as src, open(copy, "wb") as dst:
+            src.seek(start[0])
+            dst.write(start[1])
+            shutil.copyfileobj(src, dst, 1 << 24)
+        return _read_as(copy, path, ext)
+
+
+def _read_as(source, path, ext):
+    """_read of the file `source`, its messages naming `path`."""
     module, cls = READERS[ext]
     reader = getattr(__import__(module, fromlist=[cls]), cls)()
-    reader.SetFileName(path)
+    reader.SetFileName(source)
     errors = collect(reader, vtkCommand.ErrorEvent)
     failed = collect(reader.GetExecutive(), vtkCommand.ErrorEvent)  # its dump: not printed
     with _output_window() as shown:
@@ -93,6 +113,7 @@ def _read(path, ext):
     # for a file cut short, and returns what it read.
     errors += ["%s (truncated?)" % line for line in shown.getvalue().splitlines()
                if line.startswith("Error reading")]
+    errors = [e.replace(source, path) for e in errors]
     data = reader.GetOutputDataObject(0)
     if errors or failed or data is None:
         hint = ""

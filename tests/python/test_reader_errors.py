@@ -5,6 +5,11 @@ directories say so; material files that are not UTF-8 or nest too deep are
 one-line errors with the file's name; materials= of a wrong type is a
 TypeError naming the accepted types; a material file of 100,000 keys is
 parsed and applied in seconds (it was quadratic: 18 s for 20,000 keys).
+Files VTK's readers misread, read right: a UTF-8 byte order mark at the start
+of an .obj (VTK dropped vertex 1), an ASCII .stl, a .ply, a legacy .vtk or a
+material file gives the geometry of the file without it; uppercase ASCII STL
+reads; a binary STL whose header starts "solid" (of 0 facets, or whose bytes
+are all printable) reads as binary, not "truncated" ASCII.
 """
 import json
 import os
@@ -16,6 +21,7 @@ import tempfile
 import time
 
 import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import hemirad
 from hemirad import materials, pipeline, readers
@@ -155,6 +161,93 @@ for path in (vtu, vtp):
              "</VTKFile>", what="a %s cut short" % path[-4:])
 rejected(cut(legacy, "short.vtk", 3000), "truncated?", what="a legacy .vtk cut short")
 check(readers.read_surface(legacy).GetNumberOfCells() == 76, "a good legacy .vtk reads")
+
+# --- STL: uppercase ASCII, binary files whose header starts "solid". ---
+def geometry(path):
+    """(cells, points as an array, cell point ids as lists) of read_surface(path)."""
+    mesh = readers.read_surface(path)
+    ids = [[mesh.GetCell(c).GetPointId(k) for k in range(mesh.GetCell(c).GetNumberOfPoints())]
+           for c in range(mesh.GetNumberOfCells())]
+    return mesh.GetNumberOfCells(), vtk_to_numpy(mesh.GetPoints().GetData()).copy(), ids
+
+
+def same_geometry(path, reference):
+    message = read_error(path)
+    if message is not None:
+        return message
+    (n, p, c), (n0, p0, c0) = geometry(path), geometry(reference)
+    return n == n0 and np.array_equal(p, p0) and c == c0
+
+
+upper = write("upper.stl", open(ascii_stl).read().upper())  # SOLID, FACET, VERTEX, ENDSOLID
+check(same_geometry(upper, ascii_stl) is True, "an uppercase ASCII .stl reads as the lowercase "
+      "one (VTK reads it; it was refused as truncated): %s" % same_geometry(upper, ascii_stl))
+rejected(cut(upper, "short_upper.stl", len(open(upper).read()) // 2), "truncated", "endsolid",
+         what="an uppercase ASCII .stl cut short")
+text = open(upper).read().splitlines(True)
+line = next(i for i, t in enumerate(text) if t.strip().startswith("VERTEX"))
+text[line] = "      VERTEX 0 NAN 0\n"
+rejected(write("nan_upper.stl", "".join(text)), "line %d" % (line + 1), "'NAN'",
+         what="an uppercase ASCII .stl with NAN")
+header = b"solid part, exported as binary".ljust(80, b" ")
+empty_binary = write("empty_binary.stl", header + struct.pack("<I", 0))
+message = read_error(empty_binary)
+check(message is None and readers.read_surface(empty_binary).GetNumberOfCells() == 0,
+      "a binary .stl of 0 facets, its header 'solid ...': no cells (it was 'truncated: an "
+      "ASCII STL file ends with endsolid'; VTK takes it for ASCII): %s" % message)
+# Two facets whose every byte is printable: VTK's reader takes the file for ASCII text.
+corners = [b"AAAA", b"AABA", b"AAAB", b"BAAA", b"ABAA", b"AACA", b"CAAA", b"ACAA", b"AAAC"]
+facet = b"AAAA" * 3 + b"".join(corners) + b"AA"
+text_like = write("text_like_binary.stl", header + struct.pack("<I", 2) + facet + facet[::-1])
+message = read_error(text_like)
+expected = np.frombuffer(b"".join(corners), "<f4").reshape(3, 3)
+if message is None:
+    n, pts, cells = geometry(text_like)
+    check(n == 2 and np.array_equal(pts[cells[0]], expected),
+          "a binary .stl that looks like text reads as binary: 2 facets, the first %s" % pts[:3])
+else:
+    check(False, "a binary .stl that looks like text reads as binary: %s" % message)
+bom_binary = write("bom_binary.stl", b"\xef\xbb\xbf" + open(binary, "rb").read()[3:])
+check(same_geometry(bom_binary, binary) is True,
+      "a binary .stl whose header starts with a byte order mark reads as it is")
+
+# --- A UTF-8 byte order mark at the start of a text file: read as without it. ---
+BOM = b"\xef\xbb\xbf"
+plain_obj = write("plain.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 5 5 5\n"
+                  "usemtl lamp\nf 1 2 3\nusemtl wall\nf 1 3 4\n")
+bom_obj = write("bom.obj", BOM + open(plain_obj, "rb").read())
+check(same_geometry(bom_obj, plain_obj) is True and
+      readers.surface_names(readers.read_surface(bom_obj)) == ["lamp", "wall"],
+      "an .obj starting with a byte order mark before 'v' reads as without it (VTK dropped "
+      "vertex 1): %s" % same_geometry(bom_obj, plain_obj))
+rejected(write("bom_short.obj", BOM + b"v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2"),
+         "line 4", "3 or more vertices", what="an .obj with a byte order mark cut short")
+rejected(write("bom_inf.obj", BOM + b"v inf 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n"), "line 1",
+         "'inf' is not a finite number", what="an .obj with a byte order mark and inf on line 1")
+for name, what, reference in (("ascii.stl", "an ASCII .stl", ascii_stl),
+                              ("upper.stl", "an uppercase ASCII .stl", upper),
+                              ("ascii.ply", "an ASCII .ply", ascii_ply),
+                              ("binary.ply", "a binary .ply", binary_ply),
+                              ("legacy.vtk", "a legacy .vtk", legacy)):
+    bommed = write("bom_" + name, BOM + open(reference, "rb").read())
+    check(same_geometry(bommed, reference) is True,
+          "%s starting with a byte order mark reads as without it: %s"
+          % (what, same_geometry(bommed, reference)))
+rejected(write("bom_short.stl", BOM + open(ascii_stl, "rb").read()[:2000]), "truncated",
+         "endsolid", what="an ASCII .stl with a byte order mark cut short")
+text = (BOM + open(ascii_ply, "rb").read()).decode("utf-8").splitlines(True)
+text[first + 5] = "0 nan 0\n"
+rejected(write("bom_nan.ply", "".join(text).encode("utf-8")), "line %d" % (first + 6), "'nan'",
+         what="an ASCII .ply with a byte order mark and nan in vertex 5")
+bom_json = write("bom.json", BOM + b'{"lamp": {"emission": 1},\n "wall": {"reflectance": 0.5}}')
+surface = readers.read_surface(bom_obj)
+check(materials.apply(surface, bom_json) == {"lamp": 1, "wall": 1},
+      "a material file starting with a byte order mark reads")
+p = subprocess.run([PVPYTHON, "-m", "hemirad", bom_obj, "--materials", bom_json, "--prepare",
+                    path_of("bom.vtp")], capture_output=True, text=True, timeout=300)
+check(p.returncode == 0 and same_geometry(path_of("bom.vtp"), plain_obj) is True,
+      "CLI: the .obj with a byte order mark, prepared: its geometry (%s)"
+      % (p.stdout + p.stderr).strip()[-300:])
 
 # --- The command line: one line, exit 2; a file without cells: a warning, exit 0. ---
 p = subprocess.run([PVPYTHON, "-m", "hemirad", write("inf.obj", CORNERS.replace("1 0 0", "inf 0 0")
