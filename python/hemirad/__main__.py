@@ -12,9 +12,10 @@ import re
 import signal
 import sys
 import time
+import warnings
 
 from . import materials, options, pipeline
-from .errors import PipelineError
+from .errors import HemiRadWarning, PipelineError
 from .options import Option, OptionError
 from .parallel import (any_process, gather_result, gather_table, parallel_context, patch_totals,
                        piece_of, with_global_ids, write_pvtu)
@@ -399,7 +400,16 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
 def _scene(args, settings, rank):
     """(surface with the material file applied, camera or None)."""
     if args.scene:
-        surface, camera = read_surface(args.scene, settings["surface_array"]), None
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", HemiRadWarning)
+            surface = read_surface(args.scene, settings["surface_array"],
+                                   pipeline.block_fills(settings))
+        camera = None
+        for w in caught:
+            if rank == 0 and issubclass(w.category, HemiRadWarning):
+                print("warning: %s" % w.message, file=sys.stderr)
+            elif not issubclass(w.category, HemiRadWarning):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         if surface.GetNumberOfCells() == 0 and rank == 0:
             print("warning: '%s' holds no cells: the result is empty" % args.scene, file=sys.stderr)
     else:

@@ -42,7 +42,7 @@ def prepare(data, settings):
     MaterialIds as its surfaces; settings["materials"] applied. The caller's
     data is never modified (a shallow copy gets the new arrays)."""
     surface_array = settings["surface_array"]
-    surface = readers.as_surface(data, surface_array)
+    surface = readers.as_surface(data, surface_array, block_fills(settings))
     from_obj_reader = readers.is_obj_reader_output(surface, surface_array)
     if settings["materials"] is None and not from_obj_reader:
         return surface
@@ -53,6 +53,14 @@ def prepare(data, settings):
     if settings["materials"] is not None:
         apply_materials(surface, settings["materials"], settings)
     return surface
+
+
+def block_fills(settings):
+    """readers.block_fills for `settings`' array names and default reflectance:
+    what a merged multiblock's blocks get for the material arrays they lack."""
+    return readers.block_fills(settings["reflectance_array"], settings["emission_array"],
+                               settings["default_reflectance"], settings["temperature_array"],
+                               settings["emissivity_array"])
 
 
 def apply_materials(surface, material_file, settings):

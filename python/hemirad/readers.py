@@ -12,7 +12,8 @@ cell array ``SurfaceId`` with their names in the field array
 - multiblock (``.vtm``) and partitioned-dataset-collection (``.vtpc``)
   files: every leaf block (every partitioned data set) is one surface, named
   by its block name (``block<N>`` when it has none); the blocks are merged
-  into one vtkPolyData.
+  into one vtkPolyData (a material array only some blocks have is filled
+  for the others, see merge_blocks).
 - ``.vtp``/``.vtu``/``.vtk``: a ``SurfaceId`` cell array when the file has one
   (names from a ``SurfaceNames`` field array, if any).
 - ``.stl``/``.ply`` and files without any of these: no surfaces.
@@ -53,14 +54,16 @@ CHECKS = {".obj": obj_statements, ".stl": check_stl, ".ply": check_ply, ".vtp": 
 
 # --- Files and sources ----------------------------------------------------
 
-def read_surface(path, surface_array="SurfaceId"):
+def read_surface(path, surface_array="SurfaceId", fills=None):
     """Reads a mesh file and returns its surface as vtkPolyData.
 
     Surfaces for materials: an .obj file's usemtl materials (or g groups)
     and a multiblock (.vtm) or partitioned data set collection's (.vtpc)
     blocks become the integer cell array `surface_array` with their names in
-    the field array SurfaceNames; blocks are merged into one vtkPolyData.
-    Other data sets: their outer surface. Raises PipelineError for a file
+    the field array SurfaceNames; blocks are merged into one vtkPolyData
+    (merge_blocks: `fills` for the material arrays only some blocks have, a
+    HemiRadWarning for other arrays it drops). Other data sets: their outer
+    surface. Raises PipelineError for a file
     that is missing, a directory, empty, of an unknown kind or unreadable,
     and for an .obj, .stl or .ply file with a non-finite number or cut short
     (naming the line or the element: hemirad.mesh_checks).
@@ -74,7 +77,7 @@ def read_surface(path, surface_array="SurfaceId"):
     data = _read(path, ext)
     if data.IsA("vtkCompositeDataSet"):
         try:
-            return merge_blocks(data, surface_array)
+            return merge_blocks(data, surface_array, fills, source=path)
         except PipelineError as e:
             raise PipelineError("'%s': %s" % (path, e)) from None
     if isinstance(data, vtkPolyData) and ext == ".obj":
@@ -154,15 +157,16 @@ def cornell_box(resolution=8):
     return src.GetOutput()
 
 
-def as_surface(data, surface_array="SurfaceId"):
+def as_surface(data, surface_array="SurfaceId", fills=None):
     """A vtkPolyData for the filter: polydata as is, composite data merged
-    (one surface per block), other data sets' outer surface."""
+    (one surface per block, merge_blocks with `fills`), other data sets'
+    outer surface."""
     if data is None:
         raise PipelineError("no input data (None)")
     if isinstance(data, vtkPolyData):
         return data
     if data.IsA("vtkCompositeDataSet"):
-        return merge_blocks(data, surface_array)
+        return merge_blocks(data, surface_array, fills)
     if data.IsA("vtkDataSet"):
         return _outer_surface(data)
     raise PipelineError("cannot solve a %s: give a vtkPolyData, another data set or a "
@@ -318,26 +322,110 @@ def _tagged_polydata(part, sid, surface_array):
     return pd
 
 
-def merge_blocks(data, surface_array="SurfaceId"):
+def block_fills(reflectance_array="Reflectance", emission_array="Emission",
+                default_reflectance=0.5, temperature_array="Temperature",
+                emissivity_array="Emissivity"):
+    """{material cell array: the value of a cell without it}: what the filter
+    takes when the array is absent (DefaultReflectance, no emission,
+    emissivity 1), and no temperature (NaN: a material file must give one, or
+    the filter refuses the cell), for merge_blocks' blocks that lack an
+    array another block has."""
+    fills = {reflectance_array: default_reflectance, emission_array: 0.0,
+             temperature_array: float("nan"), emissivity_array: 1.0}
+    return {name: value for name, value in fills.items() if name}
+
+
+def _fill_materials(parts, fills, surface_array):
+    """Gives every part (polydata, ShallowCopy'd: its arrays can be replaced)
+    each material array of `fills` that some part has: a part's own values,
+    else the fill, all of them doubles of the same components (1, or 3 when
+    any part has 3), so that vtkAppendPolyData keeps the array. An array
+    with other components (the filter refuses them) is left alone."""
+    for name, fill in fills.items():
+        if name == surface_array:
+            continue
+        arrays = [pd.GetCellData().GetArray(name) for pd in parts]
+        components = {a.GetNumberOfComponents() for a in arrays if a is not None}
+        if not components or not components <= {1, 3}:
+            continue
+        width = max(components)
+        for pd, a in zip(parts, arrays):
+            n = pd.GetNumberOfCells()
+            if a is None:
+                values = np.full((n, width), fill, dtype=np.float64)
+            else:
+                values = vtk_to_numpy(a).astype(np.float64).reshape(n, -1)
+                values = np.repeat(values, width // values.shape[1], axis=1)
+            filled = numpy_to_vtk(np.ascontiguousarray(values), deep=1)
+            filled.SetName(name)
+            pd.GetCellData().RemoveArray(name)
+            pd.GetCellData().AddArray(filled)
+
+
+def _warn_dropped(parts, labels, merged, source):
+    """A HemiRadWarning for each cell or point array of a part that the
+    merged mesh lacks (vtkAppendPolyData keeps only the arrays every part
+    has, of one type and number of components), naming the array and the
+    blocks without it."""
+    import warnings
+    from .errors import HemiRadWarning
+    where = "'%s': " % source if source else ""
+    for kind, of in (("cell", lambda d: d.GetCellData()), ("point", lambda d: d.GetPointData())):
+        kept = of(merged)
+        names = {}
+        for pd, label in zip(parts, labels):
+            attributes = of(pd)
+            for i in range(attributes.GetNumberOfArrays()):
+                names.setdefault(attributes.GetAbstractArray(i).GetName(), []).append(label)
+        for name, having in names.items():
+            if name is None or kept.GetAbstractArray(name) is not None:
+                continue
+            lacking = list(dict.fromkeys(lb for pd, lb in zip(parts, labels)
+                                         if of(pd).GetAbstractArray(name) is None))
+            if lacking:
+                why = "%s %s %s none" % ("block" if len(lacking) == 1 else "blocks",
+                                         ", ".join("'%s'" % b for b in lacking),
+                                         "has" if len(lacking) == 1 else "have")
+            else:
+                why = "the blocks' arrays differ in type or number of components"
+            warnings.warn("%s%s array '%s' of %s %s is dropped from the merged mesh: %s"
+                          % (where, kind, name, "block" if len(set(having)) == 1 else "blocks",
+                             ", ".join("'%s'" % b for b in dict.fromkeys(having)), why),
+                          HemiRadWarning, stacklevel=4)
+
+
+def merge_blocks(data, surface_array="SurfaceId", fills=None, source=None):
     """One vtkPolyData from a multiblock or partitioned data set collection:
     every block is a surface (SurfaceId = its index, SurfaceNames its name);
     a partitioned data set's partitions are one surface. Non-polygonal blocks
-    contribute their outer surface. Arrays not on every block are dropped
-    (vtkAppendPolyData). Raises PipelineError for two blocks of one name."""
+    contribute their outer surface.
+
+    The material arrays of `fills` (default block_fills()) that some block
+    has are given to the blocks without them, with the value the filter
+    takes when the array is absent (Emission 0, Reflectance the default
+    reflectance, Emissivity 1; Temperature NaN, which a material file must
+    fill); other arrays not on every block are dropped (vtkAppendPolyData),
+    each with a HemiRadWarning naming the array and the blocks without it
+    (prefixed "'<source>': "). Raises PipelineError for two blocks of one
+    name."""
     from vtkmodules.vtkFiltersCore import vtkAppendPolyData
     blocks = _blocks(data)
     names = [n for n, _ in blocks]
     _check_unique(names)
-    append = vtkAppendPolyData()
-    count = 0
-    for sid, (_, parts) in enumerate(blocks):
-        for part in parts:
+    parts, labels = [], []
+    for sid, (name, pieces) in enumerate(blocks):
+        for part in pieces:
             if part.IsA("vtkDataSet") and part.GetNumberOfCells() > 0:
-                append.AddInputData(_tagged_polydata(part, sid, surface_array))
-                count += 1
+                parts.append(_tagged_polydata(part, sid, surface_array))
+                labels.append(name)
+    _fill_materials(parts, block_fills() if fills is None else fills, surface_array)
     merged = vtkPolyData()
-    if count:
+    if parts:
+        append = vtkAppendPolyData()
+        for pd in parts:
+            append.AddInputData(pd)
         append.Update()
         merged.ShallowCopy(append.GetOutput())
+        _warn_dropped(parts, labels, merged, source)
     merged.GetFieldData().AddArray(_names_array(names))
     return merged

@@ -4,15 +4,20 @@ Real files written here: an .obj with two material groups, an .stl, a
 multiblock .vtm and a partitioned collection .vtpc; the arrays they produce,
 the solve with the materials, and the messages for mistakes in the file;
 point and line cells (not patches) neither counted in a material nor in
-need of a temperature.
+need of a temperature; blocks of a multiblock that lack a material array
+another block has get the filter's value for an absent one (Emission 0, the
+default reflectance, emissivity 1, no temperature), other arrays not on every
+block are dropped with one warning naming the array and the blocks.
 """
 import json
 import os
 import shutil
 import subprocess
 import tempfile
+import warnings
 
 import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
 
 import hemirad
 from hemirad import materials, pipeline, readers
@@ -222,6 +227,104 @@ for i in range(2):
     dup.GetMetaData(i).Set(vtkCompositeDataSet.NAME(), "same")
 msg = error_of(readers.merge_blocks, dup)
 check(msg is not None and "blocks 0 and 1 are both named \"same\"" in msg, "duplicate block names: %s" % msg)
+
+# --- Blocks with different arrays: material arrays filled, others dropped with a warning. ---
+# vtkAppendPolyData keeps only the arrays every block has (of one type and
+# number of components): a lamp block's Emission was dropped, "no patch emits
+# light". The blocks without a material array get what the filter takes when
+# it is absent; any other array dropped is named in a warning.
+def with_arrays(mesh, **arrays):
+    copy = vtkPolyData()
+    copy.DeepCopy(mesh)
+    for name, values in arrays.items():
+        a = numpy_to_vtk(np.asarray(values), deep=1)
+        a.SetName(name)
+        copy.GetCellData().AddArray(a)
+    return copy
+
+
+def multiblock(path, blocks):
+    m = vtkMultiBlockDataSet()
+    m.SetNumberOfBlocks(len(blocks))
+    for i, (name, pd) in enumerate(blocks):
+        m.SetBlock(i, pd)
+        m.GetMetaData(i).Set(vtkCompositeDataSet.NAME(), name)
+    w = vtkXMLMultiBlockDataWriter()
+    w.SetFileName(path)
+    w.SetInputData(m)
+    w.SetDataModeToBinary()
+    w.Write()
+    return path
+
+
+lamp_block = with_arrays(obj_lamp, Emission=[[5.0, 4.0, 3.0]], Reflectance=[0.0])
+floor_block = with_arrays(obj_floor, Reflectance=np.array([0.6, 0.6], dtype=np.float32),
+                          Tag=np.array([1, 2], dtype=np.int32))
+partial = multiblock(os.path.join(work, "partial.vtm"), [("lamp", lamp_block),
+                                                         ("floor", floor_block)])
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    pm = pipeline.read_surface(partial)
+said = [str(w.message) for w in caught if issubclass(w.category, hemirad.HemiRadWarning)]
+check(np.array_equal(cell_array(pm, "Emission"), [[5, 4, 3], [0, 0, 0], [0, 0, 0]]),
+      "Emission only on the lamp block: the floor's cells get 0 (%s)"
+      % cell_array(pm, "Emission"))
+check(cell_array(pm, "Reflectance") is not None and
+      np.allclose(cell_array(pm, "Reflectance").ravel(), [0, 0.6, 0.6], rtol=0, atol=1e-7),
+      "Reflectance of float and double blocks kept (%s)" % cell_array(pm, "Reflectance"))
+check(said == ["'%s': cell array 'Tag' of block 'floor' is dropped from the merged mesh: "
+               "block 'lamp' has none" % partial],
+      "one warning naming the dropped array and the block without it: %s" % said)
+whole = with_arrays(polydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1),
+                              (1, 1, 1), (0, 1, 1)], [(0, 1, 2, 3), (4, 7, 6), (4, 6, 5)]),
+                    Emission=[[5.0, 4.0, 3.0], [0.0] * 3, [0.0] * 3], Reflectance=[0.0, 0.6, 0.6],
+                    SurfaceId=np.array([0, 1, 1], dtype=np.int32))
+a = hemirad.solve(pm, strategy="Uniform", rays=50000, seed=3)
+b = hemirad.solve(whole, strategy="Uniform", rays=50000, seed=3)
+check(a.stats["TotalEmittedPower"][0] == 5.0 and
+      np.allclose(cell_array(a.output, "Radiosity"), cell_array(b.output, "Radiosity"),
+                  rtol=1e-6, atol=0),
+      "the merged blocks solve as the one mesh with every array (%s W emitted)"
+      % (a.stats["TotalEmittedPower"],))
+# A block without Reflectance gets the default reflectance (--default-reflectance).
+no_rho = multiblock(os.path.join(work, "no_rho.vtm"), [
+    ("lamp", with_arrays(obj_lamp, Emission=[[5.0, 4.0, 3.0]], Reflectance=[[0.0, 0.1, 0.2]])),
+    ("floor", obj_floor)])
+prepared = os.path.join(work, "no_rho.vtp")
+p = subprocess.run([PVPYTHON, "-m", "hemirad", no_rho, "--default-reflectance", "0.3",
+                    "--prepare", prepared], capture_output=True, text=True, timeout=300)
+back = pipeline.read_surface(prepared) if p.returncode == 0 else None
+check(back is not None and
+      np.array_equal(cell_array(back, "Reflectance"), [[0, 0.1, 0.2], [0.3] * 3, [0.3] * 3]) and
+      p.stderr.strip() == "",
+      "CLI: a block without Reflectance gets --default-reflectance, no warning (%s %s)"
+      % (back and cell_array(back, "Reflectance"), p.stderr.strip()[-300:]))
+p = subprocess.run([PVPYTHON, "-m", "hemirad", partial, "--prepare", prepared],
+                   capture_output=True, text=True, timeout=300)
+check(p.returncode == 0 and p.stderr.strip() == "warning: '%s': cell array 'Tag' of block "
+      "'floor' is dropped from the merged mesh: block 'lamp' has none" % partial,
+      "CLI: the dropped array is one warning line (%s)" % p.stderr.strip()[-300:])
+# Grey bodies: Emissivity defaults to 1; a block without Temperature has none,
+# which a material file can give, else the filter names the cell.
+hot = with_arrays(obj_lamp, Temperature=[400.0], Emissivity=[0.5])
+grey_mb = vtkMultiBlockDataSet()
+grey_mb.SetNumberOfBlocks(2)
+grey_mb.SetBlock(0, hot)
+grey_mb.SetBlock(1, obj_floor)
+grey = readers.merge_blocks(grey_mb)
+t, e = cell_array(grey, "Temperature"), cell_array(grey, "Emissivity")
+check(t is not None and t[0] == 400 and np.isnan(t[1:]).all() and
+      e is not None and e.tolist() == [0.5, 1, 1],
+      "Temperature NaN (none) and Emissivity 1 for the block without them (%s %s)" % (t, e))
+try:
+    hemirad.solve(grey, rays=1000)
+    check(False, "a block without Temperature: no error")
+except pipeline.PipelineError as e:
+    check("cell 1" in str(e) and "Temperature" in str(e),
+          "a block without Temperature: the filter names its first cell (%s)" % e)
+sol = hemirad.solve(grey, rays=1000, materials={"block2": {"temperature": 300}})  # flat index 2
+check(np.array_equal(cell_array(sol.output, "Emissivity"), [0.5, 1, 1]),
+      "a material file gives the block its temperature; the emissivities stay")
 
 # --- A SurfaceId array in a .vtp selects by id; unlisted cells keep the mesh's own. ---
 pd = polydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], [(0, 1, 2), (0, 2, 3)],
