@@ -4,6 +4,16 @@
 #                                 (the same as ./run.sh --target-error 0.01 --rays 2e7)
 #   ./run.sh SCENE -o OUT.vtu [--rays N] [--seed S] [--png PNG] ...   (./run.sh --help)
 set -euo pipefail
+# pvpython itself crashes (SIGSEGV, before HemiRad runs) on an empty argument
+# (ParaView 5.11's command-line parser): refuse one here, in one line.
+n=0
+for arg in "$@"; do
+  n=$((n + 1))
+  if [ -z "$arg" ]; then
+    echo "error: argument $n is empty: pvpython crashes on an empty argument (leave it out, or give it a value)" >&2
+    exit 2
+  fi
+done
 root=$(cd "$(dirname "$0")" && pwd)
 "$root/scripts/setup.sh"
 export PYTHONPATH="$root/build/python${PYTHONPATH:+:$PYTHONPATH}"

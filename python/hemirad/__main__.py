@@ -91,7 +91,16 @@ def parser():
         _add_option(groups[opt.group], opt)
     _add_materials(groups["Materials"])
     _add_pictures(pictures, groups["Glyphs"])
+    # argparse takes '-1e3' (a negative number with an exponent) for an
+    # option, so '--exposure -1e3' was "expected one argument": its matcher
+    # of negative numbers (private, the same in Python 3.8-3.13) gets one
+    # that knows exponents. No option of ours looks like a number.
+    if hasattr(p, "_negative_number_matcher"):
+        p._negative_number_matcher = _NEGATIVE_NUMBER
     return p
+
+
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 def _add_io(g):
@@ -183,12 +192,41 @@ def _complete(p, args, settings):
             p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
 
 
+#: What pvpython and pvbatch make of a negative number of two or more
+#: characters: '-10' -> '--10' (ParaView 5.11's vtkCLIOptions takes a word of
+#: one dash and several letters or digits for a long option, with a warning
+#: "'-10' is deprecated. Use '--10' instead"). No option of ours starts with
+#: a digit or a point.
+_MANGLED_NUMBER = re.compile(r"--\.?[0-9]")
+
+
+def restore_negative_numbers(argv):
+    """`argv` with each argument that looks like a negative number given a
+    second dash by pvpython ('--10', '--1e3', '--.5', '--0.25': '--' and a
+    number) given its one dash back; after a bare '--' nothing is changed
+    (pvpython leaves those arguments alone too)."""
+    out = []
+    for i, word in enumerate(argv):
+        if word == "--":
+            return out + list(argv[i:])
+        if _MANGLED_NUMBER.match(word):
+            try:
+                float(word[2:])
+                word = word[1:]
+            except ValueError:
+                pass
+        out.append(word)
+    return out
+
+
 def main(argv=None, interrupt=None):
     """Parses, checks and runs; returns the exit status (2: bad input or
     options, or a file that could not be written; 130: interrupted).
-    `interrupt`: the Interrupt to install (default: one for SIGINT)."""
+    `argv`: the arguments (default sys.argv[1:]), negative numbers that
+    pvpython mangled restored (restore_negative_numbers). `interrupt`: the
+    Interrupt to install (default: one for SIGINT)."""
     p = parser()
-    args = p.parse_args(argv)
+    args = p.parse_args(restore_negative_numbers(sys.argv[1:] if argv is None else argv))
     try:
         settings = settings_of(args)
     except OptionError as e:

@@ -2,7 +2,9 @@
 behind hemirad.solve, pipeline.solve and the command line: every setting
 reachable with the table's default, the same defaults everywhere, out-of-range
 values refused naming the option, the value and the range, --help listing
-every setting with its doc."""
+every setting with its doc; negative numbers through the real pvpython
+command line (which rewrites '-10' as '--10'), and ./run.sh refusing an empty
+argument (on which pvpython crashes)."""
 import contextlib
 import io
 import json
@@ -11,11 +13,14 @@ import shutil
 import subprocess
 import tempfile
 
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
 import hemirad
 from hemirad import options, pipeline, vtkHemisphereRadiosity
 from hemirad import __main__ as cli
 from hemirad.options import OptionError, show
-from testing import build_dir, check, finish
+from testing import build_dir, check, finish, source_dir
 
 PVPYTHON = shutil.which("pvpython")
 work = tempfile.mkdtemp(prefix="hemirad-options-")
@@ -225,6 +230,58 @@ p = subprocess.run([PVPYTHON, "-m", "hemirad", "--max-level", "9", "-o", os.path
                    capture_output=True, text=True, env=env, timeout=300)
 check(p.returncode == 2 and "--max-level is 9; it must be an integer in [0, 8]" in p.stderr,
       "--max-level 9: exit 2 naming flag, value and range (%s)" % p.stderr.strip()[-200:])
+
+# --- Negative numbers through pvpython: it rewrote '-10' as '--10'. ---
+def colors(*words):
+    """(exit status, stderr, RadiosityColor of a small Cornell box solved with `words`)."""
+    out = os.path.join(work, "neg.vtu")
+    if os.path.exists(out):
+        os.remove(out)
+    q = subprocess.run([PVPYTHON, "-m", "hemirad", "--resolution", "2", "--rays", "1e4",
+                        "--no-render", "-o", out] + list(words),
+                       capture_output=True, text=True, env=env, timeout=300)
+    grid = None
+    if q.returncode == 0:
+        from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+        r = vtkXMLUnstructuredGridReader()
+        r.SetFileName(out)
+        r.Update()
+        grid = vtk_to_numpy(r.GetOutput().GetCellData().GetArray("RadiosityColor")).copy()
+    return q.returncode, q.stderr, grid
+
+
+_, _, plain = colors()
+_, _, explicit = colors("--exposure=-10")  # one word: pvpython leaves it alone
+check(explicit is not None and plain is not None and not np.array_equal(explicit, plain),
+      "--exposure=-10 darkens RadiosityColor")
+# pvpython rewrites -10, -1e1 and -10e0 (a dash and 2 or more letters or
+# digits) as --10, --1e1, --10e0; -10.0 and -.1e2 it leaves alone, but
+# argparse took -.1e2 for an option.
+for words in (["--exposure", "-10"], ["--exposure", "-1e1"], ["--exposure", "-10e0"],
+              ["--exposure", "-10.0"], ["--exposure", "-.1e2"]):
+    code, err, got = colors(*words)
+    check(code == 0 and got is not None and explicit is not None and
+          np.array_equal(got, explicit),
+          "%s through pvpython: the colours of --exposure=-10 (exit %d, %s)"
+          % (" ".join(words), code, err.strip()[-200:]))
+code, err, _ = colors("--exposure", "-31")
+check(code == 2 and "--exposure is -31; it must be a number in [-30, 30]" in err,
+      "--exposure -31 (pvpython: --31): the range error names -31 (%s)" % err.strip()[-200:])
+code, err, _ = colors("--exposure", "-1e3")
+check(code == 2 and "--exposure is -1000; it must be a number in [-30, 30]" in err,
+      "--exposure -1e3 (pvpython: --1e3): the range error (%s)" % err.strip()[-200:])
+check(cli.restore_negative_numbers(["--10", "--1e3", "--.5", "--0.25", "--rays", "--x1", "--",
+                                    "--10"]) ==
+      ["-10", "-1e3", "-.5", "-0.25", "--rays", "--x1", "--", "--10"],
+      "restore_negative_numbers: '--' and a number only, nothing after a bare '--'")
+# An empty argument crashes pvpython itself (SIGSEGV) before HemiRad runs:
+# ./run.sh refuses it in one line, before its set-up.
+q = subprocess.run([os.path.join(source_dir(), "run.sh"), "--materials", ""],
+                   capture_output=True, text=True, timeout=60)
+check(q.returncode == 2 and q.stderr.strip() == "error: argument 2 is empty: pvpython crashes "
+      "on an empty argument (leave it out, or give it a value)" and q.stdout == "",
+      "./run.sh --materials '': exit 2, one line (exit %d, %s)"
+      % (q.returncode, q.stderr.strip()[-200:]))
 
 shutil.rmtree(work, ignore_errors=True)
 finish()
