@@ -10,6 +10,7 @@ import argparse
 import os
 import re
 import signal
+import stat
 import sys
 import time
 import warnings
@@ -109,9 +110,10 @@ def _add_io(g):
                         "partitioned collection .vtpc (one surface per block); non-polygonal "
                         "data: its outer surface (default: the Cornell box)")
     g.add_argument("-o", "--output",
-                   help="result .vtu (default out/<scene name>.vtu); in a parallel run (pvbatch "
-                        "--symmetric pvbatch_main.py) gathered on process 0, or .pvtu: one "
-                        "piece per process")
+                   help="result file: .vtu (an unstructured grid) or .vtp (polydata), the "
+                        "format its extension names (default out/<scene name>.vtu); in a "
+                        "parallel run (pvbatch --symmetric pvbatch_main.py) gathered on "
+                        "process 0, or .pvtu: one piece per process")
     _add_option(g, _CLI["resolution"])
     g.add_argument("--view-factors", metavar="FILE.mtx",
                    help="compute the view factors and write F_ij to this Matrix Market file "
@@ -142,10 +144,10 @@ def _add_pictures(g, glyphs_group):
     g.add_argument("--no-render", "--no-png", dest="no_render", action="store_true",
                    help="do not render the Cornell box PNG (default: render it)")
     _add_option(g, _CLI["render_size"])
-    g.add_argument("--plot", metavar="PNG",
+    g.add_argument("--plot", metavar="FILE",
                    help="plot unshot power and the estimated error against iterations and "
                         "time, from the result's ConvergenceHistory and BatchHistory field "
-                        "data (default: none)")
+                        "data, to this .png, .pdf or .svg (default: none)")
     glyphs_group.add_argument(
         "--glyphs", metavar="FILE.vtu",
         help="write the hemisphere glyphs (the Hemispheres port: leaves coloured by Density) "
@@ -186,10 +188,34 @@ def _complete(p, args, settings):
         args.render = "out/cornell_box.png"
     if args.render_glyphs and not args.render:
         p.error("--render-glyphs draws into the --render PNG: give --render PNG")
-    for name, ext in (("glyphs", ".vtu"), ("prepare", ".vtp")):
-        value = getattr(args, name)
-        if value and not value.lower().endswith(ext):
-            p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
+    for flag, value, extensions in (("-o", args.output, OUTPUTS),
+                                    ("--render", args.render, (".png",)),
+                                    ("--plot", args.plot, PLOTS),
+                                    ("--glyphs", args.glyphs, (".vtu",)),
+                                    ("--prepare", args.prepare, (".vtp",))):
+        if value and not value.lower().endswith(extensions) and not _special_file(value):
+            p.error("%s is '%s'; it must be a %s file" % (flag, value, _either(extensions)))
+
+
+#: -o's formats, by extension: XML unstructured grid, XML polydata, parallel pieces.
+OUTPUTS = (".vtu", ".vtp", ".pvtu")
+#: --plot's formats (matplotlib writes them without Pillow).
+PLOTS = (".png", ".pdf", ".svg")
+
+
+def _either(extensions):
+    return (", ".join(extensions[:-1]) + " or " if len(extensions) > 1 else "") + extensions[-1]
+
+
+def _special_file(path):
+    """Whether `path` exists and is neither a regular file nor a directory
+    (/dev/null, a FIFO): written into as it is, whatever its name
+    (hemirad.atomic), in the flag's first format."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
 
 
 #: What pvpython and pvbatch make of a negative number of two or more
@@ -479,7 +505,10 @@ def _write_result(args, settings, controller, surface, result):
             result = gather_result(controller, surface, result, settings)
             if result is None:  # not process 0: its piece is on process 0 now
                 return None, None
-        pipeline.write_vtu(result, args.output)
+        if args.output.lower().endswith(".vtp"):
+            pipeline.write_vtp(result, args.output)
+        else:
+            pipeline.write_vtu(result, args.output)
     print("wrote " + args.output)
     return result, totals
 

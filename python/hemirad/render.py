@@ -211,13 +211,36 @@ def plot_convergence(result, path):
     so far, seconds, estimated relative error of Radiosity over the batches
     done so far, 0 or NaN while unknown). Raises PipelineError when they are
     absent.
+
+    The format is the extension's: .png, .pdf or .svg (matplotlib writes
+    them without Pillow); a path that exists and is not a regular file
+    (/dev/null) gets a PNG; any other name is a PipelineError naming the
+    three.
     """
     import matplotlib.pyplot as plt
+    form = plot_format(path)
     fig = convergence_figure(result)
     try:
-        write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=80, format="png"))
+        write_atomically(path, lambda temporary: fig.savefig(temporary, dpi=80, format=form))
     finally:
         plt.close(fig)
+
+
+def plot_format(path):
+    """matplotlib's format for the plot file `path` ("png", "pdf", "svg");
+    PipelineError for another extension."""
+    import os
+    import stat
+    ext = os.path.splitext(path)[1].lower()
+    if ext in (".png", ".pdf", ".svg"):
+        return ext[1:]
+    try:
+        special = not stat.S_ISREG(os.stat(path).st_mode) and not os.path.isdir(path)
+    except OSError:
+        special = False
+    if special:
+        return "png"
+    raise PipelineError("cannot write '%s': a plot is a .png, .pdf or .svg file" % path)
 
 
 def convergence_figure(result):

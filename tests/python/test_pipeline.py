@@ -202,6 +202,17 @@ if os.path.isfile(plot):
     check(px.std() > 10, "plot_convergence draws a history of the documented form")
 else:
     check(False, "plot_convergence wrote no file")
+pdf = os.path.join(work, "synthetic_plot.pdf")
+pipeline.plot_convergence(hist, pdf)
+check(os.path.isfile(pdf) and open(pdf, "rb").read(4) == b"%PDF",
+      "plot_convergence writes the format its extension names (.pdf)")
+try:
+    pipeline.plot_convergence(hist, os.path.join(work, "plot.jpg"))
+    check(False, "plot_convergence to a .jpg: no error (it wrote PNG data)")
+except pipeline.PipelineError as e:
+    check(str(e) == "cannot write '%s': a plot is a .png, .pdf or .svg file"
+          % os.path.join(work, "plot.jpg") and not os.path.exists(os.path.join(work, "plot.jpg")),
+          "plot_convergence to a .jpg: %s" % e)
 
 
 def history_of(batches):

@@ -9,7 +9,9 @@ fails part way is cut by a file-size limit (RLIMIT_FSIZE) on the process
 and, where root may mount one, by a full 64 KiB tmpfs. Then a SIGKILL while
 the result is being written, and two processes writing the same -o at once:
 the target is always the old file or a complete new one, read back by
-vtkXMLUnstructuredGridReader with its cell count.
+vtkXMLUnstructuredGridReader with its cell count. Formats: -o writes what its
+extension names (.vtu, .vtp, .pvtu), --plot .png, .pdf or .svg, --render .png;
+another extension is exit 2 before the solve, naming those accepted.
 """
 import glob
 import os
@@ -22,7 +24,8 @@ import time
 
 from testing import check, finish, xvfb_run
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
+from vtkmodules.vtkIOXML import (vtkXMLPolyDataReader, vtkXMLPUnstructuredGridReader,
+                                 vtkXMLUnstructuredGridReader)
 
 PVPYTHON = shutil.which("pvpython")
 XVFB = shutil.which("xvfb-run")
@@ -174,6 +177,57 @@ check(code == 0 and read_cells(os.path.join(work, "pieces_0.vtu")) == cells(4) a
       reader.GetOutput().GetCellData().GetArray("Radiosity") is not None,
       "a serial .pvtu and its piece read back complete, with Radiosity (%s)" % err.strip()[-200:])
 
+
+# --- Formats: the one the extension names, or exit 2 before the solve. ---
+# -o wrote VTU XML whatever its name (x.vtp, x.vtk and x could not be read
+# back as what they said), --plot and --render a PNG (p.jpg).
+def starts(path, *heads):
+    if not os.path.isfile(path):
+        return False
+    with open(path, "rb") as f:
+        head = f.read(4096)
+    return all(h in head for h in heads)
+
+
+vtp_out = os.path.join(work, "fmt.vtp")
+code, out, err = cli("--resolution", 2, *QUICK, "-o", vtp_out)
+poly = vtkXMLPolyDataReader()
+poly.SetFileName(vtp_out)
+poly.Update()
+check(code == 0 and starts(vtp_out, b'<VTKFile type="PolyData"') and
+      poly.GetOutput().GetNumberOfCells() == cells(2) and
+      poly.GetOutput().GetCellData().GetArray("Radiosity") is not None,
+      "-o x.vtp writes polydata XML that reads back, with Radiosity (%s)" % err.strip()[-200:])
+code, out, err = cli("--resolution", 2, *QUICK, "-o", os.path.join(work, "fmt.vtu"))
+check(code == 0 and starts(os.path.join(work, "fmt.vtu"), b'<VTKFile type="UnstructuredGrid"'),
+      "-o x.vtu writes an unstructured grid")
+for name in ("fmt.vtk", "fmt", "fmt.vtu.bak"):
+    code, out, err = cli("--resolution", 2, *QUICK, "-o", os.path.join(work, name))
+    check(code == 2 and err.strip().splitlines()[-1] == "hemirad: error: -o is '%s'; it must be "
+          "a .vtu, .vtp or .pvtu file" % os.path.join(work, name) and
+          not os.path.exists(os.path.join(work, name)) and "patches" not in out,
+          "-o %s: exit 2 before the solve, naming the accepted extensions (%s)"
+          % (name, err.strip()[-200:]))
+code, out, err = cli("--resolution", 2, *QUICK, "-o", "/dev/null")
+check(code == 0 and "wrote /dev/null" in out, "-o /dev/null (a device): written into, as a .vtu")
+for ext, heads in ((".png", [b"\x89PNG"]), (".pdf", [b"%PDF"]), (".svg", [b"<svg"]),
+                   (".PDF", [b"%PDF"])):
+    plot = os.path.join(work, "plot" + ext)
+    code, out, err = cli("--resolution", 2, *QUICK, "-o", os.path.join(work, "p.vtu"),
+                         "--plot", plot)
+    check(code == 0 and starts(plot, *heads),
+          "--plot plot%s writes that format (%s)" % (ext, err.strip()[-200:]))
+for flag, name, accepted in (("--plot", "plot.jpg", ".png, .pdf or .svg"),
+                             ("--plot", "plot", ".png, .pdf or .svg"),
+                             ("--render", "render.jpg", ".png")):
+    target, result = os.path.join(work, name), os.path.join(work, "not_solved.vtu")
+    code, out, err = cli("--resolution", 2, *QUICK, "-o", result, flag, target)
+    check(code == 2 and err.strip().splitlines()[-1] == "hemirad: error: %s is '%s'; it must be "
+          "a %s file" % (flag, target, accepted) and not os.path.exists(target) and
+          not os.path.exists(result),
+          "%s %s: exit 2 before the solve, naming %s (%s)" % (flag, name, accepted,
+                                                            err.strip()[-200:]))
+check(not temporaries(), "formats: no temporary file left")
 
 # --- SIGKILL while the result is being written. ---
 def kill_while_writing(path, resolution):
