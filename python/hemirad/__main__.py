@@ -10,11 +10,13 @@ import argparse
 import os
 import re
 import signal
+import stat
 import sys
 import time
+import warnings
 
 from . import materials, options, pipeline
-from .errors import PipelineError
+from .errors import HemiRadWarning, PipelineError
 from .options import Option, OptionError
 from .parallel import (any_process, gather_result, gather_table, parallel_context, patch_totals,
                        piece_of, with_global_ids, write_pvtu)
@@ -90,7 +92,16 @@ def parser():
         _add_option(groups[opt.group], opt)
     _add_materials(groups["Materials"])
     _add_pictures(pictures, groups["Glyphs"])
+    # argparse takes '-1e3' (a negative number with an exponent) for an
+    # option, so '--exposure -1e3' was "expected one argument": its matcher
+    # of negative numbers (private, the same in Python 3.8-3.13) gets one
+    # that knows exponents. No option of ours looks like a number.
+    if hasattr(p, "_negative_number_matcher"):
+        p._negative_number_matcher = _NEGATIVE_NUMBER
     return p
+
+
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 def _add_io(g):
@@ -99,9 +110,10 @@ def _add_io(g):
                         "partitioned collection .vtpc (one surface per block); non-polygonal "
                         "data: its outer surface (default: the Cornell box)")
     g.add_argument("-o", "--output",
-                   help="result .vtu (default out/<scene name>.vtu); in a parallel run (pvbatch "
-                        "--symmetric pvbatch_main.py) gathered on process 0, or .pvtu: one "
-                        "piece per process")
+                   help="result file: .vtu (an unstructured grid) or .vtp (polydata), the "
+                        "format its extension names (default out/<scene name>.vtu); in a "
+                        "parallel run (pvbatch --symmetric pvbatch_main.py) gathered on "
+                        "process 0, or .pvtu: one piece per process")
     _add_option(g, _CLI["resolution"])
     g.add_argument("--view-factors", metavar="FILE.mtx",
                    help="compute the view factors and write F_ij to this Matrix Market file "
@@ -132,10 +144,10 @@ def _add_pictures(g, glyphs_group):
     g.add_argument("--no-render", "--no-png", dest="no_render", action="store_true",
                    help="do not render the Cornell box PNG (default: render it)")
     _add_option(g, _CLI["render_size"])
-    g.add_argument("--plot", metavar="PNG",
+    g.add_argument("--plot", metavar="FILE",
                    help="plot unshot power and the estimated error against iterations and "
                         "time, from the result's ConvergenceHistory and BatchHistory field "
-                        "data (default: none)")
+                        "data, to this .png, .pdf or .svg (default: none)")
     glyphs_group.add_argument(
         "--glyphs", metavar="FILE.vtu",
         help="write the hemisphere glyphs (the Hemispheres port: leaves coloured by Density) "
@@ -176,18 +188,71 @@ def _complete(p, args, settings):
         args.render = "out/cornell_box.png"
     if args.render_glyphs and not args.render:
         p.error("--render-glyphs draws into the --render PNG: give --render PNG")
-    for name, ext in (("glyphs", ".vtu"), ("prepare", ".vtp")):
-        value = getattr(args, name)
-        if value and not value.lower().endswith(ext):
-            p.error("--%s is '%s'; it must be a %s file" % (name, value, ext))
+    for flag, value, extensions in (("-o", args.output, OUTPUTS),
+                                    ("--render", args.render, (".png",)),
+                                    ("--plot", args.plot, PLOTS),
+                                    ("--glyphs", args.glyphs, (".vtu",)),
+                                    ("--prepare", args.prepare, (".vtp",))):
+        if value and not value.lower().endswith(extensions) and not _special_file(value):
+            p.error("%s is '%s'; it must be a %s file" % (flag, value, _either(extensions)))
+
+
+#: -o's formats, by extension: XML unstructured grid, XML polydata, parallel pieces.
+OUTPUTS = (".vtu", ".vtp", ".pvtu")
+#: --plot's formats (matplotlib writes them without Pillow).
+PLOTS = (".png", ".pdf", ".svg")
+
+
+def _either(extensions):
+    return (", ".join(extensions[:-1]) + " or " if len(extensions) > 1 else "") + extensions[-1]
+
+
+def _special_file(path):
+    """Whether `path` exists and is neither a regular file nor a directory
+    (/dev/null, a FIFO): written into as it is, whatever its name
+    (hemirad.atomic), in the flag's first format."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
+
+
+#: What pvpython and pvbatch make of a negative number of two or more
+#: characters: '-10' -> '--10' (ParaView 5.11's vtkCLIOptions takes a word of
+#: one dash and several letters or digits for a long option, with a warning
+#: "'-10' is deprecated. Use '--10' instead"). No option of ours starts with
+#: a digit or a point.
+_MANGLED_NUMBER = re.compile(r"--\.?[0-9]")
+
+
+def restore_negative_numbers(argv):
+    """`argv` with each argument that looks like a negative number given a
+    second dash by pvpython ('--10', '--1e3', '--.5', '--0.25': '--' and a
+    number) given its one dash back; after a bare '--' nothing is changed
+    (pvpython leaves those arguments alone too)."""
+    out = []
+    for i, word in enumerate(argv):
+        if word == "--":
+            return out + list(argv[i:])
+        if _MANGLED_NUMBER.match(word):
+            try:
+                float(word[2:])
+                word = word[1:]
+            except ValueError:
+                pass
+        out.append(word)
+    return out
 
 
 def main(argv=None, interrupt=None):
     """Parses, checks and runs; returns the exit status (2: bad input or
     options, or a file that could not be written; 130: interrupted).
-    `interrupt`: the Interrupt to install (default: one for SIGINT)."""
+    `argv`: the arguments (default sys.argv[1:]), negative numbers that
+    pvpython mangled restored (restore_negative_numbers). `interrupt`: the
+    Interrupt to install (default: one for SIGINT)."""
     p = parser()
-    args = p.parse_args(argv)
+    args = p.parse_args(restore_negative_numbers(sys.argv[1:] if argv is None else argv))
     try:
         settings = settings_of(args)
     except OptionError as e:
@@ -373,7 +438,7 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
     parallel run the pieces' rows and cell arrays are gathered on process 0,
     which writes them."""
     import numpy
-    from .view_factors import ViewFactors, patches_path, write_matrix_market
+    from .view_factors import ViewFactors, input_cell_ids, patches_path, write_matrix_market
     if result.GetCellData().GetArray("ViewFactorRowSum") is None:
         raise PipelineError("the view factors were not computed")
     if controller:
@@ -381,7 +446,7 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
         result = gather_result(controller, surface, result)
         if result is None:  # not process 0
             return
-    factors = ViewFactors(result, table, warnings, settings)
+    factors = ViewFactors(result, table, warnings, settings, input_cell_ids(surface, result))
     if args.view_factors:
         write_matrix_market(factors, args.view_factors)
         print("wrote %s and %s" % (args.view_factors, patches_path(args.view_factors)))
@@ -399,7 +464,16 @@ def _write_view_factors(args, settings, controller, surface, result, table, warn
 def _scene(args, settings, rank):
     """(surface with the material file applied, camera or None)."""
     if args.scene:
-        surface, camera = read_surface(args.scene, settings["surface_array"]), None
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", HemiRadWarning)
+            surface = read_surface(args.scene, settings["surface_array"],
+                                   pipeline.block_fills(settings))
+        camera = None
+        for w in caught:
+            if rank == 0 and issubclass(w.category, HemiRadWarning):
+                print("warning: %s" % w.message, file=sys.stderr)
+            elif not issubclass(w.category, HemiRadWarning):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         if surface.GetNumberOfCells() == 0 and rank == 0:
             print("warning: '%s' holds no cells: the result is empty" % args.scene, file=sys.stderr)
     else:
@@ -431,7 +505,10 @@ def _write_result(args, settings, controller, surface, result):
             result = gather_result(controller, surface, result, settings)
             if result is None:  # not process 0: its piece is on process 0 now
                 return None, None
-        pipeline.write_vtu(result, args.output)
+        if args.output.lower().endswith(".vtp"):
+            pipeline.write_vtp(result, args.output)
+        else:
+            pipeline.write_vtu(result, args.output)
     print("wrote " + args.output)
     return result, totals
 
