@@ -9,6 +9,7 @@ vtk_module_add_module(HemiRad::Filters
     HemiRadFailureReport.cxx
     HemiRadGlyphs.cxx
     HemiRadOutput.cxx
+    HemiRadPolygon.cxx
     HemiRadSceneBuilder.cxx
     HemiRadViewFactors.cxx
   PRIVATE_HEADERS
@@ -16,6 +17,7 @@ vtk_module_add_module(HemiRad::Filters
     HemiRadFailureReport.h
     HemiRadGlyphs.h
     HemiRadOutput.h
+    HemiRadPolygon.h
     HemiRadSceneBuilder.h
     HemiRadViewFactors.h)
 vtk_module_link(HemiRad::Filters PRIVATE hemirad_core)

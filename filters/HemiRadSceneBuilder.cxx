@@ -5,16 +5,15 @@
 #include <glm/geometric.hpp>
 #include <sstream>
 
+#include "HemiRadPolygon.h"
 #include "hemirad/grey_body.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
-#include "vtkIdList.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkPolygon.h"
 
 namespace hemirad {
 namespace adapter {
@@ -26,23 +25,6 @@ void checkTuples(vtkDataArray* a, vtkPolyData* input, const char* role) {
     throw InputError(std::string(role) + " cell array '" + a->GetName() + "' has " +
                      std::to_string(a->GetNumberOfTuples()) + " tuples for " +
                      std::to_string(input->GetNumberOfCells()) + " cells; it needs one per cell");
-}
-
-// A true Newell normal (sum over edges of the cross products about the
-// origin): right for concave and star-shaped polygons, where the sum of corner
-// cross products can point the wrong way.
-glm::dvec3 newellNormal(vtkPoints* pts, vtkIdType n, const vtkIdType* ids) {
-  glm::dvec3 sum(0.0);
-  double p0[3];
-  pts->GetPoint(ids[0], p0);
-  const glm::dvec3 origin(p0[0], p0[1], p0[2]);
-  for (vtkIdType i = 0; i < n; ++i) {
-    double a[3], b[3];
-    pts->GetPoint(ids[i], a);
-    pts->GetPoint(ids[(i + 1) % n], b);
-    sum += glm::cross(glm::dvec3(a[0], a[1], a[2]) - origin, glm::dvec3(b[0], b[1], b[2]) - origin);
-  }
-  return sum;
 }
 
 vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const char* role) {
@@ -156,42 +138,18 @@ class Triangulator {
  public:
   Triangulator(vtkPoints* pts, SceneDescription& d) : pts_(pts), d_(d) {}
 
-  // Adds the triangles of polygon `ids` to patch `patch`, all oriented like
-  // the polygon's Newell normal (ear cutting does not promise an orientation).
-  void polygon(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
+  // Adds the triangles of polygon `ids` (cell `cell`) to patch `patch`, all
+  // turning like the polygon's Newell normal (HemiRadPolygon.h).
+  void polygon(vtkIdType cell, vtkIdType n, const vtkIdType* ids, uint32_t patch) {
     if (n < 3) return;
     if (n == 3) return add(ids[0], ids[1], ids[2], patch);
-    const glm::dvec3 nrm = newellNormal(pts_, n, ids);
-    if (n == 4) {
-      // Split along the diagonal whose two triangles agree with the normal
-      // (the only valid one for a concave quad), the shorter one otherwise.
-      const glm::dvec3 p0 = point(pts_, ids[0]), p1 = point(pts_, ids[1]), p2 = point(pts_, ids[2]),
-                       p3 = point(pts_, ids[3]);
-      auto agrees = [&](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
-        return glm::dot(glm::cross(b - a, c - a), nrm) > 0.0;
-      };
-      const bool d02 = agrees(p0, p1, p2) && agrees(p0, p2, p3);
-      const bool d13 = agrees(p1, p2, p3) && agrees(p1, p3, p0);
-      const bool use02 = d02 && (!d13 || glm::length(p2 - p0) <= glm::length(p3 - p1));
-      if (use02 || !d13) {
-        add(ids[0], ids[1], ids[2], patch);
-        add(ids[0], ids[2], ids[3], patch);
-      } else {
-        add(ids[1], ids[2], ids[3], patch);
-        add(ids[1], ids[3], ids[0], patch);
-      }
-      return;
-    }
-    poly_->Initialize(static_cast<int>(n), ids, pts_);
-    tris_->Reset();
-    if (!poly_->Triangulate(tris_)) {
-      // Ear cutting failed (self-intersecting or degenerate): fall back to a fan.
-      for (vtkIdType k = 1; k + 1 < n; ++k) addOriented(ids[0], ids[k], ids[k + 1], nrm, patch);
-      return;
-    }
-    for (vtkIdType t = 0; t + 2 < tris_->GetNumberOfIds(); t += 3)
-      addOriented(ids[tris_->GetId(t)], ids[tris_->GetId(t + 1)], ids[tris_->GetId(t + 2)], nrm,
-                  patch);
+    if (n > static_cast<vtkIdType>(UINT32_MAX))
+      throw InputError("cell " + std::to_string(cell) + " has " + std::to_string(n) +
+                       " points; a polygon takes at most 2^32-1");
+    corners_.resize(static_cast<size_t>(n));
+    for (vtkIdType k = 0; k < n; ++k) corners_[k] = point(pts_, ids[k]);
+    for (const auto& t : polygons_.triangulate(corners_.data(), static_cast<uint32_t>(n), cell))
+      add(ids[t[0]], ids[t[1]], ids[t[2]], patch);
   }
 
   void strip(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
@@ -209,16 +167,11 @@ class Triangulator {
         {static_cast<uint32_t>(a), static_cast<uint32_t>(b), static_cast<uint32_t>(c)});
     d_.trianglePatch.push_back(patch);
   }
-  void addOriented(vtkIdType a, vtkIdType b, vtkIdType c, const glm::dvec3& nrm, uint32_t patch) {
-    const glm::dvec3 pa = point(pts_, a), pb = point(pts_, b), pc = point(pts_, c);
-    if (glm::dot(glm::cross(pb - pa, pc - pa), nrm) < 0.0) std::swap(b, c);
-    add(a, b, c, patch);
-  }
 
   vtkPoints* pts_;
   SceneDescription& d_;
-  vtkNew<vtkPolygon> poly_;
-  vtkNew<vtkIdList> tris_;
+  PolygonTriangulator polygons_;
+  std::vector<glm::dvec3> corners_;
 };
 
 // The SurfaceId cell array (numeric, 1 component), or nullptr when absent.
@@ -287,7 +240,7 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell(), ++cell) {
     polys->GetCurrentCell(n, ids);
     checkPointIds(cell, n, ids, nPoints);
-    tri.polygon(n, ids, addPatch(cell));
+    tri.polygon(cell, n, ids, addPatch(cell));
   }
   auto strips = ::vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
   for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell(), ++cell) {
