@@ -12,6 +12,7 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 
@@ -106,6 +107,15 @@ struct Materials {
     }
   }
   bool greyBody() const { return temperature != nullptr; }
+  /// The arrays' names in the scene's messages.
+  void nameArrays(SceneDescription& d) const {
+    if (reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
+    if (emission) d.emissionName = "Emission array '" + names.emission + "'";
+    if (greyBody()) {
+      d.emissionName = "Emission (from Temperature array '" + names.temperature + "')";
+      d.reflectanceName = "Reflectance (1 - Emissivity)";
+    }
+  }
   /// The cell's emission and reflectance (checked for a grey body).
   void of(vtkIdType cell, glm::dvec3& e, glm::dvec3& rho) const {
     if (!temperature) {
@@ -174,6 +184,65 @@ class Triangulator {
   std::vector<glm::dvec3> corners_;
 };
 
+// The cell arrays' names, for a message: "(its cell arrays: 'A', 'B')".
+std::string cellArrayList(vtkPolyData* input) {
+  vtkCellData* cd = input->GetCellData();
+  const int n = cd->GetNumberOfArrays();
+  if (n == 0) return "(it has no cell arrays)";
+  std::string list = "(its cell arrays: ";
+  for (int i = 0; i < n && i < 20; ++i) {
+    const char* name = cd->GetArrayName(i);
+    list += (i ? ", '" : "'") + std::string(name ? name : "") + "'";
+  }
+  return list + (n > 20 ? ", and " + std::to_string(n - 20) + " more)" : ")");
+}
+
+// A material array that is not a cell array. A name of the user's own is an
+// error (a misspelt name would be ignored without a word); the table's
+// default name may be absent (the materials' "when absent"), but a point
+// array of that name is worth a warning: it is not used. `absent` says what
+// happens without it.
+void checkArrayName(vtkPolyData* input, const std::string& name, Setting setting,
+                    const std::string& absent, std::vector<std::string>& warnings) {
+  if (name.empty() || input->GetNumberOfCells() == 0 ||
+      input->GetCellData()->GetAbstractArray(name.c_str()))
+    return;
+  const bool onPoints = input->GetPointData()->GetAbstractArray(name.c_str()) != nullptr;
+  const SettingSpec& spec = settingSpec(setting);
+  const std::string convert = "convert it with Point Data to Cell Data (vtkPointDataToCellData)";
+  if (name == spec.defaultText) {
+    if (onPoints && !absent.empty())
+      warnings.push_back("'" + name + "' is a point array, not a cell array, so it is not used (" +
+                         absent + "); " + convert + " to use it");
+    return;
+  }
+  throw InputError(std::string(spec.name) + " is '" + name +
+                   "' but the input has no cell array of that name " + cellArrayList(input) +
+                   (onPoints ? "; '" + name + "' is a point array: " + convert
+                             : "; correct the name, or clear it to use no array"));
+}
+
+// checkArrayName for every material array; grey-body mode (a Temperature
+// cell array) decides which absences matter.
+std::vector<std::string> checkArrayNames(vtkPolyData* input, const MaterialArrays& n) {
+  std::vector<std::string> warnings;
+  const bool grey =
+      !n.temperature.empty() && input->GetCellData()->GetAbstractArray(n.temperature.c_str());
+  checkArrayName(
+      input, n.reflectance, Setting::ReflectanceArrayName,
+      grey ? "" : "every patch reflects DefaultReflectance, " + formatNumber(n.defaultReflectance),
+      warnings);
+  checkArrayName(input, n.emission, Setting::EmissionArrayName, grey ? "" : "no patch emits",
+                 warnings);
+  checkArrayName(input, n.temperature, Setting::TemperatureArrayName,
+                 "the materials are not a grey body", warnings);
+  checkArrayName(input, n.emissivity, Setting::EmissivityArrayName,
+                 grey ? "every patch is black, Emissivity 1" : "", warnings);
+  checkArrayName(input, n.surfaceId, Setting::SurfaceIdArrayName,
+                 "the surfaces are derived from the mesh", warnings);
+  return warnings;
+}
+
 // The SurfaceId cell array (numeric, 1 component), or nullptr when absent.
 vtkDataArray* surfaceArray(vtkPolyData* input, const std::string& name) {
   if (name.empty()) return nullptr;
@@ -199,16 +268,12 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   d.points.resize(nPoints);
   for (vtkIdType i = 0; i < nPoints; ++i) d.points[i] = point(pts, i);
 
+  out.warnings = checkArrayNames(input, names);
   const Materials materials(input, names);
   vtkDataArray* surface = surfaceArray(input, names.surfaceId);
   out.hasSurfaceIds = surface != nullptr;
   out.greyBody = materials.greyBody();
-  if (materials.reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
-  if (materials.emission) d.emissionName = "Emission array '" + names.emission + "'";
-  if (out.greyBody) {
-    d.emissionName = "Emission (from Temperature array '" + names.temperature + "')";
-    d.reflectanceName = "Reflectance (1 - Emissivity)";
-  }
+  materials.nameArrays(d);
 
   const vtkIdType nVerts = input->GetNumberOfVerts(), nLines = input->GetNumberOfLines();
   out.droppedCells = nVerts + nLines;

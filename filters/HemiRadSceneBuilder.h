@@ -40,6 +40,8 @@ struct BuiltScene {
   /// Materials from Temperature and Emissivity (Emission = eps sigma T^4,
   /// Reflectance = 1 - eps).
   bool greyBody = false;
+  /// One line each: material arrays given as point data.
+  std::vector<std::string> warnings;
 };
 
 /// Throws hemirad::InputError with a message naming the array, cell and value.

@@ -609,6 +609,8 @@ std::string vtkHemisphereRadiosity::PieceError(const Run& run, const std::string
 }
 
 void vtkHemisphereRadiosity::WarnAboutCells(const Run& run) {
+  if (run.lead)
+    for (const std::string& w : run.local.warnings) vtkWarningMacro(<< w << ".");
   const std::string ignored =
       hemirad::adapter::ignoredCellsMessage(run.local.vertexCells, run.local.lineCells);
   if (!ignored.empty()) vtkWarningMacro(<< ignored << ".");

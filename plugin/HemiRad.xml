@@ -176,27 +176,32 @@
       </IntVectorProperty>
       <StringVectorProperty name="ReflectanceArrayName" command="SetReflectanceArrayName" number_of_elements="1" default_values="Reflectance">
         <Documentation>Cell array with the diffuse reflectance (1 or 3 components, each in [0, 1)).
-          When the input has no such array every patch gets DefaultReflectance.</Documentation>
+          When the input has no cell array of the default name, Reflectance, every patch gets
+          DefaultReflectance; another name that no cell array has is an error.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="EmissionArrayName" command="SetEmissionArrayName" number_of_elements="1" default_values="Emission">
         <Documentation>Cell array with the emitted exitance (W/m^2, 1 or 3 components, finite and
-          >= 0). When absent nothing emits and the result is zero.</Documentation>
+          >= 0). When the default name, Emission, is absent nothing emits and the result is zero;
+          another name that no cell array has is an error.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="TemperatureArrayName" command="SetTemperatureArrayName" number_of_elements="1" default_values="Temperature">
         <Documentation>Grey-body mode: cell array of surface temperatures (K, 1 component,
           finite and >= 0). When present, each cell emits Emissivity sigma T^4 and reflects
           1 - Emissivity (no Emission or Reflectance array may be given then), and the output has
           NetRadiativeFlux (W/m^2, positive leaving the surface) and, in field data, the net power
-          of each surface (SurfaceNetPower, by NetPowerSurfaceId).</Documentation>
+          of each surface (SurfaceNetPower, by NetPowerSurfaceId). A name other than the default
+          that no cell array has is an error.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="EmissivityArrayName" command="SetEmissivityArrayName" number_of_elements="1" default_values="Emissivity">
-        <Documentation>Grey-body mode: cell array of emissivities in (0, 1] (1 component); when
-          absent every cell with a temperature is black (emissivity 1).</Documentation>
+        <Documentation>Grey-body mode: cell array of emissivities in (0, 1] (1 component); with
+          the default name absent, every cell with a temperature is black (emissivity 1); another
+          name that no cell array has is an error.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="SurfaceIdArrayName" command="SetSurfaceIdArrayName" number_of_elements="1" default_values="SurfaceId" panel_visibility="advanced">
         <Documentation>Integer cell array grouping patches into surfaces (used by VisibleSurface);
           when absent, edge-connected patches with equal materials and normals within 1 degree
-          form one surface.</Documentation>
+          form one surface. A name other than the default that no cell array has is an
+          error.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="DefaultReflectance" command="SetDefaultReflectance" number_of_elements="1" default_values="0.5">
         <DoubleRangeDomain name="range" min="0" max="0.999"/>

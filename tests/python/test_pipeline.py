@@ -10,6 +10,7 @@ from hemirad import pipeline, vtkCornellBoxSource
 from hemirad.__main__ import ProgressBar, parser
 from testing import cell_array, check, field, finish, png_pixels, polydata, xvfb_run
 from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkFiltersCore import vtkCellDataToPointData
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
@@ -123,6 +124,28 @@ code, out, err = cli(os.path.join(work, "bad.vtp"), "-o", "x.vtu", "--rays", 100
 check(code == 2 and "cell 25: Reflectance array" in err and "vtkInformation" not in err and
       "vtkExecutive" not in err and len(err.strip().splitlines()) == 1,
       "a rejected input is one line, no executive dump (%s)" % err.strip()[-300:])
+# Material arrays the filter cannot use: a name of one's own that no cell
+# array has is refused, listing the cell arrays; the default names given as
+# point data are a warning each.
+code, out, err = cli(vtp, "-o", "x.vtu", "--rays", 1000, "--reflectance-array", "Nope")
+check(code == 2 and "ReflectanceArrayName is 'Nope' but the input has no cell array of that "
+      "name (its cell arrays: 'Reflectance', 'Emission', 'SurfaceId')" in err and
+      len(err.strip().splitlines()) == 1, "--reflectance-array Nope is refused (%s)" % err.strip()[-300:])
+to_points = vtkCellDataToPointData()
+to_points.SetInputData(scene)
+to_points.Update()
+on_points = vtkPolyData()
+on_points.DeepCopy(to_points.GetOutput())
+for name in ("Emission", "Reflectance"):
+    on_points.GetCellData().RemoveArray(name)
+w.SetFileName(os.path.join(work, "on_points.vtp"))
+w.SetInputData(on_points)
+w.Write()
+code, out, err = cli(os.path.join(work, "on_points.vtp"), "-o", "x.vtu", "--rays", 1000)
+check(code == 0 and "warning: 'Emission' is a point array, not a cell array, so it is not used "
+      "(no patch emits); convert it with Point Data to Cell Data" in err and
+      "warning: 'Reflectance' is a point array" in err,
+      "Emission and Reflectance point arrays: a warning each (%s)" % err.strip()[-400:])
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5; it must be an integer in [0, 2^63 - 1]" in err,
       "a negative seed is refused, not clamped")
