@@ -256,6 +256,54 @@ vtkDataArray* surfaceArray(vtkPolyData* input, const std::string& name) {
   return surface;
 }
 
+// float32 resolves a coordinate of magnitude m only to the spacing of floats
+// there (2^-24 m to 2^-23 m), so a mesh far from the origin was rounded when
+// it was stored: by up to half that spacing. Worth a warning when this
+// passes 1e-3 of the median triangle edge (cell areas off by some 0.1% and
+// more, while a solve's noise is about 1%): a float32 mesh at the origin
+// reaches it only when its median edge is under 1/17,000 of its largest
+// coordinate (some 1e9 triangles); one in UTM coordinates (northings of
+// millions of metres: rounded by 0.25 m) whenever its cells are under 250 m.
+constexpr double kFloatRoundingPerEdge = 1e-3;
+
+// The median edge of at most 65536 evenly spread triangles, zero-length
+// edges included (rounding may have collapsed them).
+double medianEdge(const SceneDescription& d) {
+  std::vector<double> edges;
+  const size_t stride = std::max<size_t>(1, d.triangles.size() / 65536);
+  for (size_t t = 0; t < d.triangles.size(); t += stride)
+    for (int k = 0; k < 3; ++k) {
+      const auto& tri = d.triangles[t];
+      const double e = glm::length(d.points[tri[(k + 1) % 3]] - d.points[tri[k]]);
+      if (std::isfinite(e)) edges.push_back(e);
+    }
+  if (edges.empty()) return NAN;
+  std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+  return edges[edges.size() / 2];
+}
+
+std::string floatPrecisionWarning(const SceneDescription& d) {
+  double far = 0.0;  // the largest |coordinate| of a point of a triangle
+  for (const auto& t : d.triangles)
+    for (const uint32_t v : t)
+      for (int k = 0; k < 3; ++k)
+        if (std::isfinite(d.points[v][k])) far = std::max(far, std::abs(d.points[v][k]));
+  const double median = medianEdge(d);
+  if (!(far > 0.0) || far > 3e38 || std::isnan(median)) return {};
+  const float f = static_cast<float>(far);
+  const double spacing = static_cast<double>(std::nextafter(f, INFINITY)) - f;
+  if (!(spacing / 2 > kFloatRoundingPerEdge * median)) return {};
+  const std::string share = median > 0.0 ? formatNumber(100.0 * spacing / 2 / median) +
+                                               "% of the median edge " + formatNumber(median)
+                                         : "and the median edge is 0 (the cells collapsed)";
+  return "The points are single precision (float32) and reach " + formatNumber(far) +
+         " from the origin, where float32 resolves only " + formatNumber(spacing) +
+         ": coordinates were rounded by up to " + formatNumber(spacing / 2) + ", " + share +
+         ", which distorts areas and shapes; store the points in double "
+         "precision, or translate the mesh near the origin before saving it (STL and PLY "
+         "readers give float32)";
+}
+
 }  // namespace
 
 BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
@@ -314,6 +362,10 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
     tri.strip(n, ids, addPatch(cell));
   }
   if (!surface) d.surfaceId.clear();
+  if (pts && pts->GetDataType() == VTK_FLOAT) {
+    const std::string w = floatPrecisionWarning(d);
+    if (!w.empty()) out.warnings.push_back(w);
+  }
   return out;
 }
 

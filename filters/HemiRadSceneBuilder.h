@@ -40,7 +40,8 @@ struct BuiltScene {
   /// Materials from Temperature and Emissivity (Emission = eps sigma T^4,
   /// Reflectance = 1 - eps).
   bool greyBody = false;
-  /// One line each: material arrays given as point data.
+  /// One line each: material arrays given as point data, float32 points far
+  /// from the origin.
   std::vector<std::string> warnings;
 };
 

@@ -1,6 +1,8 @@
 // What the filter says about inputs it cannot use as given: material arrays
 // that are no cell arrays (a name of the user's own: an error listing the
-// cell arrays; the default name on point data: a warning).
+// cell arrays; the default name on point data: a warning), and float32
+// points far enough from the origin that their rounding distorts the cells
+// (a warning, never for ordinary meshes).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,6 +11,7 @@
 #include "filter_run.h"
 #include "scenes.h"
 #include "vtkCellData.h"
+#include "vtkCornellBoxSource.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkNew.h"
@@ -43,6 +46,44 @@ std::vector<std::string> matching(const std::vector<std::string>& messages, cons
   for (const auto& m : messages)
     if (contains(m, part)) found.push_back(m);
   return found;
+}
+
+// A box of side `size` with `n` x `n` quads a face, its corner at `corner`,
+// normals inward, the floor emitting; points of the given precision.
+vtkSmartPointer<vtkPolyData> box(double size, int n, const double corner[3], bool single) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  single ? pts->SetDataTypeToFloat() : pts->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkDoubleArray> e;
+  e->SetName("Emission");
+  for (int axis = 0; axis < 3; ++axis)
+    for (const int high : {0, 1})
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          vtkIdType ids[4];
+          const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+          for (int k = 0; k < 4; ++k) {
+            double p[3];
+            p[axis] = corner[axis] + high * size;
+            p[(axis + 1) % 3] = corner[(axis + 1) % 3] + size * (i + di[k]) / n;
+            p[(axis + 2) % 3] = corner[(axis + 2) % 3] + size * (j + dj[k]) / n;
+            ids[high ? 3 - k : k] = pts->InsertNextPoint(p);
+          }
+          polys->InsertNextCell(4, ids);
+          e->InsertNextValue(axis == 2 && !high ? 1.0 : 0.0);
+        }
+  pd->SetPoints(pts);
+  pd->SetPolys(polys);
+  pd->GetCellData()->AddArray(e);
+  return pd;
+}
+
+std::vector<std::string> floatWarnings(vtkPolyData* pd) {
+  FilterRun run(pd);
+  run.filter->SetRays(20000);
+  EXPECT_EQ(run.update(), 1) << run.messages.all(run.messages.errors);
+  return matching(run.messages.warnings, "float32");
 }
 
 }  // namespace
@@ -102,4 +143,47 @@ TEST(InputChecks, ANameNoCellArrayHasIsAnErrorListingTheCellArrays) {
                        "(it has no cell arrays); 'E' is a point array: convert it with Point Data "
                        "to Cell Data"))
       << run.messages.errors[0];
+}
+
+TEST(InputChecks, Float32PointsFarFromTheOriginAreAWarning) {
+  const double atOrigin[3] = {0, 0, 0}, far[3] = {1e6, 0, 0}, utm[3] = {500000, 5500000, 20};
+  // A 0.3 m box at x = 1e6 (floats 0.0625 apart there: 10% of an edge).
+  auto w = floatWarnings(box(0.3, 1, far, true));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0],
+                       "The points are single precision (float32) and reach 1000000.31 "
+                       "from the origin, where float32 resolves only 0.0625: coordinates "
+                       "were rounded by up to 0.03125, 10") &&
+              contains(w[0], "% of the median edge 0.3") &&
+              contains(w[0],
+                       "store the points in double precision, or translate the mesh near "
+                       "the origin"))
+      << w[0];
+  // A unit box at 1e8 (floats 8 apart) collapses to a point.
+  const double farther[3] = {1e8, 1e8, 1e8};
+  w = floatWarnings(box(1, 1, farther, true));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0], "rounded by up to 4, and the median edge is 0 (the cells collapsed)"))
+      << w[0];
+  // A 10 m building of 1 m cells in UTM coordinates.
+  EXPECT_EQ(floatWarnings(box(10, 10, utm, true)).size(), 1u);
+  // The same in double precision, and ordinary float32 meshes: no warning.
+  EXPECT_TRUE(floatWarnings(box(0.3, 1, far, false)).empty());
+  EXPECT_TRUE(floatWarnings(box(10, 10, utm, false)).empty());
+  EXPECT_TRUE(floatWarnings(box(1, 50, atOrigin, true)).empty());
+  const double roomCorner[3] = {-2000, -3000, 0};  // a 5 m room in mm, 250 mm cells
+  EXPECT_TRUE(floatWarnings(box(5000, 20, roomCorner, true)).empty());
+  vtkNew<vtkCornellBoxSource> cornell;
+  cornell->SetResolution(8);
+  cornell->Update();
+  auto single = vtkSmartPointer<vtkPolyData>::New();
+  single->DeepCopy(cornell->GetOutput());
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  vtkPoints* given = cornell->GetOutput()->GetPoints();
+  pts->SetNumberOfPoints(given->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < given->GetNumberOfPoints(); ++i) pts->SetPoint(i, given->GetPoint(i));
+  single->SetPoints(pts);
+  ASSERT_EQ(single->GetPoints()->GetDataType(), VTK_FLOAT);
+  EXPECT_TRUE(floatWarnings(single).empty());
 }

@@ -146,6 +146,22 @@ check(code == 0 and "warning: 'Emission' is a point array, not a cell array, so 
       "(no patch emits); convert it with Point Data to Cell Data" in err and
       "warning: 'Reflectance' is a point array" in err,
       "Emission and Reflectance point arrays: a warning each (%s)" % err.strip()[-400:])
+# STL stores float32: a 0.3 m box at x = 1e6 is rounded to 1/16 m (10% of an
+# edge), which the warning says; the same box at the origin gets none.
+corners = [(x, y, z) for z in (0, 0.3) for y in (0, 0.3) for x in (0, 0.3)]
+faces = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+for shift, warned in ((0.0, False), (1e6, True)):
+    stl = os.path.join(work, "box03_%g.stl" % shift)
+    sw = vtkSTLWriter()
+    sw.SetFileName(stl)
+    sw.SetInputData(polydata([(x + shift, y, z) for x, y, z in corners], faces))
+    sw.SetFileTypeToBinary()
+    sw.Write()
+    code, out, err = cli(stl, "-o", "x.vtu", "--rays", 1000)
+    check(code == 0 and ("The points are single precision (float32) and reach 1000000.31 from "
+                         "the origin, where float32 resolves only 0.0625" in err) == warned,
+          "a float32 STL box at x = %g: %s" % (shift, "a precision warning" if warned else
+                                                "no precision warning") + " (%s)" % err.strip()[-300:])
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5; it must be an integer in [0, 2^63 - 1]" in err,
       "a negative seed is refused, not clamped")
