@@ -40,7 +40,7 @@ are Python's checks of the solve). -->
   <!-- The window opened by itself (floating, as ParaView shows new errors), one entry, the filter's message. -->
   <pqcheck object="pqClientMainWindow/outputWidgetDock" property="visible" arguments="true" />
   <pqcheck object="pqClientMainWindow/outputWidgetDock/outputWidget/stackedWidget/page/treeView" property="modelRowCount" arguments="1" />
-  <pqcheck object="pqClientMainWindow/outputWidgetDock/outputWidget/stackedWidget/page/treeView" property="modelItemData" arguments="0.0, Invalid input: cell 25: Reflectance array 'Reflectance' channel 0 is 1; it must be in [0, 1) (1 or more would create energy)" />
+  <pqcheck object="pqClientMainWindow/outputWidgetDock/outputWidget/stackedWidget/page/treeView" property="modelItemData" arguments="0.0, Invalid input: cell 0: Reflectance array 'Reflectance' channel 0 is 1; it must be in [0, 1) (1 or more would create energy) (and 75 other cells with a bad material)" />
   <pqcheck object="pqClientMainWindow/informationDock/informationWidgetFrame/informationScrollArea/qt_scrollarea_viewport/informationWidget/cellCount" property="text" arguments="0" />
   <!-- Still usable: Reflectance = 0.5 on the Calculator, Apply; Hemisphere Radiosity solves. -->
   <pqevent object="pqClientMainWindow/pipelineBrowserDock/pipelineBrowser" command="currentChanged" arguments="/0/0/0|0" />
