@@ -5,16 +5,16 @@
 #include <glm/geometric.hpp>
 #include <sstream>
 
+#include "HemiRadPolygon.h"
 #include "hemirad/grey_body.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
-#include "vtkIdList.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkPolygon.h"
 
 namespace hemirad {
 namespace adapter {
@@ -26,23 +26,6 @@ void checkTuples(vtkDataArray* a, vtkPolyData* input, const char* role) {
     throw InputError(std::string(role) + " cell array '" + a->GetName() + "' has " +
                      std::to_string(a->GetNumberOfTuples()) + " tuples for " +
                      std::to_string(input->GetNumberOfCells()) + " cells; it needs one per cell");
-}
-
-// A true Newell normal (sum over edges of the cross products about the
-// origin): right for concave and star-shaped polygons, where the sum of corner
-// cross products can point the wrong way.
-glm::dvec3 newellNormal(vtkPoints* pts, vtkIdType n, const vtkIdType* ids) {
-  glm::dvec3 sum(0.0);
-  double p0[3];
-  pts->GetPoint(ids[0], p0);
-  const glm::dvec3 origin(p0[0], p0[1], p0[2]);
-  for (vtkIdType i = 0; i < n; ++i) {
-    double a[3], b[3];
-    pts->GetPoint(ids[i], a);
-    pts->GetPoint(ids[(i + 1) % n], b);
-    sum += glm::cross(glm::dvec3(a[0], a[1], a[2]) - origin, glm::dvec3(b[0], b[1], b[2]) - origin);
-  }
-  return sum;
 }
 
 vtkDataArray* materialArray(vtkPolyData* input, const std::string& name, const char* role) {
@@ -124,6 +107,15 @@ struct Materials {
     }
   }
   bool greyBody() const { return temperature != nullptr; }
+  /// The arrays' names in the scene's messages.
+  void nameArrays(SceneDescription& d) const {
+    if (reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
+    if (emission) d.emissionName = "Emission array '" + names.emission + "'";
+    if (greyBody()) {
+      d.emissionName = "Emission (from Temperature array '" + names.temperature + "')";
+      d.reflectanceName = "Reflectance (1 - Emissivity)";
+    }
+  }
   /// The cell's emission and reflectance (checked for a grey body).
   void of(vtkIdType cell, glm::dvec3& e, glm::dvec3& rho) const {
     if (!temperature) {
@@ -156,42 +148,18 @@ class Triangulator {
  public:
   Triangulator(vtkPoints* pts, SceneDescription& d) : pts_(pts), d_(d) {}
 
-  // Adds the triangles of polygon `ids` to patch `patch`, all oriented like
-  // the polygon's Newell normal (ear cutting does not promise an orientation).
-  void polygon(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
+  // Adds the triangles of polygon `ids` (cell `cell`) to patch `patch`, all
+  // turning like the polygon's Newell normal (HemiRadPolygon.h).
+  void polygon(vtkIdType cell, vtkIdType n, const vtkIdType* ids, uint32_t patch) {
     if (n < 3) return;
     if (n == 3) return add(ids[0], ids[1], ids[2], patch);
-    const glm::dvec3 nrm = newellNormal(pts_, n, ids);
-    if (n == 4) {
-      // Split along the diagonal whose two triangles agree with the normal
-      // (the only valid one for a concave quad), the shorter one otherwise.
-      const glm::dvec3 p0 = point(pts_, ids[0]), p1 = point(pts_, ids[1]), p2 = point(pts_, ids[2]),
-                       p3 = point(pts_, ids[3]);
-      auto agrees = [&](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
-        return glm::dot(glm::cross(b - a, c - a), nrm) > 0.0;
-      };
-      const bool d02 = agrees(p0, p1, p2) && agrees(p0, p2, p3);
-      const bool d13 = agrees(p1, p2, p3) && agrees(p1, p3, p0);
-      const bool use02 = d02 && (!d13 || glm::length(p2 - p0) <= glm::length(p3 - p1));
-      if (use02 || !d13) {
-        add(ids[0], ids[1], ids[2], patch);
-        add(ids[0], ids[2], ids[3], patch);
-      } else {
-        add(ids[1], ids[2], ids[3], patch);
-        add(ids[1], ids[3], ids[0], patch);
-      }
-      return;
-    }
-    poly_->Initialize(static_cast<int>(n), ids, pts_);
-    tris_->Reset();
-    if (!poly_->Triangulate(tris_)) {
-      // Ear cutting failed (self-intersecting or degenerate): fall back to a fan.
-      for (vtkIdType k = 1; k + 1 < n; ++k) addOriented(ids[0], ids[k], ids[k + 1], nrm, patch);
-      return;
-    }
-    for (vtkIdType t = 0; t + 2 < tris_->GetNumberOfIds(); t += 3)
-      addOriented(ids[tris_->GetId(t)], ids[tris_->GetId(t + 1)], ids[tris_->GetId(t + 2)], nrm,
-                  patch);
+    if (n > static_cast<vtkIdType>(UINT32_MAX))
+      throw InputError("cell " + std::to_string(cell) + " has " + std::to_string(n) +
+                       " points; a polygon takes at most 2^32-1");
+    corners_.resize(static_cast<size_t>(n));
+    for (vtkIdType k = 0; k < n; ++k) corners_[k] = point(pts_, ids[k]);
+    for (const auto& t : polygons_.triangulate(corners_.data(), static_cast<uint32_t>(n), cell))
+      add(ids[t[0]], ids[t[1]], ids[t[2]], patch);
   }
 
   void strip(vtkIdType n, const vtkIdType* ids, uint32_t patch) {
@@ -209,17 +177,71 @@ class Triangulator {
         {static_cast<uint32_t>(a), static_cast<uint32_t>(b), static_cast<uint32_t>(c)});
     d_.trianglePatch.push_back(patch);
   }
-  void addOriented(vtkIdType a, vtkIdType b, vtkIdType c, const glm::dvec3& nrm, uint32_t patch) {
-    const glm::dvec3 pa = point(pts_, a), pb = point(pts_, b), pc = point(pts_, c);
-    if (glm::dot(glm::cross(pb - pa, pc - pa), nrm) < 0.0) std::swap(b, c);
-    add(a, b, c, patch);
-  }
 
   vtkPoints* pts_;
   SceneDescription& d_;
-  vtkNew<vtkPolygon> poly_;
-  vtkNew<vtkIdList> tris_;
+  PolygonTriangulator polygons_;
+  std::vector<glm::dvec3> corners_;
 };
+
+// The cell arrays' names, for a message: "(its cell arrays: 'A', 'B')".
+std::string cellArrayList(vtkPolyData* input) {
+  vtkCellData* cd = input->GetCellData();
+  const int n = cd->GetNumberOfArrays();
+  if (n == 0) return "(it has no cell arrays)";
+  std::string list = "(its cell arrays: ";
+  for (int i = 0; i < n && i < 20; ++i) {
+    const char* name = cd->GetArrayName(i);
+    list += (i ? ", '" : "'") + std::string(name ? name : "") + "'";
+  }
+  return list + (n > 20 ? ", and " + std::to_string(n - 20) + " more)" : ")");
+}
+
+// A material array that is not a cell array. A name of the user's own is an
+// error (a misspelt name would be ignored without a word); the table's
+// default name may be absent (the materials' "when absent"), but a point
+// array of that name is worth a warning: it is not used. `absent` says what
+// happens without it.
+void checkArrayName(vtkPolyData* input, const std::string& name, Setting setting,
+                    const std::string& absent, std::vector<std::string>& warnings) {
+  if (name.empty() || input->GetNumberOfCells() == 0 ||
+      input->GetCellData()->GetAbstractArray(name.c_str()))
+    return;
+  const bool onPoints = input->GetPointData()->GetAbstractArray(name.c_str()) != nullptr;
+  const SettingSpec& spec = settingSpec(setting);
+  const std::string convert = "convert it with Point Data to Cell Data (vtkPointDataToCellData)";
+  if (name == spec.defaultText) {
+    if (onPoints && !absent.empty())
+      warnings.push_back("'" + name + "' is a point array, not a cell array, so it is not used (" +
+                         absent + "); " + convert + " to use it");
+    return;
+  }
+  throw InputError(std::string(spec.name) + " is '" + name +
+                   "' but the input has no cell array of that name " + cellArrayList(input) +
+                   (onPoints ? "; '" + name + "' is a point array: " + convert
+                             : "; correct the name, or clear it to use no array"));
+}
+
+// checkArrayName for every material array; grey-body mode (a Temperature
+// cell array) decides which absences matter.
+std::vector<std::string> checkArrayNames(vtkPolyData* input, const MaterialArrays& n) {
+  std::vector<std::string> warnings;
+  const bool grey =
+      !n.temperature.empty() && input->GetCellData()->GetAbstractArray(n.temperature.c_str());
+  checkArrayName(
+      input, n.reflectance, Setting::ReflectanceArrayName,
+      grey ? "" : "every patch reflects DefaultReflectance, " + formatNumber(n.defaultReflectance),
+      warnings);
+  checkArrayName(input, n.emission, Setting::EmissionArrayName, grey ? "" : "no patch emits",
+                 warnings);
+  checkArrayName(input, n.temperature, Setting::TemperatureArrayName,
+                 "the materials are not a grey body", warnings);
+  checkArrayName(input, n.emissivity, Setting::EmissivityArrayName,
+                 grey ? "every patch is black, Emissivity 1" : "", warnings);
+  checkArrayName(input, n.surfaceId, Setting::SurfaceIdArrayName,
+                 "the surfaces are derived from the mesh", warnings);
+  return warnings;
+}
 
 // The SurfaceId cell array (numeric, 1 component), or nullptr when absent.
 vtkDataArray* surfaceArray(vtkPolyData* input, const std::string& name) {
@@ -234,6 +256,54 @@ vtkDataArray* surfaceArray(vtkPolyData* input, const std::string& name) {
   return surface;
 }
 
+// float32 resolves a coordinate of magnitude m only to the spacing of floats
+// there (2^-24 m to 2^-23 m), so a mesh far from the origin was rounded when
+// it was stored: by up to half that spacing. Worth a warning when this
+// passes 1e-3 of the median triangle edge (cell areas off by some 0.1% and
+// more, while a solve's noise is about 1%): a float32 mesh at the origin
+// reaches it only when its median edge is under 1/17,000 of its largest
+// coordinate (some 1e9 triangles); one in UTM coordinates (northings of
+// millions of metres: rounded by 0.25 m) whenever its cells are under 250 m.
+constexpr double kFloatRoundingPerEdge = 1e-3;
+
+// The median edge of at most 65536 evenly spread triangles, zero-length
+// edges included (rounding may have collapsed them).
+double medianEdge(const SceneDescription& d) {
+  std::vector<double> edges;
+  const size_t stride = std::max<size_t>(1, d.triangles.size() / 65536);
+  for (size_t t = 0; t < d.triangles.size(); t += stride)
+    for (int k = 0; k < 3; ++k) {
+      const auto& tri = d.triangles[t];
+      const double e = glm::length(d.points[tri[(k + 1) % 3]] - d.points[tri[k]]);
+      if (std::isfinite(e)) edges.push_back(e);
+    }
+  if (edges.empty()) return NAN;
+  std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+  return edges[edges.size() / 2];
+}
+
+std::string floatPrecisionWarning(const SceneDescription& d) {
+  double far = 0.0;  // the largest |coordinate| of a point of a triangle
+  for (const auto& t : d.triangles)
+    for (const uint32_t v : t)
+      for (int k = 0; k < 3; ++k)
+        if (std::isfinite(d.points[v][k])) far = std::max(far, std::abs(d.points[v][k]));
+  const double median = medianEdge(d);
+  if (!(far > 0.0) || far > 3e38 || std::isnan(median)) return {};
+  const float f = static_cast<float>(far);
+  const double spacing = static_cast<double>(std::nextafter(f, INFINITY)) - f;
+  if (!(spacing / 2 > kFloatRoundingPerEdge * median)) return {};
+  const std::string share = median > 0.0 ? formatNumber(100.0 * spacing / 2 / median) +
+                                               "% of the median edge " + formatNumber(median)
+                                         : "and the median edge is 0 (the cells collapsed)";
+  return "The points are single precision (float32) and reach " + formatNumber(far) +
+         " from the origin, where float32 resolves only " + formatNumber(spacing) +
+         ": coordinates were rounded by up to " + formatNumber(spacing / 2) + ", " + share +
+         ", which distorts areas and shapes; store the points in double "
+         "precision, or translate the mesh near the origin before saving it (STL and PLY "
+         "readers give float32)";
+}
+
 }  // namespace
 
 BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
@@ -246,16 +316,12 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   d.points.resize(nPoints);
   for (vtkIdType i = 0; i < nPoints; ++i) d.points[i] = point(pts, i);
 
+  out.warnings = checkArrayNames(input, names);
   const Materials materials(input, names);
   vtkDataArray* surface = surfaceArray(input, names.surfaceId);
   out.hasSurfaceIds = surface != nullptr;
   out.greyBody = materials.greyBody();
-  if (materials.reflectance) d.reflectanceName = "Reflectance array '" + names.reflectance + "'";
-  if (materials.emission) d.emissionName = "Emission array '" + names.emission + "'";
-  if (out.greyBody) {
-    d.emissionName = "Emission (from Temperature array '" + names.temperature + "')";
-    d.reflectanceName = "Reflectance (1 - Emissivity)";
-  }
+  materials.nameArrays(d);
 
   const vtkIdType nVerts = input->GetNumberOfVerts(), nLines = input->GetNumberOfLines();
   out.droppedCells = nVerts + nLines;
@@ -287,7 +353,7 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
   for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell(), ++cell) {
     polys->GetCurrentCell(n, ids);
     checkPointIds(cell, n, ids, nPoints);
-    tri.polygon(n, ids, addPatch(cell));
+    tri.polygon(cell, n, ids, addPatch(cell));
   }
   auto strips = ::vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
   for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell(), ++cell) {
@@ -296,6 +362,10 @@ BuiltScene buildScene(vtkPolyData* input, const MaterialArrays& names) {
     tri.strip(n, ids, addPatch(cell));
   }
   if (!surface) d.surfaceId.clear();
+  if (pts && pts->GetDataType() == VTK_FLOAT) {
+    const std::string w = floatPrecisionWarning(d);
+    if (!w.empty()) out.warnings.push_back(w);
+  }
   return out;
 }
 

@@ -10,6 +10,7 @@ from hemirad import pipeline, vtkCornellBoxSource
 from hemirad.__main__ import ProgressBar, parser
 from testing import cell_array, check, field, finish, png_pixels, polydata, xvfb_run
 from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkFiltersCore import vtkCellDataToPointData
 from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
@@ -123,6 +124,44 @@ code, out, err = cli(os.path.join(work, "bad.vtp"), "-o", "x.vtu", "--rays", 100
 check(code == 2 and "cell 25: Reflectance array" in err and "vtkInformation" not in err and
       "vtkExecutive" not in err and len(err.strip().splitlines()) == 1,
       "a rejected input is one line, no executive dump (%s)" % err.strip()[-300:])
+# Material arrays the filter cannot use: a name of one's own that no cell
+# array has is refused, listing the cell arrays; the default names given as
+# point data are a warning each.
+code, out, err = cli(vtp, "-o", "x.vtu", "--rays", 1000, "--reflectance-array", "Nope")
+check(code == 2 and "ReflectanceArrayName is 'Nope' but the input has no cell array of that "
+      "name (its cell arrays: 'Reflectance', 'Emission', 'SurfaceId')" in err and
+      len(err.strip().splitlines()) == 1, "--reflectance-array Nope is refused (%s)" % err.strip()[-300:])
+to_points = vtkCellDataToPointData()
+to_points.SetInputData(scene)
+to_points.Update()
+on_points = vtkPolyData()
+on_points.DeepCopy(to_points.GetOutput())
+for name in ("Emission", "Reflectance"):
+    on_points.GetCellData().RemoveArray(name)
+w.SetFileName(os.path.join(work, "on_points.vtp"))
+w.SetInputData(on_points)
+w.Write()
+code, out, err = cli(os.path.join(work, "on_points.vtp"), "-o", "x.vtu", "--rays", 1000)
+check(code == 0 and "warning: 'Emission' is a point array, not a cell array, so it is not used "
+      "(no patch emits); convert it with Point Data to Cell Data" in err and
+      "warning: 'Reflectance' is a point array" in err,
+      "Emission and Reflectance point arrays: a warning each (%s)" % err.strip()[-400:])
+# STL stores float32: a 0.3 m box at x = 1e6 is rounded to 1/16 m (10% of an
+# edge), which the warning says; the same box at the origin gets none.
+corners = [(x, y, z) for z in (0, 0.3) for y in (0, 0.3) for x in (0, 0.3)]
+faces = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+for shift, warned in ((0.0, False), (1e6, True)):
+    stl = os.path.join(work, "box03_%g.stl" % shift)
+    sw = vtkSTLWriter()
+    sw.SetFileName(stl)
+    sw.SetInputData(polydata([(x + shift, y, z) for x, y, z in corners], faces))
+    sw.SetFileTypeToBinary()
+    sw.Write()
+    code, out, err = cli(stl, "-o", "x.vtu", "--rays", 1000)
+    check(code == 0 and ("The points are single precision (float32) and reach 1000000.31 from "
+                         "the origin, where float32 resolves only 0.0625" in err) == warned,
+          "a float32 STL box at x = %g: %s" % (shift, "a precision warning" if warned else
+                                                "no precision warning") + " (%s)" % err.strip()[-300:])
 code, out, err = cli(vtp, "-o", "x.vtu", "--seed", "-5")
 check(code == 2 and "--seed is -5; it must be an integer in [0, 2^63 - 1]" in err,
       "a negative seed is refused, not clamped")
