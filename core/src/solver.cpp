@@ -330,7 +330,9 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
 std::string Solve::noLightWarning() const {
   uint32_t emitters = 0, first = kNoPatch;
   for (uint32_t i = 0; i < scene_.patchCount(); ++i)
-    if (sum3(scene_.patch(i).emission) > 0.0 && emitters++ == 0) first = i;
+    if (sum3(scene_.patch(i).emission) > 0.0 &&
+        (emitters++ == 0 || scene_.patchLabel(i) < scene_.patchLabel(first)))
+      first = i;
   if (emitters == 0) return "no patch emits light: every radiosity is zero";
   return "no light enters the scene: the " + std::to_string(emitters) +
          (emitters == 1 ? " patch that emits has" : " patches that emit have") +

@@ -385,7 +385,8 @@ def all_zero_area():
     m.add("polys", [(0, 0, 0), (0, 0, 0), (0, 0, 0)])
     return Case("all_zero_area", "every polygon has zero area", m.polydata(), emitted=0.0,
                 warnings=["2 cells have zero area (the first is cell 0)",
-                          "no patch emits light"])
+                          "no light enters the scene: the 2 patches that emit have zero area "
+                          "(the first: cell 0)"])
 
 
 def concave_and_nonplanar():

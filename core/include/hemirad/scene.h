@@ -135,6 +135,9 @@ class Scene {
   const SceneOptions& options() const { return options_; }
   /// Label of a patch in messages: "cell 17" (the caller's label), else "patch 3".
   std::string describePatch(uint32_t i) const;
+  /// The caller's label of a patch (its cell id), else its index: messages
+  /// name the lowest of the patches they count.
+  int64_t patchLabel(uint32_t i) const { return i < labels_.size() ? labels_[i] : i; }
 
   glm::dvec3 center() const { return center_; }
 
