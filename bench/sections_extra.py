@@ -148,7 +148,8 @@ def geometry_checks(path):
     print("furnace's batches end after their first iteration (all the light escapes at once), so")
     print("its solve traces about half its budget in a few milliseconds: there the probes are the")
     print("largest share (before the 1% cap, 4096 probe rays took 10% of its 1e5-ray solve). The")
-    print("probes are serial: with more cores the solve is faster and their share larger.")
+    print("probes trace on the solve's threads (before 2026-12-24 they were serial, and their")
+    print("share grew with the cores); the tally is serial.")
     print()
     print("| scene | triangles | patches | threads | rays | transport rays | solve s | probes "
           "| warnings | checks ms | checks % | tally ms | tally % | tally % streamed |")
