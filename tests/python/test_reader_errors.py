@@ -117,11 +117,17 @@ rejected(write("nan.stl", bytes(data)), "facet 7", "non-finite", "nan",
          what="a binary .stl with a NaN in facet 7")
 rejected(cut(binary, "short.stl", -30), "truncated", "announces 152 facets",
          what="a binary .stl cut short")
-text = open(ascii_stl).read().splitlines(True)
-line = next(i for i, t in enumerate(text) if t.strip().startswith("vertex"))
-text[line] = "      vertex 0 inf 0\n"
-rejected(write("inf_ascii.stl", "".join(text)), "line %d" % (line + 1), "'inf'",
-         what="an ASCII .stl with inf")
+def bad_vertex(stl, keyword, value, name):
+    """A copy of the ASCII .stl `stl` (as `name`) whose first `keyword`
+    line reads `keyword 0 value 0`, and that line's number."""
+    text = open(stl).read().splitlines(True)
+    line = next(i for i, t in enumerate(text) if t.strip().startswith(keyword))
+    text[line] = "      %s 0 %s 0\n" % (keyword, value)
+    return write(name, "".join(text)), line + 1
+
+
+path, line = bad_vertex(ascii_stl, "vertex", "inf", "inf_ascii.stl")
+rejected(path, "line %d" % line, "'inf'", what="an ASCII .stl with inf")
 rejected(cut(ascii_stl, "short_ascii.stl", len(open(ascii_stl).read()) // 2), "truncated",
          "endsolid", what="an ASCII .stl cut short")
 
@@ -184,11 +190,8 @@ check(same_geometry(upper, ascii_stl) is True, "an uppercase ASCII .stl reads as
       "one (VTK reads it; it was refused as truncated): %s" % same_geometry(upper, ascii_stl))
 rejected(cut(upper, "short_upper.stl", len(open(upper).read()) // 2), "truncated", "endsolid",
          what="an uppercase ASCII .stl cut short")
-text = open(upper).read().splitlines(True)
-line = next(i for i, t in enumerate(text) if t.strip().startswith("VERTEX"))
-text[line] = "      VERTEX 0 NAN 0\n"
-rejected(write("nan_upper.stl", "".join(text)), "line %d" % (line + 1), "'NAN'",
-         what="an uppercase ASCII .stl with NAN")
+path, line = bad_vertex(upper, "VERTEX", "NAN", "nan_upper.stl")
+rejected(path, "line %d" % line, "'NAN'", what="an uppercase ASCII .stl with NAN")
 header = b"solid part, exported as binary".ljust(80, b" ")
 empty_binary = write("empty_binary.stl", header + struct.pack("<I", 0))
 message = read_error(empty_binary)

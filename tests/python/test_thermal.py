@@ -136,14 +136,22 @@ for mode in ("WithRadiosity", "Only"):
           % (mode, has_radiosity))
 
 # --- the command line ---------------------------------------------------------
-with tempfile.TemporaryDirectory() as tmp:
-    scene = os.path.join(tmp, "box.vtp")
-    pipeline.write_vtp(closed, scene)
-    mtx = os.path.join(tmp, "F.mtx")
+def view_factors_cli(tmp, mesh, name, rays, matrix="F.mtx"):
+    """`pvpython -m hemirad` on `mesh` (written to tmp/name) with --view-factors
+    tmp/matrix (and `rays` a row, seed 1, unless rays is None): the finished
+    process and the matrix's path."""
+    scene = os.path.join(tmp, name)
+    pipeline.write_vtp(mesh, scene)
+    mtx = os.path.join(tmp, matrix)
     env = dict(os.environ, PYTHONPATH=os.path.join(build_dir(), "python"))
-    p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx,
-                        "--view-factor-rays", "2048", "--seed", "1"],
+    options = [] if rays is None else ["--view-factor-rays", str(rays), "--seed", "1"]
+    p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx] + options,
                        capture_output=True, text=True, env=env, timeout=300)
+    return p, mtx
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    p, mtx = view_factors_cli(tmp, closed, "box.vtp", 2048)
     check(p.returncode == 0 and "view factors: 54 cells" in p.stdout,
           "--view-factors: exit %d, %s" % (p.returncode, (p.stdout + p.stderr).strip()[-300:]))
     if p.returncode == 0:
@@ -153,8 +161,7 @@ with tempfile.TemporaryDirectory() as tmp:
         rows = np.loadtxt(mtx[:-4] + ".patches.csv", delimiter=",", skiprows=1)
         check(rows.shape == (54, 6) and np.allclose(rows[:, 2], vf.row_sum, rtol=0, atol=1e-15),
               "F.patches.csv: a row per cell with its row sum")
-    p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx[:-4] + ".txt"],
-                       capture_output=True, text=True, env=env, timeout=300)
+    p, _ = view_factors_cli(tmp, closed, "box.vtp", None, "F.txt")
     check(p.returncode == 2 and "must be a .mtx file" in p.stderr, "--view-factors X.txt refused")
 
 # --- vertex and line cells: every per-cell output by input cell id ---------------
@@ -183,13 +190,7 @@ if vm.matrix.shape == (27, 27) and len(vm.row_sum) == 27 and len(vm.area) == 27:
     g = vm.matrix.multiply(vm.area[:, None]).tocsr()
     check(abs(g - g.T).max() / g.max() < 1e-12, "reciprocity with vf.area by input cell id")
 with tempfile.TemporaryDirectory() as tmp:
-    scene = os.path.join(tmp, "mixed.vtp")
-    pipeline.write_vtp(mixed, scene)
-    mtx = os.path.join(tmp, "F.mtx")
-    env = dict(os.environ, PYTHONPATH=os.path.join(build_dir(), "python"))
-    p = subprocess.run([PVPYTHON, "-m", "hemirad", scene, "--view-factors", mtx,
-                        "--view-factor-rays", "1024", "--seed", "1"],
-                       capture_output=True, text=True, env=env, timeout=300)
+    p, mtx = view_factors_cli(tmp, mixed, "mixed.vtp", 1024)
     check(p.returncode == 0, "--view-factors with vertex and line cells: exit %d, %s"
           % (p.returncode, (p.stdout + p.stderr).strip()[-300:]))
     if p.returncode == 0:
