@@ -100,6 +100,11 @@ class Solve {
   bool prepare();
   void runBatches();
   void runToTarget(detail::BatchRunner& runner, uint64_t transport);
+  /// Some batch stopped with more than a tenth of TargetError unshot: a
+  /// bias common to the batches, which their spread does not show.
+  bool unshotBias() const {
+    return notConverged_ > 0 && worstUnshot_ > kUnshotShare * opt_.targetError;
+  }
   /// The target was met in spread, not in the light still unshot.
   void warnUnshotBias();
   std::string noLightWarning() const;
@@ -291,8 +296,7 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
     if (!runBatch(runner, b, size, phase.str())) return;
     left -= size;
     seriesRays += size;
-    if (notConverged_ > 0 && worstUnshot_ > kUnshotShare * opt_.targetError &&
-        !iterationsReached_ && 2 * size <= left / least) {
+    if (unshotBias() && !iterationsReached_ && 2 * size <= left / least) {
       // The batch spent its rays with more power unshot than a tenth of the
       // target: every batch of this size misses about that much light
       // alike, a bias no spread shows. Twice the size, afresh.
@@ -309,7 +313,7 @@ void Solve::runToTarget(detail::BatchRunner& runner, uint64_t transport) {
       // Below the target in spread, but if the batches still leave more than
       // a tenth of the target unshot (and could not be made larger, above),
       // that bias is not in the estimate: the target is not reached.
-      res_.targetReached = notConverged_ == 0 || worstUnshot_ <= kUnshotShare * opt_.targetError;
+      res_.targetReached = !unshotBias();
       if (!res_.targetReached) warnUnshotBias();
       return;
     }
@@ -380,7 +384,7 @@ void Solve::warnTargetMissed(uint64_t seriesRays, bool batchLimit) {
   if (done_ >= 2 && e > 0.0)
     s << "; about " << formatNumber(static_cast<double>(seriesRays) * (e / t) * (e / t))
       << " rays would reach it (raise Rays)";
-  if (notConverged_ > 0 && worstUnshot_ > kUnshotShare * t)
+  if (unshotBias())
     s << "; the batches also left up to " << formatNumber(worstUnshot_)
       << " of the emitted power unshot, a bias the estimate does not show";
   res_.warnings.push_back(s.str());

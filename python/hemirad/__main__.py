@@ -18,8 +18,8 @@ import warnings
 from . import materials, options, pipeline
 from .errors import HemiRadWarning, PipelineError
 from .options import Option, OptionError
-from .parallel import (any_process, gather_result, gather_table, parallel_context, patch_totals,
-                       piece_of, with_global_ids, write_pvtu)
+from .parallel import (any_process, gather_result, gather_table, local_rank, parallel_context,
+                       patch_totals, piece_of, with_global_ids, write_pvtu)
 from .readers import cornell_box, read_surface
 from .render import CORNELL_CAMERA, check_display, plot_convergence, render_png
 
@@ -267,7 +267,7 @@ def main(argv=None, interrupt=None):
         return 2
     except (Interrupted, KeyboardInterrupt) as e:
         # Under MPI every process stops: process 0 alone says so.
-        if _rank() == 0:
+        if local_rank() == 0:
             print(str(e) if isinstance(e, Interrupted) else "interrupted", file=sys.stderr)
         return 130
 
@@ -345,16 +345,6 @@ class Interrupt:
             rays = [m.group(1) for m in traced if m]
             raise Interrupted("interrupted after %s rays" % rays[0] if rays else "interrupted")
         return result
-
-
-def _rank():
-    """This process's rank under MPI (0 in a serial run)."""
-    try:
-        from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    except ImportError:
-        return 0
-    c = vtkMultiProcessController.GetGlobalController()
-    return c.GetLocalProcessId() if c is not None else 0
 
 
 # --- The run --------------------------------------------------------------

@@ -20,17 +20,34 @@ from .pipeline import patch_relative_errors, to_unstructured_grid
 # is written as one .vtu gathered on process 0, identical in content to the
 # serial run's, or as a .pvtu with one piece per process.
 
+def _global_controller():
+    try:
+        from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    except ImportError:
+        return None
+    return vtkMultiProcessController.GetGlobalController()
+
+
+def process_count():
+    """The number of MPI processes (1 in a serial run), without the checks of
+    parallel_context."""
+    c = _global_controller()
+    return c.GetNumberOfProcesses() if c is not None else 1
+
+
+def local_rank():
+    """This process's rank under MPI (0 in a serial run)."""
+    c = _global_controller()
+    return c.GetLocalProcessId() if c is not None else 0
+
+
 def parallel_context():
     """(controller, rank, size); controller is None in a serial run.
 
     Raises PipelineError under MPI without --symmetric: only process 0 would
     run the script and the filter would wait for the others for ever.
     """
-    try:
-        from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    except ImportError:
-        return None, 0, 1
-    c = vtkMultiProcessController.GetGlobalController()
+    c = _global_controller()
     if c is None or c.GetNumberOfProcesses() < 2:
         return None, 0, 1
     try:

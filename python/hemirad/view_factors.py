@@ -30,6 +30,7 @@ from . import options as _options
 from . import pipeline
 from .atomic import write_atomically
 from .errors import PipelineError
+from .parallel import process_count
 
 __all__ = ["ViewFactors", "view_factors", "write_matrix_market", "from_table", "input_cell_ids"]
 
@@ -119,20 +120,11 @@ def input_cell_ids(surface, output):
     from `output`'s copy of that array."""
     n = output.GetNumberOfCells()
     ids = surface.GetCellData().GetGlobalIds()
-    if ids is not None and _processes() > 1:
+    if ids is not None and process_count() > 1:
         copied = output.GetCellData().GetArray(ids.GetName())
         if copied is not None and copied.GetNumberOfTuples() == n:
             return vtk_to_numpy(copied).astype(numpy.int64).reshape(-1)
     return surface.GetNumberOfVerts() + surface.GetNumberOfLines() + numpy.arange(n)
-
-
-def _processes():
-    try:
-        from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    except ImportError:
-        return 1
-    c = vtkMultiProcessController.GetGlobalController()
-    return c.GetNumberOfProcesses() if c is not None else 1
 
 
 def _cell_areas(polydata):
